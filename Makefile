@@ -1,0 +1,36 @@
+# vivsim: two commands on a fresh machine with only python3 -- `make run` and `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
+
+.PHONY: run test lint bench report report-quick clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e ".[dev,cluster]"
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(BIN)/vivsim run scenarios/demo.yaml --out results/demo.h5
+	$(BIN)/vivsim plot results/demo.h5 --out results/demo
+
+lint: $(STAMP)
+	$(BIN)/ruff check vivsim tests benchmarks
+
+test: $(STAMP) lint
+	$(BIN)/python -m pytest -q
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/run_all.py
+
+report: $(STAMP)
+	$(BIN)/vivsim report
+
+report-quick: $(STAMP)
+	$(BIN)/vivsim report --quick --out results/quick
+
+clean:
+	rm -rf $(VENV) .numba_cache .pytest_cache results/*.h5 results/demo

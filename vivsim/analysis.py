@@ -1,0 +1,140 @@
+"""Post-processing of a run's time series: amplitudes, frequencies, St, suppression, costs.
+
+Definitions (they differ between papers, so they are stated here and in the report):
+- free-vibration y_max: the largest |y| after the amplitude has saturated, i.e. from the
+  first time the envelope of |y| peaks reaches 95 % of its final level, to the end of the
+  free window (the controller's start, or the end of the run);
+- x'/D: half the peak-to-peak in-line displacement over the same window;
+- f_y/f_n: the dominant frequency of y over that window (FFT, Hann window, zero padding and
+  parabolic peak interpolation) over the natural frequency in vacuum sqrt(K/m)/(2 pi);
+- Cl amplitude: mean of the magnitudes of the lift coefficient's local extrema (about the
+  mean), i.e. the amplitude, not the r.m.s.; St = f(Cl) D / U; Cd mean over the window;
+- controlled y_max: the largest |y| from 20 s after the controller starts to the end;
+- suppression = 100 (1 - y_max,controlled / y_max,free);
+- SSE, MSE, RMSE, MAE of y against y_d = 0 over [controller start, end] on the samples
+  (the paper's table 'Comparison of Simulation Cost'; its dt = 0.2 s sampling gives ~480 samples).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.fft import rfft, rfftfreq
+from scipy.signal import find_peaks
+
+#: the controlled window starts this long after the controller (SPEC section 5)
+CONTROLLED_WINDOW_DELAY = 20.0
+
+
+def dominant_frequency(t: np.ndarray, signal: np.ndarray) -> float:
+    """Frequency (Hz) of the largest spectral peak of a uniformly sampled signal."""
+    if len(t) < 8:
+        return math.nan
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    s = (signal - signal.mean()) * np.hanning(len(signal))
+    n = 8 * int(2 ** math.ceil(math.log2(len(s))))
+    spectrum = np.abs(rfft(s, n))
+    freqs = rfftfreq(n, dt)
+    k = int(np.argmax(spectrum[1:])) + 1
+    if 1 <= k < len(spectrum) - 1:  # parabolic interpolation of the log-spectrum
+        a, b, c = np.log(spectrum[k - 1 : k + 2] + 1e-300)
+        denom = a - 2 * b + c
+        shift = 0.5 * (a - c) / denom if denom != 0 else 0.0
+        return float((k + shift) * (freqs[1] - freqs[0]))
+    return float(freqs[k])
+
+
+def extrema_amplitude(signal: np.ndarray) -> float:
+    """Mean magnitude of the local extrema of (signal - mean)."""
+    s = signal - signal.mean()
+    peaks, _ = find_peaks(np.abs(s))
+    if len(peaks) == 0:
+        return float(np.max(np.abs(s))) if len(s) else math.nan
+    return float(np.mean(np.abs(s[peaks])))
+
+
+def saturation_time(t: np.ndarray, y: np.ndarray, level: float = 0.95) -> float:
+    """First time the envelope of |y| peaks reaches `level` of its level in the last third."""
+    peaks, _ = find_peaks(np.abs(y))
+    if len(peaks) < 6:
+        return float(t[0])
+    amplitudes = np.abs(y[peaks])
+    final = np.median(amplitudes[-max(3, len(peaks) // 3) :])
+    above = np.nonzero(amplitudes >= level * final)[0]
+    return float(t[peaks[above[0]]]) if len(above) else float(t[0])
+
+
+def window(t: np.ndarray, start: float, end: float) -> np.ndarray:
+    return (t >= start - 1e-9) & (t <= end + 1e-9)
+
+
+def free_vibration_metrics(ts: dict, natural_frequency: float, free_end: float) -> dict:
+    """y_max, x_amplitude, f_y/f_n, cd_mean, cl_amplitude, strouhal over the saturated window."""
+    t = ts["t"]
+    pre = window(t, t[0], free_end)
+    # Skip the first fifth: the impulsive start and the growth of shedding are no 'saturation'.
+    t0 = t[pre][0] + 0.2 * (t[pre][-1] - t[pre][0])
+    moving = np.max(np.abs(ts["y"][pre])) > 1e-9
+    t_sat = saturation_time(t[pre & (t >= t0)], ts["y"][pre & (t >= t0)]) if moving else t0
+    w = window(t, t_sat, free_end)
+    out = {
+        "saturation_time": t_sat,
+        "y_max": float(np.max(np.abs(ts["y"][w]))),
+        "x_amplitude": float(0.5 * (np.max(ts["x"][w]) - np.min(ts["x"][w]))),
+        "cd_mean": float(np.mean(ts["cd"][w])),
+        "cl_amplitude": extrema_amplitude(ts["cl"][w]),
+        "strouhal": dominant_frequency(t[w], ts["cl"][w]),
+        "f_y/f_n": math.nan,
+    }
+    if moving and natural_frequency > 0:
+        out["f_y/f_n"] = dominant_frequency(t[w], ts["y"][w]) / natural_frequency
+    return out
+
+
+def cost_metrics(y: np.ndarray) -> dict:
+    """SSE, MSE, RMSE, MAE of y against y_d = 0."""
+    return {
+        "sse": float(np.sum(y**2)),
+        "mse": float(np.mean(y**2)),
+        "rmse": float(np.sqrt(np.mean(y**2))),
+        "mae": float(np.mean(np.abs(y))),
+    }
+
+
+def settling_time(t: np.ndarray, y: np.ndarray, start: float, threshold: float) -> float:
+    """Time after `start` from which |y| stays below `threshold` (nan if it never does)."""
+    w = t >= start
+    above = np.nonzero(np.abs(y[w]) >= threshold)[0]
+    if len(above) == 0:
+        return 0.0
+    last = above[-1]
+    if last == len(y[w]) - 1:
+        return math.nan
+    return float(t[w][last + 1] - start)
+
+
+def controlled_metrics(ts: dict, start: float, y_max_free: float) -> dict:
+    t, y = ts["t"], ts["y"]
+    w = window(t, start + CONTROLLED_WINDOW_DELAY, t[-1])
+    y_max_c = float(np.max(np.abs(y[w]))) if np.any(w) else math.nan
+    out = {
+        "y_max_controlled": y_max_c,
+        "suppression_percent": 100.0 * (1.0 - y_max_c / y_max_free) if y_max_free > 0 else math.nan,
+        "settling_time": settling_time(t, y, start, 0.02 * y_max_free),
+    }
+    out.update(cost_metrics(y[window(t, start, t[-1])]))
+    if "delta" in ts and np.any(ts["delta"] != 0):
+        on = window(t, start, t[-1]) & (ts["delta"] != 0)
+        out["delta_error_rms"] = float(np.sqrt(np.mean((ts["delta"][on] - ts["delta_hat"][on]) ** 2)))
+    return out
+
+
+def summarize(ts: dict, natural_frequency: float, controller_start: float | None) -> dict:
+    """The /summary attributes of a run (SPEC section 4)."""
+    t = ts["t"]
+    free_end = controller_start if controller_start is not None else t[-1]
+    summary = free_vibration_metrics(ts, natural_frequency, free_end)
+    if controller_start is not None:
+        summary.update(controlled_metrics(ts, controller_start, summary["y_max"]))
+    return summary

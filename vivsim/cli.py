@@ -1,0 +1,196 @@
+"""The `vivsim` command line (Typer): run, validate, plot, animate, sweep, report.
+
+The CLI only builds things, attaches progress and maps exceptions to exit codes:
+0 success; 2 bad scenario or arguments (one line, no traceback); 1 a failed run
+(divergence, unwritable output); 130 interrupted (a checkpoint was written).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+
+from .errors import ScenarioError, VivsimError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="vivsim: vortex-induced vibration of a spring-mounted cylinder and its active control.",
+    pretty_exceptions_enable=False,
+)
+console = Console()
+err_console = Console(stderr=True)
+
+
+@contextmanager
+def _exit_codes():
+    from .runner import Interrupted
+
+    try:
+        yield
+    except Interrupted as exc:
+        err_console.print(
+            f"interrupted: checkpoint written to {exc.checkpoint}; "
+            "continue with the same command plus --resume"
+        )
+        raise typer.Exit(130) from None
+    except VivsimError as exc:
+        kind = "error" if isinstance(exc, ScenarioError) else "run failed"
+        err_console.print(f"{kind}: {exc}", highlight=False, soft_wrap=True)
+        raise typer.Exit(exc.exit_code) from None
+
+
+def _load(path: Path):
+    from .scenario import load
+
+    return load(path)
+
+
+@contextmanager
+def progress_bar(total_time: float, quiet: bool):
+    """A rich bar over simulated time (with steps/s and ETA); silent off a terminal."""
+    if quiet or not sys.stderr.isatty():
+        yield None
+        return
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("t = {task.completed:.2f} / {task.total:.0f} s"),
+        TextColumn("{task.fields[rate]:.0f} steps/s"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=err_console, transient=False) as bar:
+        task = bar.add_task("running", total=total_time, rate=0.0)
+        state = {"t0": None, "k0": 0}
+
+        def update(t: float, k: int) -> None:
+            import time
+
+            now = time.perf_counter()
+            if state["t0"] is None:
+                state["t0"], state["k0"] = now, k
+            elapsed = now - state["t0"]
+            rate = (k - state["k0"]) / elapsed if elapsed > 0 else 0.0
+            bar.update(task, completed=t, rate=rate)
+
+        yield update
+
+
+def print_summary(summary: dict, path: Path) -> None:
+    from rich.table import Table
+
+    rows = [
+        ("y_max / D", "y_max"), ("x' / D", "x_amplitude"), ("f_y / f_n", "f_y/f_n"),
+        ("mean Cd", "cd_mean"), ("Cl amplitude", "cl_amplitude"), ("St", "strouhal"),
+        ("controlled y_max / D", "y_max_controlled"), ("suppression (%)", "suppression_percent"),
+        ("SSE", "sse"), ("MSE", "mse"), ("RMSE", "rmse"), ("MAE", "mae"),
+        ("wall time (s)", "wall_time_s"),
+    ]  # fmt: skip
+    table = Table(title=f"summary: {path}", show_header=True)
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for label, key in rows:
+        if key in summary and summary[key] is not None:
+            v = summary[key]
+            table.add_row(label, "nan" if isinstance(v, float) and math.isnan(v) else f"{v:.4g}")
+    console.print(table)
+    console.print(f"wrote {path}")
+
+
+@app.command()
+def run(
+    scenario: Path = typer.Argument(..., help="scenario YAML file"),
+    out: Optional[Path] = typer.Option(None, "--out", help="output .h5 path or directory"),
+    end: Optional[float] = typer.Option(None, "--end", help="override time.end (s)"),
+    resume: bool = typer.Option(False, "--resume", help="continue from the latest checkpoint"),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
+):
+    """Run one scenario; writes one HDF5 file and prints a summary."""
+    from . import runner
+
+    with _exit_codes():
+        loaded = _load(scenario)
+        total = end if end is not None else loaded.scenario.time.end
+        with progress_bar(total, quiet) as bar:
+            path, summary, _ = runner.run(loaded, out=out, end=end, resume=resume, progress=bar)
+        print_summary(summary, path)
+
+
+@app.command()
+def validate(scenario: Path = typer.Argument(..., help="scenario YAML file")):
+    """Check a scenario without running it; print it resolved, with derived values."""
+    import yaml
+
+    from .simulation import Simulation
+
+    with _exit_codes():
+        loaded = _load(scenario)
+        sim = Simulation(loaded)
+        resolved = loaded.scenario.model_dump(by_alias=True)
+        console.print(yaml.safe_dump(resolved, sort_keys=False), end="", highlight=False)
+        d = sim.derived
+        derived = {
+            "nu (m^2/s)": d.nu, "mass m (kg/m)": d.mass, "mass ratio m*": d.mass_ratio,
+            "stiffness K_y (N/m^2)": d.stiffness_y, "stiffness K_x (N/m^2)": d.stiffness_x,
+            "natural frequency f_n (Hz, in vacuum)": d.natural_frequency,
+            "reduced velocity Ur": d.reduced_velocity, "b = 1/m (m/kg)": d.b,
+            "damping c_y (kg/(m s))": d.damping_y, "time step dt (s)": sim.dt,
+            "steps": sim.n_steps,
+        }  # fmt: skip
+        console.print("# derived", highlight=False)
+        for k, v in derived.items():
+            console.print(f"#   {k}: {v:.6g}", highlight=False)
+        console.print(f"ok: {scenario}", highlight=False)
+
+
+@app.command()
+def plot(
+    result: Path = typer.Argument(..., help="result .h5 file"),
+    out: Optional[Path] = typer.Option(None, "--out", help="directory for the PNGs"),
+):
+    """Figures of one run: y(t), x(t), the x-y orbit, Cl/Cd(t), u(t)."""
+    from .plotting import plot_result
+
+    with _exit_codes():
+        for p in plot_result(_result(result), out):
+            console.print(f"wrote {p}")
+
+
+@app.command()
+def animate(
+    result: Path = typer.Argument(..., help="result .h5 file with field snapshots"),
+    out: Optional[Path] = typer.Option(None, "--out", help="output .gif or .mp4"),
+    fps: int = typer.Option(8, "--fps", min=1, max=60),
+):
+    """A vorticity animation (GIF, or MP4 where ffmpeg exists)."""
+    from .plotting import animate_vorticity
+
+    with _exit_codes():
+        console.print(f"wrote {animate_vorticity(_result(result), out, fps)}")
+
+
+def _result(path: Path):
+    from .io import Result
+
+    if not path.exists():
+        raise ScenarioError(f"result file '{path}' does not exist")
+    try:
+        return Result(path)
+    except (OSError, KeyError) as exc:
+        raise ScenarioError(f"'{path}' is not a vivsim result file ({exc})") from None
+
+
+def main() -> None:  # console-script entry point
+    app()
+
+
+if __name__ == "__main__":
+    main()

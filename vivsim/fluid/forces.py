@@ -1,0 +1,59 @@
+"""Fluid force on the cylinder from the wall pressure and the wall shear stress.
+
+Both are evaluated from the velocity relative to the wall, u' = u - V: the rigid
+translation V has no strain, so it carries no viscous stress, and with u' = 0 on the
+wall (no slip, no penetration, hence du'_r/dr = 0 by continuity) the only viscous
+stress left on the wall is tau_r_theta = mu du'_theta/dr.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def wall_pressure(p, r_c, r_wall, i):
+    """Pressure on the wall below cell column i, linearly extrapolated from two centres."""
+    h = (r_c[0] - r_wall) / (r_c[1] - r_c[0])
+    return p[0, i] - h * (p[1, i] - p[0, i])
+
+
+@njit(cache=True)
+def wall_shear_stress(ut, vt_f, r_c, r_wall, mu, i):
+    """mu du'_theta/dr on the wall at theta_f[i], one-sided quadratic through u'(R) = 0."""
+    h1 = r_c[0] - r_wall
+    h2 = r_c[1] - r_wall
+    f1 = ut[0, i] - vt_f[i]
+    f2 = ut[1, i] - vt_f[i]
+    return mu * (f1 * h2 * h2 - f2 * h1 * h1) / (h1 * h2 * (h2 - h1))
+
+
+@njit(cache=True)
+def wall_force(p, ut, vt_f, r_c, r_wall, theta_c, theta_f, dth, mu):
+    """(fx_pressure, fy_pressure, fx_viscous, fy_viscous) on the body, per unit span.
+
+    Pressure acts along -e_r on the body (n = e_r points into the fluid); the shear stress
+    along +e_theta = (-sin, cos).
+    """
+    n = theta_c.size
+    px = py = vx = vy = 0.0
+    for i in range(n):
+        pw = wall_pressure(p, r_c, r_wall, i)
+        px -= pw * math.cos(theta_c[i])
+        py -= pw * math.sin(theta_c[i])
+        tau = wall_shear_stress(ut, vt_f, r_c, r_wall, mu, i)
+        vx -= tau * math.sin(theta_f[i])
+        vy += tau * math.cos(theta_f[i])
+    ds = r_wall * dth
+    return px * ds, py * ds, vx * ds, vy * ds
+
+
+def pressure_force(p, grid):
+    """Pressure part (fx, fy) of the force, N/m (diagnostics)."""
+    zero = np.zeros(grid.n_theta)
+    fx, fy, _, _ = wall_force(p, np.zeros((2, grid.n_theta)), zero, grid.r_c, grid.r_f[0],
+                              grid.theta_c, grid.theta_f, grid.dtheta, 0.0)
+    return fx, fy

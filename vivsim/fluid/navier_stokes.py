@@ -1,0 +1,317 @@
+"""2D incompressible Navier-Stokes around a translating circular cylinder.
+
+Finite volumes on a body-fitted polar O-grid (vivsim.fluid.grid), staggered u_r, u_theta,
+p. The mesh is fixed to the cylinder; the unknowns are the absolute (inertial-frame)
+velocity and the true pressure, advected by the velocity relative to the mesh
+(formulation (b), see vivsim.fluid.ns_convection). The far field therefore sees the
+constant free stream, the wall the body velocity V(t), and the force integrated over the
+wall is the inertial-frame force with no frame correction.
+
+One step t_n -> t_n + dt (incremental pressure-correction projection, 2nd order):
+
+1. explicit terms H = (w.grad)u - nu * (viscous coupling), Adams-Bashforth 2 in time;
+2. predictor: (I - dt nu/2 L) u* = u^n + dt (-H_AB2 - grad p^(n-1/2)) + dt nu/2 L u^n,
+   with the boundary values at t_n+1 (Crank-Nicolson; L the separable part of the
+   vector Laplacian, solved directly by FFT in theta + tridiagonal in r);
+3. projection: div grad phi = div u* / dt (same direct solver), u = u* - dt grad phi,
+   p^(n+1/2) = p^(n-1/2) + phi.
+
+Outer boundary: Dirichlet free stream where cos(theta) < 0 (upstream half), convective
+outflow du/dt + U cos(theta) du/dr = 0 downstream, the outflow flux corrected so that the
+net flux through the domain is zero (to round-off; the Poisson problem is pure Neumann).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vivsim.errors import DivergenceError
+from vivsim.fluid.base import BodyMotion, FluidForces
+from vivsim.fluid.forces import wall_force
+from vivsim.fluid.grid import PolarGrid
+from vivsim.fluid.ns_convection import (divergence, explicit_terms, max_cfl_rate, project,
+                                        vorticity_centres)
+from vivsim.fluid.poisson import FourierTridiagonalSolver, apply_operator, poisson_coefficients
+
+#: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
+DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
+#: coarsest grid the solver runs on at all (QUICK stencils, FFT); not accurate
+MIN_GRID = dict(n_theta=16, n_r=8, r_outer=2.0)
+#: AB2 + QUICK stays stable below about this CFL; above it the run is stopped
+CFL_LIMIT = 1.0
+DEFAULT_CFL = 0.5
+CONVECTION_SCHEMES = ("quick", "central")
+
+
+class NavierStokes:
+    """Polar-grid Navier-Stokes model of the fixed or moving cylinder (D = U = rho = 1)."""
+
+    name = "navier-stokes"
+
+    def __init__(self, reynolds: float, n_theta: int = DEFAULT_GRID["n_theta"],
+                 n_r: int = DEFAULT_GRID["n_r"], r_outer: float = DEFAULT_GRID["r_outer"],
+                 cfl: float = DEFAULT_CFL, convection: str = "quick",
+                 wall_spacing: float | None = None, perturbation: float = 0.05,
+                 freestream: float = 1.0):
+        if not reynolds > 0:
+            raise ValueError(f"reynolds must be > 0, got {reynolds}")
+        if n_theta < MIN_GRID["n_theta"] or n_theta % 4 or n_r < MIN_GRID["n_r"]:
+            raise ValueError(f"grid n_theta={n_theta}, n_r={n_r}: need n_theta >= "
+                             f"{MIN_GRID['n_theta']} (a multiple of 4), n_r >= {MIN_GRID['n_r']}")
+        if not r_outer >= MIN_GRID["r_outer"]:
+            raise ValueError(f"r_outer must be >= {MIN_GRID['r_outer']}, got {r_outer}")
+        if not 0 < cfl <= CFL_LIMIT:
+            raise ValueError(f"cfl must be in (0, {CFL_LIMIT}], got {cfl}")
+        if convection not in CONVECTION_SCHEMES:
+            raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
+        self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
+        self.cfl_target, self.convection = float(cfl), convection
+        self.perturbation, self.freestream = float(perturbation), float(freestream)
+        self.g = g = PolarGrid(n_theta, n_r, r_outer, wall_spacing)
+        self._cos_c, self._sin_c = np.cos(g.theta_c), np.sin(g.theta_c)
+        self._cos_f, self._sin_f = np.cos(g.theta_f), np.sin(g.theta_f)
+        self._poisson = FourierTridiagonalSolver(*poisson_coefficients(g), n_theta, singular=True)
+        self._lap_r = _laplacian_ur(g)
+        self._lap_t = _laplacian_ut(g)
+        self._implicit: dict[float, tuple] = {}
+        self._added_mass: dict[float, float] = {}
+        self._init_fields()
+
+    # ------------------------------------------------------------------ set-up
+    def _init_fields(self) -> None:
+        """Potential flow past the cylinder plus a weak bound circulation (shedding trigger).
+
+        The circulation u_th = -eps U R / r is discretely divergence-free; its lift pushes
+        the wake off the symmetric state, and the no-slip wall removes it within a few D/U.
+        """
+        g, u, rr = self.g, self.freestream, 0.5**2
+        r_f, r_c = g.r_f[:, None], g.r_c[:, None]
+        self.ur = u * (1.0 - rr / r_f**2) * self._cos_c[None, :]
+        self.ut = -u * (1.0 + rr / r_c**2) * self._sin_f[None, :]
+        self.ut -= self.perturbation * u * 0.5 / r_c
+        self.p = 0.5 * u * u * (2.0 * rr / r_c**2 * np.cos(2 * g.theta_c)[None, :] - rr**2 / r_c**4)
+        self.ut_wall = np.zeros(g.n_theta)
+        self.ut_outer = -u * (1.0 + rr / g.r_outer**2) * self._sin_f
+        self.ut_outer -= self.perturbation * u * 0.5 / g.r_outer
+        self.hr_prev = np.zeros_like(self.ur)
+        self.ht_prev = np.zeros_like(self.ut)
+        self.dt_prev = 0.0  # 0: no previous step, the first step uses forward Euler
+        self.step_count = 0
+        self.last_dt = 0.0
+
+    def _implicit_solvers(self, dt: float):
+        """Crank-Nicolson viscous operators I - dt nu/2 L, factored once per dt."""
+        if dt not in self._implicit:
+            a = 0.5 * dt * self.nu
+            n = self.g.n_theta
+            self._implicit[dt] = tuple(
+                FourierTridiagonalSolver(-a * lo, 1.0 - a * mid, -a * hi, -a * eth, n)
+                for lo, mid, hi, eth in (self._lap_r, self._lap_t))
+            if len(self._implicit) > 4:  # variable dt: keep the few most recent
+                self._implicit.pop(next(iter(self._implicit)))
+        return self._implicit[dt]
+
+    # ------------------------------------------------------------------ protocol
+    def stable_dt(self) -> float:
+        """cfl_target / (max CFL per unit dt), over the current field and potential flow.
+
+        Including the potential flow (surface speed 2U) keeps the first dt from being too
+        large after the impulsive start; in developed shedding the wall-adjacent speed is
+        ~1.5-1.8 U, so a run keeps the same dt. Default target 0.5: AB2 with QUICK.
+        """
+        g = self.g
+        pot = 2.0 * abs(self.freestream) / (g.r_c[0] * g.dtheta)
+        zero = np.zeros(g.n_theta)
+        rate = max_cfl_rate(self.ur, self.ut, zero, zero, g.dr, g.r_c, g.dtheta)
+        return self.cfl_target / max(rate, pot, 1e-12)
+
+    def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
+        """One step; the body velocity at t + dt is extrapolated as V + dt a."""
+        vx1, vy1 = body.vx + dt * body.ax, body.vy + dt * body.ay
+        wall_ur = vx1 * self._cos_c + vy1 * self._sin_c
+        wall_ut = -vx1 * self._sin_f + vy1 * self._cos_f
+        outer_ur, outer_ut = self._outer_boundary(dt)
+        cfl = self.step_with_boundary(dt, body.vx, body.vy, wall_ur, wall_ut, outer_ur, outer_ut)
+        self._check(t + dt, cfl)
+        fx, fy = self.force(vx1, vy1)
+        return FluidForces(fx=fx, fy=fy, added_mass=self.added_mass(dt), cfl=cfl)
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {"ur": self.ur.copy(), "ut": self.ut.copy(), "p": self.p.copy(),
+                "ut_wall": self.ut_wall.copy(), "ut_outer": self.ut_outer.copy(),
+                "hr_prev": self.hr_prev.copy(), "ht_prev": self.ht_prev.copy(),
+                "scalars": np.array([self.dt_prev, self.step_count, self.last_dt])}
+
+    def restore(self, state: dict[str, np.ndarray]) -> None:
+        for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
+            if np.shape(state[key]) != getattr(self, key).shape:
+                raise ValueError(f"checkpoint field {key} has shape {np.shape(state[key])}, "
+                                 f"the grid needs {getattr(self, key).shape}")
+            setattr(self, key, np.array(state[key], dtype=float))
+        self.dt_prev, steps, self.last_dt = (float(v) for v in state["scalars"])
+        self.step_count = int(steps)
+
+    def fields(self) -> dict[str, np.ndarray]:
+        """Vorticity and pressure (reference: the upstream far field) at cell centres."""
+        g = self.g
+        w = vorticity_centres(self.ur, self.ut, self.ut_wall, self.ut_outer, g.r_f, g.r_c,
+                              g.delta, g.dtheta, np.empty_like(self.p))
+        p_ref = self.p[-1, self._cos_c < 0].mean()
+        return {"vorticity": w.T.copy(), "pressure": (self.p - p_ref).T.copy()}
+
+    def grid(self) -> dict[str, np.ndarray]:
+        return {"r": self.g.r_c.copy(), "theta": self.g.theta_c.copy()}
+
+    def settings(self) -> dict[str, float | int | str]:
+        g = self.g
+        return {"fluid_model": self.name, "formulation": "absolute velocity, body-fixed mesh",
+                "reynolds": self.reynolds, "n_theta": g.n_theta, "n_r": g.n_r,
+                "r_outer": g.r_outer, "cells": g.cells, "wall_spacing": g.wall_spacing,
+                "wall_aspect_ratio": g.aspect_ratio_wall(), "dt": self.last_dt or self.stable_dt(),
+                "cfl_target": self.cfl_target, "cfl_limit": CFL_LIMIT,
+                "convection": self.convection, "time_scheme": "AB2 / Crank-Nicolson projection",
+                "perturbation": self.perturbation}
+
+    # ------------------------------------------------------------------ the step
+    def _outer_boundary(self, dt: float):
+        """Free stream upstream; convective outflow downstream, flux-corrected."""
+        g, u = self.g, self.freestream
+        uc_c = np.maximum(u * self._cos_c, 0.0)
+        uc_f = np.maximum(u * self._cos_f, 0.0)
+        ur_b = self.ur[-1] - dt * uc_c * (self.ur[-1] - self.ur[-2]) / g.dr[-1]
+        ut_b = self.ut_outer - dt * uc_f * (self.ut_outer - self.ut[-1]) / g.delta[-1]
+        inflow_c, inflow_f = self._cos_c <= 0.0, self._cos_f <= 0.0
+        ur_b[inflow_c] = u * self._cos_c[inflow_c]
+        ut_b[inflow_f] = -u * self._sin_f[inflow_f]
+        return ur_b, ut_b
+
+    def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut) -> float:
+        """Advance by dt with the boundary values at t + dt given; returns the step's CFL.
+
+        (vx, vy): mesh (body) velocity at t_n, which advects; wall_ur/outer_ur at theta_c,
+        wall_ut/outer_ut at theta_f. Flexible boundaries serve the annulus tests.
+        """
+        g, nu = self.g, self.nu
+        vr_c = vx * self._cos_c + vy * self._sin_c
+        vt_c = -vx * self._sin_c + vy * self._cos_c
+        vr_f = vx * self._cos_f + vy * self._sin_f
+        vt_f = -vx * self._sin_f + vy * self._cos_f
+        cfl = dt * max_cfl_rate(self.ur, self.ut, vr_c, vt_c, g.dr, g.r_c, g.dtheta)
+        hr, ht = np.zeros_like(self.ur), np.empty_like(self.ut)
+        explicit_terms(self.ur, self.ut, self.ut_wall, self.ut_outer, vr_c, vt_c, vr_f, vt_f,
+                       g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta, nu,
+                       self.convection == "quick", hr, ht)
+        if self.dt_prev > 0.0:  # variable-step Adams-Bashforth 2
+            w = dt / self.dt_prev
+            h_r, h_t = (1 + 0.5 * w) * hr - 0.5 * w * self.hr_prev, (1 + 0.5 * w) * ht - 0.5 * w * self.ht_prev
+        else:
+            h_r, h_t = hr, ht
+        solve_r, solve_t = self._implicit_solvers(dt)
+        a = 0.5 * dt * nu
+        outer_ur = _flux_balanced(outer_ur, wall_ur, g)
+        # u_r predictor on the interior faces 1..n_r-1
+        lap = apply_operator(self.ur[1:-1], *self._lap_r, self.ur[0], self.ur[-1],
+                             np.empty_like(self.ur[1:-1]))
+        grad_p = (self.p[1:] - self.p[:-1]) / g.delta[1:-1, None]
+        rhs = self.ur[1:-1] + dt * (-h_r[1:-1] - grad_p) + a * lap
+        rhs[0] += a * self._lap_r[0][0] * wall_ur
+        rhs[-1] += a * self._lap_r[2][-1] * outer_ur
+        ur_new = np.empty_like(self.ur)
+        ur_new[1:-1] = solve_r.solve(rhs)
+        ur_new[0], ur_new[-1] = wall_ur, outer_ur
+        # u_theta predictor
+        lap = apply_operator(self.ut, *self._lap_t, self.ut_wall, self.ut_outer,
+                             np.empty_like(self.ut))
+        grad_p = (self.p - np.roll(self.p, 1, axis=1)) / (g.r_c[:, None] * g.dtheta)
+        rhs = self.ut + dt * (-h_t - grad_p) + a * lap
+        rhs[0] += a * self._lap_t[0][0] * wall_ut
+        rhs[-1] += a * self._lap_t[2][-1] * outer_ut
+        ut_new = solve_t.solve(rhs)
+        # projection
+        div = divergence(ur_new, ut_new, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(self.p))
+        phi = self._poisson.solve(div / dt)
+        project(ur_new, ut_new, phi, g.delta, g.r_c, g.dtheta, dt)
+        self.ur, self.ut, self.p = ur_new, ut_new, self.p + phi
+        self.ut_wall, self.ut_outer = np.array(wall_ut, dtype=float), np.array(outer_ut, dtype=float)
+        self.hr_prev, self.ht_prev, self.dt_prev = hr, ht, dt
+        self.step_count += 1
+        self.last_dt = dt
+        return cfl
+
+    def _check(self, t: float, cfl: float) -> None:
+        finite = math.isfinite(float(self.ut.sum()) + float(self.p.sum()))
+        if not finite or cfl > CFL_LIMIT:
+            what = "non-finite velocity/pressure" if not finite else f"CFL {cfl:.3g} > {CFL_LIMIT}"
+            raise DivergenceError(f"Navier-Stokes diverged at t = {t:.6g} s, step "
+                                  f"{self.step_count}: {what} (CFL {cfl:.3g})",
+                                  t=t, step=self.step_count, cfl=cfl)
+
+    # ------------------------------------------------------------------ forces
+    def force(self, vx: float, vy: float) -> tuple[float, float]:
+        """Inertial-frame force (fx drag, fy lift) of the current field, wall velocity (vx, vy)."""
+        fx, fy, _, _ = self.force_parts(vx, vy)
+        return fx, fy
+
+    def force_parts(self, vx: float, vy: float):
+        """(fx, fy, fx_viscous, fy_viscous): total force and its viscous part."""
+        g = self.g
+        vt_f = -vx * self._sin_f + vy * self._cos_f
+        px, py, sx, sy = wall_force(self.p, self.ut, vt_f, g.r_c, g.r_f[0], g.theta_c,
+                                    g.theta_f, g.dtheta, self.nu)
+        return px + sx, py + sy, sx, sy
+
+    def added_mass(self, dt: float) -> float:
+        """Exact discrete -dF_x/da_x of one step (kg/m), a = (V^(n+1) - V^n) / dt.
+
+        The step is affine in the wall velocity V^(n+1) (convection is explicit), so the
+        sensitivity is the force of the step's response to a unit wall velocity with all
+        else zero: CN predictor with that wall value, projection, wall force. By symmetry
+        the y value is the same and the cross terms vanish. ~ rho pi D^2/4 (potential flow)
+        plus the impulsive viscous (Stokes-layer) part.
+        """
+        if dt not in self._added_mass:
+            self._added_mass[dt] = _unit_wall_response(self, dt)
+        return self._added_mass[dt]
+
+
+def _flux_balanced(outer_ur, wall_ur, g):
+    """Shift the outflow normal velocities so that the net volume flux is zero."""
+    outer_ur = np.array(outer_ur, dtype=float)
+    out = np.cos(g.theta_c) > 0.0
+    net = g.r_f[-1] * outer_ur.sum() - g.r_f[0] * np.sum(wall_ur)
+    if out.any() and abs(net) > 0.0:
+        outer_ur[out] -= net / (g.r_f[-1] * out.sum())
+    return outer_ur
+
+
+def _laplacian_ur(g: PolarGrid):
+    """Separable part of (lap u)_r = lap u_r - u_r/r^2 on the interior radial faces."""
+    j = np.arange(1, g.n_r)
+    lo = g.r_c[j - 1] / (g.r_m[j] * g.delta[j] * g.dr[j - 1])
+    hi = g.r_c[j] / (g.r_m[j] * g.delta[j] * g.dr[j])
+    mid = -(lo + hi) - 1.0 / g.r_f[j] ** 2
+    return lo, mid, hi, 1.0 / (g.r_f[j] * g.dtheta) ** 2
+
+
+def _laplacian_ut(g: PolarGrid):
+    """Separable part of (lap u)_th = lap u_th - u_th/r^2; the end rows reach the boundary."""
+    lo = g.r_f[:-1] / (g.r_c * g.dr * g.delta[:-1])
+    hi = g.r_f[1:] / (g.r_c * g.dr * g.delta[1:])
+    mid = -(lo + hi) - 1.0 / g.r_c**2
+    return lo, mid, hi, 1.0 / (g.r_c * g.dtheta) ** 2
+
+
+def _unit_wall_response(model: NavierStokes, dt: float) -> float:
+    """-F_x / dt of a step from rest with wall velocity (1, 0) at t + dt (linear response)."""
+    g = model.g
+    probe = object.__new__(NavierStokes)
+    probe.__dict__.update(model.__dict__)
+    probe.ur, probe.ut, probe.p = np.zeros_like(model.ur), np.zeros_like(model.ut), np.zeros_like(model.p)
+    probe.ut_wall, probe.ut_outer = np.zeros(g.n_theta), np.zeros(g.n_theta)
+    probe.hr_prev, probe.ht_prev, probe.dt_prev = np.zeros_like(probe.ur), np.zeros_like(probe.ut), 0.0
+    zero = np.zeros(g.n_theta)
+    probe.step_with_boundary(dt, 0.0, 0.0, np.cos(g.theta_c), -np.sin(g.theta_f), zero, zero)
+    fx, _ = probe.force(1.0, 0.0)
+    return -fx / dt

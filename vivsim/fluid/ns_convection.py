@@ -1,0 +1,175 @@
+"""Explicit momentum terms on the polar MAC grid: convection and the viscous coupling.
+
+Formulation (b) of the solver: the mesh is fixed to the cylinder, which translates with
+velocity V(t); the unknowns are the absolute (inertial-frame) velocity components, which
+are advected by the velocity relative to the mesh, w = u - V:
+
+    du/dt + (w . grad) u = -grad p + nu lap u        (div u = div w = 0)
+
+In polar components, with div w = 0,
+
+    (w.grad u)_r  = (1/r) d(r w_r u_r)/dr + (1/r) d(w_th u_r)/dth - w_th u_th / r
+    (w.grad u)_th = (1/r) d(r w_r u_th)/dr + (1/r) d(w_th u_th)/dth + w_th u_r / r
+
+discretised as fluxes through the faces of each staggered control volume, the advected
+value interpolated by QUICK (upwind-biased quadratic, Leonard 1979) or linearly
+("central"). The vector Laplacian's coupling terms -(2/r^2) du_th/dth (u_r equation) and
++(2/r^2) du_r/dth (u_th equation) are returned here too: they are treated explicitly
+(Adams-Bashforth) so that the implicit viscous operators stay separable (FFT + tridiagonal).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def face_value(f, um, uc, ud, up, quick):
+    """Advected value at the face between uc (upwind side if f > 0) and ud.
+
+    um is upstream of uc, up downstream of ud; QUICK picks the upwind triple.
+    """
+    if not quick:
+        return 0.5 * (uc + ud)
+    if f >= 0.0:
+        return 0.75 * uc + 0.375 * ud - 0.125 * um
+    return 0.75 * ud + 0.375 * uc - 0.125 * up
+
+
+@njit(cache=True)
+def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vr_f, vt_f,
+                   r_f, r_c, r_m, dr, delta, dth, nu, quick, hr, ht):
+    """hr, ht <- (w.grad)u - nu * (vector-Laplacian coupling) for u_r (interior faces) and u_th.
+
+    ur (n_r+1, n), ut (n_r, n); ut_wall/ut_outer: u_th on the wall / outer boundary;
+    vr_c, vt_c: mesh velocity components at theta_c, vr_f, vt_f at theta_f.
+    hr has the shape of ur (rows 0 and n_r unused), ht that of ut.
+    """
+    nr, n = ut.shape
+    # ---- u_r control volumes: faces j = 1..nr-1, spanning r_c[j-1]..r_c[j], theta_f[i]..[i+1]
+    for j in range(1, nr):
+        g = (r_f[j] - r_c[j - 1]) / delta[j]
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            ipp = ip + 1 if ip < n - 1 else 0
+            # radial fluxes r w_r at the cell centres above (j) and below (j - 1)
+            fa = 0.5 * (r_f[j] * (ur[j, i] - vr_c[i]) + r_f[j + 1] * (ur[j + 1, i] - vr_c[i]))
+            fb = 0.5 * (r_f[j - 1] * (ur[j - 1, i] - vr_c[i]) + r_f[j] * (ur[j, i] - vr_c[i]))
+            # value at centre j (between faces j, j+1): need j-1 and j+2 for QUICK
+            if quick and j + 2 <= nr:
+                qa = face_value(fa, ur[j - 1, i], ur[j, i], ur[j + 1, i], ur[j + 2, i], True)
+            elif quick and fa >= 0.0:
+                qa = face_value(fa, ur[j - 1, i], ur[j, i], ur[j + 1, i], 0.0, True)
+            else:
+                qa = 0.5 * (ur[j, i] + ur[j + 1, i])
+            if quick and j >= 2:
+                qb = face_value(fb, ur[j - 2, i], ur[j - 1, i], ur[j, i], ur[j + 1, i], True)
+            elif quick and fb < 0.0:
+                qb = face_value(fb, 0.0, ur[j - 1, i], ur[j, i], ur[j + 1, i], True)
+            else:
+                qb = 0.5 * (ur[j - 1, i] + ur[j, i])
+            conv = (fa * qa - fb * qb) / (r_m[j] * delta[j])
+            # angular faces theta_f[i] (left) and theta_f[i+1] (right), u_th interpolated to r_f[j]
+            utl = ut[j - 1, i] + g * (ut[j, i] - ut[j - 1, i])
+            utr = ut[j - 1, ip] + g * (ut[j, ip] - ut[j - 1, ip])
+            wl = utl - vt_f[i]
+            wr = utr - vt_f[ip]
+            ql = face_value(wl, ur[j, i - 2], ur[j, i - 1], ur[j, i], ur[j, ip], quick)
+            qr = face_value(wr, ur[j, i - 1], ur[j, i], ur[j, ip], ur[j, ipp], quick)
+            conv += (wr * qr - wl * ql) / (r_m[j] * dth)
+            # curvature (centrifugal) term
+            utc = 0.5 * (utl + utr)
+            conv -= (utc - vt_c[i]) * utc / r_f[j]
+            # viscous coupling -(2/r^2) du_th/dth, moved to the explicit side
+            coupling = -2.0 * (utr - utl) / (dth * r_f[j] ** 2)
+            hr[j, i] = conv - nu * coupling
+    # ---- u_th control volumes: r_f[j]..r_f[j+1], theta_c[i-1]..theta_c[i]
+    for j in range(nr):
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            # radial fluxes r w_r at faces j (below) and j+1 (above), averaged in theta
+            fb = 0.5 * r_f[j] * (ur[j, i - 1] - vr_c[i - 1] + ur[j, i] - vr_c[i])
+            fa = 0.5 * r_f[j + 1] * (ur[j + 1, i - 1] - vr_c[i - 1] + ur[j + 1, i] - vr_c[i])
+            if j == 0:
+                qb = ut_wall[i]
+            elif quick and j >= 2 and j + 1 < nr:
+                qb = face_value(fb, ut[j - 2, i], ut[j - 1, i], ut[j, i], ut[j + 1, i], True)
+            else:
+                qb = ut[j - 1, i] + (r_f[j] - r_c[j - 1]) / delta[j] * (ut[j, i] - ut[j - 1, i])
+            if j == nr - 1:
+                qa = ut_outer[i]
+            elif quick and j >= 1 and j + 2 < nr:
+                qa = face_value(fa, ut[j - 1, i], ut[j, i], ut[j + 1, i], ut[j + 2, i], True)
+            else:
+                qa = ut[j, i] + (r_f[j + 1] - r_c[j]) / delta[j + 1] * (ut[j + 1, i] - ut[j, i])
+            conv = (fa * qa - fb * qb) / (r_c[j] * dr[j])
+            # angular fluxes at the cell centres theta_c[i-1] (left) and theta_c[i] (right)
+            wl = 0.5 * (ut[j, i - 1] + ut[j, i]) - vt_c[i - 1]
+            wr = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
+            ql = face_value(wl, ut[j, i - 2], ut[j, i - 1], ut[j, i], ut[j, ip], quick)
+            qr = face_value(wr, ut[j, i - 1], ut[j, i], ut[j, ip], ut[j, ip + 1 if ip < n - 1 else 0],
+                            quick)
+            conv += (wr * qr - wl * ql) / (r_c[j] * dth)
+            # curvature (Coriolis-like) term, u_r averaged to the u_th point
+            urc_l = 0.5 * (ur[j, i - 1] + ur[j + 1, i - 1])
+            urc_r = 0.5 * (ur[j, i] + ur[j + 1, i])
+            conv += (ut[j, i] - vt_f[i]) * 0.5 * (urc_l + urc_r) / r_c[j]
+            coupling = 2.0 * (urc_r - urc_l) / (dth * r_c[j] ** 2)
+            ht[j, i] = conv - nu * coupling
+
+
+@njit(cache=True)
+def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
+    """max over cells of |w_r|/dr + |w_th|/(r dth): the CFL number per unit time step."""
+    nr, n = ut.shape
+    worst = 0.0
+    for j in range(nr):
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
+            wt = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
+            c = abs(wr) / dr[j] + abs(wt) / (r_c[j] * dth)
+            if c > worst:
+                worst = c
+    return worst
+
+
+@njit(cache=True)
+def divergence(ur, ut, r_f, r_c, dr, dth, out):
+    """Discrete divergence per unit area of every cell."""
+    nr, n = ut.shape
+    for j in range(nr):
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            out[j, i] = ((r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) / (r_c[j] * dr[j])
+                         + (ut[j, ip] - ut[j, i]) / (r_c[j] * dth))
+    return out
+
+
+@njit(cache=True)
+def project(ur, ut, phi, delta, r_c, dth, scale):
+    """u <- u - scale * grad(phi) on the interior faces (boundary normal velocities kept)."""
+    nr, n = ut.shape
+    for j in range(1, nr):
+        for i in range(n):
+            ur[j, i] -= scale * (phi[j, i] - phi[j - 1, i]) / delta[j]
+    for j in range(nr):
+        for i in range(n):
+            ut[j, i] -= scale * (phi[j, i] - phi[j, i - 1]) / (r_c[j] * dth)
+
+
+@njit(cache=True)
+def vorticity_centres(ur, ut, ut_wall, ut_outer, r_f, r_c, delta, dth, out):
+    """Vorticity (1/r) d(r u_th)/dr - (1/r) du_r/dth at the corners, averaged to cell centres."""
+    nr, n = ut.shape
+    for j in range(nr):
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            acc = 0.0
+            for jj in (j, j + 1):
+                for ii in (i, ip):
+                    below = r_f[0] * ut_wall[ii] if jj == 0 else r_c[jj - 1] * ut[jj - 1, ii]
+                    above = r_f[nr] * ut_outer[ii] if jj == nr else r_c[jj] * ut[jj, ii]
+                    acc += ((above - below) / delta[jj] - (ur[jj, ii] - ur[jj, ii - 1]) / dth) / r_f[jj]
+            out[j, i] = 0.25 * acc
+    return out

@@ -1,0 +1,117 @@
+"""Reduced-order fluid model: a van der Pol wake oscillator (`fluid.model: wake-oscillator`).
+
+Cross-flow: Facchinetti, de Langre & Biolley (2004), 'Coupling of structure and wake
+oscillators in vortex-induced vibrations', J. Fluids Struct. 19, 123-140, with their
+acceleration coupling (their model 'A'):
+
+    q'' + epsilon Omega_f (q^2 - 1) q' + Omega_f^2 q = (A / D) y''
+    f_L = (1/4) rho U^2 D C_L0 q  -  gamma Omega_f rho D^2 y'  -  C_M rho (pi D^2 / 4) y''
+
+q is the reduced vortex lift (C_vortex = q C_L0 / 2), Omega_f = 2 pi St U / D the
+shedding angular frequency; the last two terms are the fluid damping (stall parameter
+gamma = C_D / (4 pi St), 0.8 in the paper) and the potential added mass (C_M = 1).
+Defaults, from their section 4: epsilon = 0.3, A = 12, C_L0 = 0.3, St = 0.2, gamma = 0.8.
+
+In-line: a quasi-steady drag on the relative velocity (the cylinder moving at (x', y')
+sees the flow (U - x', -y')), plus added mass:
+
+    f_D = (1/2) rho D C_D0 |U_rel| (U - x')  -  C_M rho (pi D^2 / 4) x''
+
+Its y'^2 content oscillates at twice the cross-flow frequency, which gives the in-line
+motion at 2 f_y and the figure-eight orbit of 2-DOF VIV (cf. the drag-amplification
+closures of Srinil & Zanganeh 2012, Ocean Eng. 53). C_D0 = 1.32 is the fixed-cylinder
+mean drag at Re = 150 (Qu et al. 2013, J. Fluids Struct. 39). The model is for fast
+controller development and tests; it does not replace the Navier-Stokes solver.
+
+The added-mass part is returned as `FluidForces.added_mass` for the structure's implicit
+treatment; the wake state (q, q') is advanced by RK4 over the fluid step with the body
+acceleration held at its value at the start of the step (staggered coupling).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..units import DENSITY, DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY
+from .base import BodyMotion, FluidForces
+
+#: fluid steps per shedding period for dt: auto
+STEPS_PER_PERIOD = 250
+
+
+class WakeOscillator:
+    name = "wake-oscillator"
+
+    def __init__(
+        self,
+        epsilon: float = 0.3,
+        A: float = 12.0,
+        cl0: float = 0.3,
+        strouhal: float = 0.2,
+        cd0: float = 1.32,
+        added_mass_coefficient: float = 1.0,
+        stall: float = 0.8,
+        q0: float = 2.0,
+    ):
+        self.epsilon, self.A, self.cl0, self.strouhal = epsilon, A, cl0, strouhal
+        self.cd0, self.cm, self.stall = cd0, added_mass_coefficient, stall
+        self.omega_f = 2 * math.pi * strouhal * FREESTREAM_VELOCITY / DIAMETER
+        # q0 = 2 is the limit cycle of the uncoupled oscillator: the fixed cylinder's C_L0.
+        self.q = np.array([q0, 0.0])
+
+    def stable_dt(self) -> float:
+        return 2 * math.pi / self.omega_f / STEPS_PER_PERIOD
+
+    def _wake_rhs(self, q: np.ndarray, ay: float) -> np.ndarray:
+        w, e = self.omega_f, self.epsilon
+        return np.array([q[1], -e * w * (q[0] ** 2 - 1) * q[1] - w**2 * q[0] + self.A / DIAMETER * ay])
+
+    def _forces(self, body: BodyMotion) -> FluidForces:
+        u_rel_x = FREESTREAM_VELOCITY - body.vx
+        speed = math.hypot(u_rel_x, body.vy)
+        m_a = self.cm * DISPLACED_MASS
+        vortex_lift = 0.25 * DENSITY * FREESTREAM_VELOCITY**2 * DIAMETER * self.cl0 * self.q[0]
+        fluid_damping = self.stall * self.omega_f * DENSITY * DIAMETER**2 * body.vy
+        fx = 0.5 * DENSITY * DIAMETER * self.cd0 * speed * u_rel_x - m_a * body.ax
+        fy = vortex_lift - fluid_damping - m_a * body.ay
+        return FluidForces(fx=fx, fy=fy, added_mass=m_a)
+
+    def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
+        q, ay = self.q, body.ay
+        k1 = self._wake_rhs(q, ay)
+        k2 = self._wake_rhs(q + dt / 2 * k1, ay)
+        k3 = self._wake_rhs(q + dt / 2 * k2, ay)
+        k4 = self._wake_rhs(q + dt * k3, ay)
+        self.q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        if not np.all(np.isfinite(self.q)):
+            from ..errors import DivergenceError
+
+            raise DivergenceError(
+                f"wake oscillator diverged at t = {t + dt:.6g} s", t=t + dt, step=-1, cfl=0.0
+            )
+        return self._forces(body)
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {"q": self.q.copy()}
+
+    def restore(self, state: dict[str, np.ndarray]) -> None:
+        self.q = np.array(state["q"], dtype=float)
+
+    def fields(self):
+        return None
+
+    def grid(self):
+        return None
+
+    def settings(self) -> dict:
+        return {
+            "epsilon": self.epsilon,
+            "A": self.A,
+            "cl0": self.cl0,
+            "strouhal": self.strouhal,
+            "cd0": self.cd0,
+            "added_mass_coefficient": self.cm,
+            "stall": self.stall,
+        }

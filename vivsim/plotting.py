@@ -1,0 +1,134 @@
+"""Figures of one run (`vivsim plot`) and the vorticity animation (`vivsim animate`)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .io import Result  # noqa: E402
+
+DPI = 150
+
+
+def _switch_times(res: Result) -> dict[str, float]:
+    """Controller and uncertainty switch-on times, read from the scenario stored in the file."""
+    import yaml
+
+    data = yaml.safe_load(res.scenario_text) or {}
+    marks = {}
+    ctrl = data.get("controller") or {}
+    if ctrl.get("kind", "none") != "none":
+        marks["controller on"] = float(ctrl.get("start", 100.0))
+    if data.get("uncertainty") is not None:
+        marks["uncertainty on"] = float((data.get("uncertainty") or {}).get("start", 105.0))
+    return marks
+
+
+def mark_switches(ax, marks: dict[str, float]) -> None:
+    for (label, t), style in zip(marks.items(), ("--", ":")):
+        ax.axvline(t, color="k", lw=0.8, ls=style, label=label)
+
+
+def plot_result(res: Result, out: Path | None = None) -> list[Path]:
+    out = Path(out) if out is not None else res.path.with_suffix("")
+    out.mkdir(parents=True, exist_ok=True)
+    ts, name = res.timeseries, res.attrs.get("name", res.path.stem)
+    marks = _switch_times(res)
+    paths = []
+
+    def save(fig, stem):
+        p = out / f"{name}_{stem}.png"
+        fig.tight_layout()
+        fig.savefig(p, dpi=DPI)
+        plt.close(fig)
+        paths.append(p)
+
+    for key, label in (("y", "cross-flow y / D"), ("x", "in-line x / D")):
+        fig, ax = plt.subplots(figsize=(7, 3))
+        ax.plot(ts["t"], ts[key], lw=0.8)
+        mark_switches(ax, marks)
+        ax.set(xlabel="t (s)", ylabel=label, title=f"{name}: {label}")
+        if marks:
+            ax.legend(loc="upper right", fontsize=8)
+        save(fig, key)
+
+    fig, ax = plt.subplots(figsize=(4, 5))
+    free_end = marks.get("controller on", ts["t"][-1])
+    w = (ts["t"] >= 0.5 * free_end) & (ts["t"] <= free_end)
+    ax.plot(ts["x"][w] - ts["x"][w].mean(), ts["y"][w], lw=0.6)
+    ax.set(xlabel="x - mean(x) (m)", ylabel="y (m)", title="x-y orbit (free vibration)")
+    save(fig, "orbit")
+
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    axes[0].plot(ts["t"], ts["cl"], lw=0.7)
+    axes[0].set(ylabel="Cl")
+    axes[1].plot(ts["t"], ts["cd"], lw=0.7, color="C1")
+    axes[1].set(xlabel="t (s)", ylabel="Cd")
+    for ax in axes:
+        mark_switches(ax, marks)
+    axes[0].set_title(f"{name}: force coefficients")
+    save(fig, "forces")
+
+    if "controller on" in marks:
+        fig, ax = plt.subplots(figsize=(7, 3))
+        ax.plot(ts["t"], ts["u"], lw=0.7)
+        mark_switches(ax, marks)
+        ax.set(xlabel="t (s)", ylabel="u = f_C (N/m)", title=f"{name}: control command")
+        save(fig, "u")
+    return paths
+
+
+def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0):
+    """Vorticity on the polar grid, diverging colormap, the cylinder drawn."""
+    rr, tt = np.meshgrid(r, theta)
+    x, y = rr * np.cos(tt), rr * np.sin(tt)
+    keep = r <= extent * 1.5
+    x, y, omega = x[:, keep], y[:, keep], omega[:, keep]
+    # close the periodic direction
+    x, y, omega = (np.vstack([a, a[:1]]) for a in (x, y, omega))
+    levels = np.linspace(-limit, limit, 41)
+    cs = ax.contourf(x, y, np.clip(omega, -limit, limit), levels=levels, cmap="RdBu_r")
+    ax.add_patch(plt.Circle((0, 0), 0.5, color="0.3", zorder=3))
+    ax.set_aspect("equal")
+    ax.set_xlim(-2, extent)
+    ax.set_ylim(-3, 3)
+    ax.set(xlabel="x / D", ylabel="y / D")
+    return cs
+
+
+def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Path:
+    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+
+    from .errors import ScenarioError
+
+    if not res.has_fields or res.grid is None or len(res.field_times) == 0:
+        raise ScenarioError(
+            f"'{res.path}' has no field snapshots (run with output.fields_every > 0 and the "
+            "navier-stokes model)"
+        )
+    use_mp4 = shutil.which("ffmpeg") is not None
+    out = Path(out) if out else res.path.with_suffix(".mp4" if use_mp4 else ".gif")
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    r, theta = res.grid["r"], res.grid["theta"]
+
+    def frame(k):
+        ax.clear()
+        draw_vorticity(ax, r, theta, res.field("vorticity", k))
+        ax.set_title(f"vorticity, t = {res.field_times[k]:.1f} s")
+
+    anim = FuncAnimation(fig, frame, frames=len(res.field_times))
+    writer = FFMpegWriter(fps=fps) if out.suffix == ".mp4" else PillowWriter(fps=fps)
+    anim.save(out, writer=writer, dpi=100)
+    plt.close(fig)
+    return out
+
+
+def derived_of(res: Result) -> dict:
+    return json.loads(res.attrs.get("derived", "{}"))

@@ -1,0 +1,411 @@
+"""Scenario files: pydantic models of SPEC section 3, YAML loading, derived parameters.
+
+Every key is declared here once, with its default, unit and description; the README's
+key table is generated from these models (`vivsim.docs.scenario_key_table`). Unknown
+keys, wrong types, NaN/inf and out-of-range values are errors, reported as one line
+naming the key path, the value and what is allowed (`ScenarioError`), before anything runs.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import ScenarioError
+from .units import DISPLACED_MASS, FREESTREAM_VELOCITY, DIAMETER
+
+# Coarsest polar grid the Navier-Stokes solver accepts (vivsim.fluid.navier_stokes.MIN_GRID).
+MIN_N_THETA = 32
+MIN_N_R = 16
+MIN_R_OUTER = 5.0
+
+
+class Strict(BaseModel):
+    """Base: unknown keys rejected, no str->number coercion, no NaN/inf."""
+
+    model_config = ConfigDict(
+        extra="forbid", strict=True, allow_inf_nan=False, populate_by_name=True, frozen=True
+    )
+
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class Flow(Strict):
+    reynolds: Positive = Field(description="Reynolds number U D / nu (-)")
+
+
+class Grid(Strict):
+    n_theta: int = Field(256, ge=MIN_N_THETA, description="cells around the cylinder (-)")
+    n_r: int = Field(176, ge=MIN_N_R, description="cells from the wall to the outer boundary (-)")
+    r_outer: float = Field(40.0, ge=MIN_R_OUTER, description="outer boundary radius (D)")
+
+
+class WakeOscillatorParameters(Strict):
+    """Facchinetti, de Langre & Biolley (2004) coefficients; see vivsim.fluid.wake_oscillator."""
+
+    epsilon: Positive = Field(0.3, description="van der Pol parameter (-)")
+    A: Positive = Field(12.0, description="acceleration-coupling coefficient (-)")
+    cl0: Positive = Field(0.3, description="lift amplitude of the fixed cylinder (-)")
+    strouhal: Positive = Field(0.2, description="Strouhal number f_s D / U (-)")
+    cd0: Positive = Field(1.32, description="mean drag coefficient of the fixed cylinder (-)")
+    added_mass_coefficient: NonNegative = Field(1.0, description="potential-flow C_M (-)")
+    stall: NonNegative = Field(0.8, description="fluid-damping stall parameter gamma (-)")
+
+
+class Fluid(Strict):
+    model: Literal["navier-stokes", "wake-oscillator"] = Field(
+        "navier-stokes", description="fluid model"
+    )
+    grid: Grid = Field(default_factory=Grid, description="polar O-grid (navier-stokes only)")
+    dt: Literal["auto"] | Positive = Field(
+        "auto", description="time step (s): auto = from the model's CFL/resolution target"
+    )
+    cfl: Annotated[float, Field(gt=0, le=2.0)] = Field(
+        0.5, description="CFL target of dt: auto (navier-stokes) (-)"
+    )
+    convection: Literal["quick", "central"] = Field(
+        "quick", description="convection scheme (navier-stokes)"
+    )
+    wake: WakeOscillatorParameters = Field(
+        default_factory=WakeOscillatorParameters, description="wake-oscillator coefficients"
+    )
+
+
+class Initial(Strict):
+    x: float = Field(0.0, description="initial in-line displacement (m)")
+    y: float = Field(0.0, description="initial cross-flow displacement (m)")
+    vx: float = Field(0.0, description="initial in-line velocity (m/s)")
+    vy: float = Field(0.0, description="initial cross-flow velocity (m/s)")
+
+
+class Structure(Strict):
+    dof: list[Literal["x", "y"]] = Field(description="free degrees of freedom: [x, y], [y] or []")
+    mass: Positive | None = Field(None, description="mass per unit span m (kg/m)")
+    mass_ratio: Positive | None = Field(None, description="m* = m / (rho pi D^2 / 4) (-)")
+    stiffness: Positive | None = Field(None, description="spring stiffness K of the y axis (N/m^2)")
+    reduced_velocity: Positive | None = Field(None, description="Ur = U / (f_n D) (-)")
+    damping_ratio: Annotated[float, Field(ge=0, lt=1)] = Field(
+        0.0, description="structural damping ratio zeta, both axes (-)"
+    )
+    frequency_ratio: Positive = Field(1.0, description="f_n,x / f_n,y (-)")
+    initial: Initial = Field(default_factory=Initial, description="initial state")
+    substeps: Annotated[int, Field(ge=1, le=1000)] = Field(
+        4, description="RK4 sub-steps of the structure per fluid step (-)"
+    )
+
+    @model_validator(mode="after")
+    def _mass_and_stiffness(self) -> Structure:
+        if len(set(self.dof)) != len(self.dof):
+            raise ValueError(f"structure.dof: {self.dof} repeats an axis; allowed: [x, y], [y], []")
+        for a, b in (("mass", "mass_ratio"), ("stiffness", "reduced_velocity")):
+            if getattr(self, a) is not None and getattr(self, b) is not None:
+                raise ValueError(f"structure: both '{a}' and '{b}' given; give one of them")
+            if self.dof and getattr(self, a) is None and getattr(self, b) is None:
+                raise ValueError(f"structure: '{a}' or '{b}' is required when dof is {self.dof}")
+        return self
+
+
+class Gains(Strict):
+    Gamma: NonNegative = Field(1.5, description="learning rate of the network (-)")
+    lambda_: Positive = Field(12.0, alias="lambda", description="sliding-surface slope (1/s)")
+    k_C: Positive = Field(1.5, description="controller gain (1/s)")
+    lambda_D: NonNegative = Field(0.01, description="estimator sliding-surface slope (1/s)")
+    k_SE: NonNegative = Field(0.01, description="state-estimation gain (1/s)")
+    k_D: NonNegative = Field(6.0, description="estimation weight in the composite update (-)")
+
+    def as_dict(self) -> dict[str, float]:
+        return self.model_dump(by_alias=True)
+
+
+class Network(Strict):
+    neurons: Annotated[int, Field(ge=1, le=10000)] = Field(15, description="RBF neurons n (-)")
+    seed: Annotated[int, Field(ge=0)] = Field(1, description="seed of centres and widths (-)")
+
+
+class Controller(Strict):
+    kind: Literal["none", "smc", "nn-simple", "nn-composite"] = Field(
+        "none", description="controller"
+    )
+    start: NonNegative = Field(100.0, description="switch-on time (s)")
+    gains: Gains = Field(default_factory=Gains, description="controller gains (paper table)")
+    network: Network = Field(default_factory=Network, description="RBF network")
+    max_force: Positive | None = Field(None, description="actuator saturation |u| <= max (N/m)")
+    sensor_noise: NonNegative = Field(0.0, description="std of noise on measured y (m), y' (m/s)")
+
+
+class Disturbance(Strict):
+    amplitude: float = Field(0.5, description="Delta3 amplitude (m/s^2)")
+    angular_frequency: NonNegative = Field(math.pi / 2, description="Delta3 angular freq (rad/s)")
+
+
+class Uncertainty(Strict):
+    start: NonNegative = Field(105.0, description="switch-on time (s)")
+    stiffness_fraction: float = Field(-0.2, description="Delta1 = fraction * K * y (-)")
+    actuator_fraction: float = Field(-0.2, description="Delta2 = fraction * b (-); -1 = no actuator")
+    disturbance: Disturbance = Field(default_factory=Disturbance, description="Delta3(t)")
+
+    @model_validator(mode="after")
+    def _controllable(self) -> Uncertainty:
+        if self.actuator_fraction <= -1.0:
+            raise ValueError(
+                f"uncertainty.actuator_fraction: {self.actuator_fraction} leaves no actuator "
+                "(det M = -(b + Delta2)^2 = 0 at -1, reversed below); allowed: > -1"
+            )
+        return self
+
+
+class Time(Strict):
+    end: Positive = Field(description="end time (s)")
+    sample_every: Positive = Field(0.05, description="time-series sampling interval (s)")
+
+
+class Output(Strict):
+    fields_every: NonNegative = Field(5.0, description="field-snapshot interval (s); 0 = none")
+    checkpoint_every: NonNegative = Field(20.0, description="checkpoint interval (s); 0 = none")
+
+
+class Scenario(Strict):
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$")] = Field(
+        description="run name, used for the output file name"
+    )
+    description: str = Field("", description="free text")
+    flow: Flow = Field(description="the flow")
+    fluid: Fluid = Field(default_factory=Fluid, description="fluid model")
+    structure: Structure = Field(description="the spring-mounted cylinder")
+    controller: Controller | None = Field(None, description="feedback controller (absent: none)")
+    uncertainty: Uncertainty | None = Field(None, description="plant uncertainty (absent: none)")
+    time: Time = Field(description="run length and sampling")
+    output: Output = Field(default_factory=Output, description="snapshots and checkpoints")
+
+    @model_validator(mode="after")
+    def _times(self) -> Scenario:
+        if self.time.sample_every >= self.time.end:
+            raise ValueError(
+                f"time.sample_every: {self.time.sample_every} must be < time.end ({self.time.end})"
+            )
+        if self.controller is not None and self.controller.kind != "none":
+            if self.controller.start >= self.time.end:
+                raise ValueError(
+                    f"controller.start: {self.controller.start} must be < time.end "
+                    f"({self.time.end})"
+                )
+            if "y" not in self.structure.dof:
+                raise ValueError(
+                    f"controller.kind: '{self.controller.kind}' acts on y, but structure.dof "
+                    f"is {self.structure.dof}; add y"
+                )
+        if self.uncertainty is not None and "y" not in self.structure.dof:
+            raise ValueError(f"uncertainty: acts on y, but structure.dof is {self.structure.dof}")
+        if isinstance(self.fluid.dt, float) and self.fluid.dt > self.time.sample_every:
+            raise ValueError(
+                f"fluid.dt: {self.fluid.dt} must be <= time.sample_every "
+                f"({self.time.sample_every})"
+            )
+        return self
+
+    @property
+    def controller_kind(self) -> str:
+        return "none" if self.controller is None else self.controller.kind
+
+
+@dataclass(frozen=True)
+class Derived:
+    """Parameters derived from a scenario, computed in one place.
+
+    f_n is the natural frequency in vacuum, sqrt(K/m) / (2 pi), as in the paper; m* is
+    m / (rho pi D^2 / 4). Structural damping c = 2 zeta sqrt(K m) on each axis.
+    """
+
+    nu: float
+    mass: float
+    mass_ratio: float
+    stiffness_y: float
+    stiffness_x: float
+    natural_frequency: float
+    reduced_velocity: float
+    b: float
+    damping_y: float
+    damping_x: float
+
+
+def derive(s: Scenario) -> Derived:
+    st = s.structure
+    nu = FREESTREAM_VELOCITY * DIAMETER / s.flow.reynolds
+    if not st.dof:  # fixed cylinder: nothing moves; keep finite placeholders
+        return Derived(nu, math.inf, math.inf, math.inf, math.inf, 0.0, math.inf, 0.0, 0.0, 0.0)
+    mass = st.mass if st.mass is not None else st.mass_ratio * DISPLACED_MASS
+    if st.stiffness is not None:
+        k_y = st.stiffness
+    else:
+        f_n = FREESTREAM_VELOCITY / (st.reduced_velocity * DIAMETER)
+        k_y = mass * (2 * math.pi * f_n) ** 2
+    f_n = math.sqrt(k_y / mass) / (2 * math.pi)
+    k_x = k_y * st.frequency_ratio**2
+    zeta = st.damping_ratio
+    return Derived(
+        nu=nu,
+        mass=mass,
+        mass_ratio=mass / DISPLACED_MASS,
+        stiffness_y=k_y,
+        stiffness_x=k_x,
+        natural_frequency=f_n,
+        reduced_velocity=FREESTREAM_VELOCITY / (f_n * DIAMETER),
+        b=1.0 / mass,
+        damping_y=2 * zeta * math.sqrt(k_y * mass),
+        damping_x=2 * zeta * math.sqrt(k_x * mass),
+    )
+
+
+# ----------------------------------------------------------------------------- loading
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """SafeLoader that refuses duplicate keys (PyYAML silently keeps the last)."""
+
+
+def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            duplicate = key in seen
+        except TypeError:  # unhashable key: let the mapping constructor report it
+            break
+        if duplicate:
+            raise ScenarioError(f"duplicate key '{key}' (line {key_node.start_mark.line + 1})")
+        seen.add(key)
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping
+)
+
+
+def parse_yaml(text: str) -> dict:
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - SafeLoader subclass
+    except ScenarioError:
+        raise
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise ScenarioError(f"malformed YAML{where}: {problem}") from None
+    except (RecursionError, ValueError, TypeError, OverflowError) as exc:
+        raise ScenarioError(f"malformed YAML: {type(exc).__name__}") from None
+    if data is None:
+        raise ScenarioError("the scenario is empty; expected a mapping with name, flow, ...")
+    if not isinstance(data, dict):
+        raise ScenarioError(
+            f"the scenario is a {type(data).__name__}, expected a mapping of keys "
+            "(name, flow, structure, time, ...)"
+        )
+    return data
+
+
+def _model_at(path: tuple) -> type[BaseModel] | None:
+    """The pydantic model that owns the mapping at `path` (for 'did you mean')."""
+    model: Any = Scenario
+    for part in path:
+        if not (isinstance(model, type) and issubclass(model, BaseModel)):
+            return None
+        field = model.model_fields.get(part) or next(
+            (f for f in model.model_fields.values() if f.alias == part), None
+        )
+        if field is None:
+            return None
+        ann = field.annotation
+        candidates = [a for a in getattr(ann, "__args__", (ann,)) if isinstance(a, type)]
+        model = next((c for c in candidates if issubclass(c, BaseModel)), None)
+    return model
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _format_error(err: dict) -> str:
+    loc = tuple(str(p) for p in err["loc"])
+    key = ".".join(loc) or "scenario"
+    kind, msg, value = err["type"], err["msg"], err.get("input")
+    if kind == "extra_forbidden":
+        model = _model_at(loc[:-1])
+        names = [f.alias or n for n, f in model.model_fields.items()] if model else []
+        close = difflib.get_close_matches(loc[-1], names, n=1)
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
+        return f"unknown key '{key}'{hint}; allowed here: {', '.join(names)}"
+    if kind == "missing":
+        return f"missing required key '{key}'"
+    if kind == "value_error":
+        return msg.removeprefix("Value error, ")
+    if kind == "finite_number":
+        return f"{key}: {_short(value)} is not allowed: must be a finite number"
+    return f"{key}: {_short(value)} is not allowed: {msg[0].lower() + msg[1:]}"
+
+
+def scenario_from_dict(data: dict) -> Scenario:
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors()
+        # Report a missing or unknown key first: it usually explains the rest.
+        errors.sort(key=lambda e: (e["type"] not in ("extra_forbidden", "missing"), len(e["loc"])))
+        raise ScenarioError(_format_error(errors[0])) from None
+    except (RecursionError, OverflowError) as exc:
+        raise ScenarioError(f"scenario too deeply nested or too large: {type(exc).__name__}")
+
+
+@dataclass(frozen=True)
+class LoadedScenario:
+    scenario: Scenario
+    text: str
+    path: Path | None
+
+    @property
+    def content_hash(self) -> str:
+        """Hash of the resolved scenario (not its formatting): keys the report cache."""
+        canonical = self.scenario.model_dump_json(by_alias=True)
+        return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+def load_text(text: str, path: Path | None = None) -> LoadedScenario:
+    return LoadedScenario(scenario_from_dict(parse_yaml(text)), text, path)
+
+
+def load(path: str | Path) -> LoadedScenario:
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(f"scenario file '{p}' does not exist") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"scenario file '{p}' is a directory") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(f"scenario file '{p}' is not UTF-8 text") from None
+    except OSError as exc:
+        raise ScenarioError(f"scenario file '{p}' cannot be read: {exc.strerror}") from None
+    return load_text(text, p)
+
+
+def with_overrides(loaded: LoadedScenario, **changes: Any) -> LoadedScenario:
+    """A copy with dotted-key overrides, e.g. {"time.end": 10.0}; re-validated, text re-dumped."""
+    data = loaded.scenario.model_dump(by_alias=True, exclude_unset=True)
+    for dotted, value in changes.items():
+        node = data
+        parts = dotted.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    text = yaml.safe_dump(data, sort_keys=False)
+    return LoadedScenario(scenario_from_dict(data), text, loaded.path)

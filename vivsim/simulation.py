@@ -1,0 +1,299 @@
+"""The time loop: staggered fluid/structure coupling, sampling, snapshots, checkpoints.
+
+One step, in a fixed order (cf. Oceananigans):
+  1. the fluid advances t -> t + dt with the body's motion at t and returns the force;
+  2. the structure (with the controller in its right-hand side) advances with that force
+     held, the added-mass part implicit (vivsim.structure);
+  3. diagnostics: NaN/Inf stop the run (DivergenceError naming time, step and CFL);
+  4. callbacks (progress), then samples, snapshots and checkpoints on their schedules.
+The time step is shortened so that `sample_every` is a whole number of steps: samples
+land exactly on t = k * sample_every and frequencies are not biased by jitter.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from . import __version__
+from .errors import DivergenceError, ScenarioError
+from .fluid import BodyMotion, FluidForces, make_fluid_model
+from .scenario import Derived, LoadedScenario, derive
+from .structure import Axis, StageValues, Structure
+from .units import FORCE_SCALE
+
+
+def fit_time_step(dt_target: float, interval: float) -> tuple[float, int]:
+    """Largest dt <= dt_target that divides `interval` exactly, and the steps per interval."""
+    n = max(1, math.ceil(interval / dt_target - 1e-9))
+    return interval / n, n
+
+
+def every(interval: float, dt: float) -> int:
+    """Steps between events of a schedule (0 = never)."""
+    return 0 if interval <= 0 else max(1, round(interval / dt))
+
+
+@dataclass
+class Sampler:
+    """The run's time series in memory (small: ~16 floats a sample) for summary and checkpoint."""
+
+    names: tuple[str, ...]
+    rows: list = field(default_factory=list)
+    w_hat: list = field(default_factory=list)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        block = np.array(self.rows, dtype=float).reshape(-1, len(self.names))
+        return {name: block[:, j] for j, name in enumerate(self.names)}
+
+
+class Simulation:
+    """Owns the loop and its stop conditions; the CLI attaches writers and progress."""
+
+    def __init__(self, loaded: LoadedScenario, fluid=None):
+        s = loaded.scenario
+        self.loaded = loaded
+        self.scenario = s
+        self.derived: Derived = derive(s)
+        self.fluid = fluid if fluid is not None else make_fluid_model(s)
+        dt_target = self.fluid.stable_dt() if s.fluid.dt == "auto" else float(s.fluid.dt)
+        self.dt, self.steps_per_sample = fit_time_step(dt_target, s.time.sample_every)
+        if hasattr(self.fluid, "set_time_step"):
+            self.fluid.set_time_step(self.dt)
+        self.n_steps = round(s.time.end / self.dt)
+        self.steps_per_field = every(s.output.fields_every, self.dt)
+        self.steps_per_checkpoint = every(s.output.checkpoint_every, self.dt)
+        self.controller, self.uncertainty = _control_parts(s, self.derived)
+        d = self.derived
+        dof = s.structure.dof
+        self.structure = Structure(
+            mass=d.mass if dof else 1.0,
+            x=Axis("x" in dof, d.stiffness_x if dof else 0.0, d.damping_x),
+            y=Axis("y" in dof, d.stiffness_y if dof else 0.0, d.damping_y),
+            substeps=s.structure.substeps,
+            controller=self.controller,
+            uncertainty=self.uncertainty,
+        )
+        ini = s.structure.initial
+        free = (("x" in dof), ("y" in dof))
+        self.q = np.array(
+            [ini.x * free[0], ini.y * free[1], ini.vx * free[0], ini.vy * free[1]], dtype=float
+        )
+        self.z = np.zeros(self.controller.n_states if self.controller else 0)
+        self.step_index = 0
+        self.values = StageValues(0.0, 0.0, 0.0, 0.0, 0.0)
+        self.forces = FluidForces(0.0, 0.0)
+        self.sampler = Sampler(names=tuple(_sample_names()))
+        self.neurons = s.controller.network.neurons if _is_nn(s) else 0
+        self.wall_time = 0.0
+
+    # ------------------------------------------------------------------ state
+
+    @property
+    def t(self) -> float:
+        return self.step_index * self.dt
+
+    def body(self) -> BodyMotion:
+        x, y, vx, vy = self.q
+        return BodyMotion(x, y, vx, vy, self.values.ax, self.values.ay)
+
+    def _row(self) -> dict:
+        v, f = self.values, self.forces
+        return {
+            "t": self.t, "x": self.q[0], "y": self.q[1], "vx": self.q[2], "vy": self.q[3],
+            "ax": v.ax, "ay": v.ay, "fx": f.fx, "fy": f.fy,
+            "cd": f.fx / FORCE_SCALE, "cl": f.fy / FORCE_SCALE,
+            "u": v.u, "delta": v.delta, "delta_hat": v.delta_hat,
+            "controllability_det": self._controllability_det(),
+        }  # fmt: skip
+
+    def _controllability_det(self) -> float:
+        if self.controller is None:
+            return math.nan
+        fraction = 0.0
+        if self.uncertainty is not None and self.t >= self.uncertainty.start:
+            fraction = self.uncertainty.actuator_fraction
+        return -((self.derived.b * (1.0 + fraction)) ** 2)
+
+    # ------------------------------------------------------------------ the step
+
+    def step(self) -> None:
+        t, dt = self.t, self.dt
+        assumed = self.body()
+        measured_lift = self.forces.fy
+        if self.controller is not None and not self.structure.controller_active:
+            if t >= self.controller.start - 1e-9 * dt:
+                self.structure.controller_active = True
+                self.z = self.controller.initial_state(y=self.q[1], vy=self.q[3])
+        raw = self.fluid.advance(t, dt, assumed)
+        q, z, values = self.structure.advance(t, dt, self.q, self.z, raw, assumed, measured_lift)
+        # Force at the true end-of-step acceleration (the added-mass part was implicit).
+        m_a = raw.added_mass
+        self.forces = FluidForces(
+            fx=raw.fx + m_a * (assumed.ax - values.ax),
+            fy=raw.fy + m_a * (assumed.ay - values.ay),
+            added_mass=m_a,
+            cfl=raw.cfl,
+        )
+        self.q, self.z, self.values = q, z, values
+        self.step_index += 1
+        self._check_finite()
+
+    def _check_finite(self) -> None:
+        f = self.forces
+        if not (np.all(np.isfinite(self.q)) and math.isfinite(f.fx) and math.isfinite(f.fy)):
+            raise DivergenceError(
+                f"the solution diverged (NaN/Inf) at t = {self.t:.6g} s, step {self.step_index}, "
+                f"CFL = {f.cfl:.3g}",
+                t=self.t, step=self.step_index, cfl=f.cfl,
+            )  # fmt: skip
+
+    # ------------------------------------------------------------------ the loop
+
+    def record(self, writer=None) -> None:
+        row = self._row()
+        self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
+        w = self.z[: self.neurons] if self.neurons else None
+        if self.neurons:
+            self.sampler.w_hat.append(np.array(w))
+        if writer is not None:
+            writer.sample(row, w)
+
+    def run(
+        self,
+        end: float | None = None,
+        writer=None,
+        progress: Callable[[float, int], None] | None = None,
+        checkpoint: Callable[[Simulation], None] | None = None,
+    ) -> None:
+        """Advance to `end` (default: time.end), sampling into the writer."""
+        n_end = self.n_steps if end is None else min(self.n_steps, round(end / self.dt))
+        if self.step_index == 0:
+            self.record(writer)
+            self._snapshot(writer)
+        start = _time.perf_counter()
+        try:
+            while self.step_index < n_end:
+                self.step()
+                k = self.step_index
+                if progress is not None and k % 16 == 0:
+                    progress(self.t, k)
+                if k % self.steps_per_sample == 0:
+                    self.record(writer)
+                if self.steps_per_field and k % self.steps_per_field == 0:
+                    self._snapshot(writer)
+                if checkpoint and self.steps_per_checkpoint and k % self.steps_per_checkpoint == 0:
+                    checkpoint(self)
+        finally:
+            self.wall_time += _time.perf_counter() - start
+        if progress is not None:
+            progress(self.t, self.step_index)
+
+    def _snapshot(self, writer) -> None:
+        if writer is None or not self.steps_per_field:
+            return
+        fields = self.fluid.fields()
+        if fields is not None:
+            writer.snapshot(self.t, fields)
+
+    def timeseries(self) -> dict[str, np.ndarray]:
+        return self.sampler.arrays()
+
+    def summary(self) -> dict:
+        from .analysis import summarize
+
+        start = self.controller.start if self.controller is not None else None
+        return summarize(self.timeseries(), self.derived.natural_frequency, start)
+
+    # ------------------------------------------------------------------ checkpoints
+
+    def identity(self) -> str:
+        """What a checkpoint must match to be resumed: scenario content, dt and grid."""
+        return f"{self.loaded.content_hash}|dt={self.dt!r}|{sorted(self.fluid.settings().items())}"
+
+    def state(self) -> dict[str, np.ndarray]:
+        arrays = {
+            "identity": np.array(self.identity()),
+            "vivsim_version": np.array(__version__),
+            "step_index": np.array(self.step_index),
+            "q": self.q, "z": self.z,
+            "values": np.array([getattr(self.values, n) for n in StageValues.__dataclass_fields__]),
+            "forces": np.array([self.forces.fx, self.forces.fy, self.forces.added_mass, self.forces.cfl]),
+            "controller_active": np.array(self.structure.controller_active),
+            "samples": np.array(self.sampler.rows, dtype=float).reshape(-1, len(self.sampler.names)),
+            "w_hat": np.array(self.sampler.w_hat, dtype=float).reshape(-1, max(self.neurons, 1)),
+            "wall_time": np.array(self.wall_time),
+        }  # fmt: skip
+        arrays.update({f"fluid/{k}": v for k, v in self.fluid.state().items()})
+        if self.controller is not None:
+            arrays.update({f"controller/{k}": v for k, v in self.controller.state().items()})
+        return arrays
+
+    def restore(self, arrays: dict[str, np.ndarray]) -> None:
+        if str(arrays["identity"]) != self.identity():
+            raise ScenarioError(
+                "the checkpoint belongs to another scenario, grid or time step; "
+                "run without --resume to start afresh"
+            )
+        self.step_index = int(arrays["step_index"])
+        self.q = np.array(arrays["q"], dtype=float)
+        self.z = np.array(arrays["z"], dtype=float)
+        self.values = StageValues(*map(float, arrays["values"]))
+        fx, fy, m_a, cfl = map(float, arrays["forces"])
+        self.forces = FluidForces(fx, fy, m_a, cfl)
+        self.structure.controller_active = bool(arrays["controller_active"])
+        self.sampler.rows = [tuple(r) for r in arrays["samples"]]
+        self.sampler.w_hat = [np.array(w) for w in arrays["w_hat"]] if self.neurons else []
+        self.wall_time = float(arrays["wall_time"])
+        self.fluid.restore({k[6:]: v for k, v in arrays.items() if k.startswith("fluid/")})
+        if self.controller is not None:
+            self.controller.restore(
+                {k[11:]: v for k, v in arrays.items() if k.startswith("controller/")}
+            )
+
+
+def _sample_names():
+    from .io import TIMESERIES
+
+    return TIMESERIES.keys()
+
+
+def _is_nn(s) -> bool:
+    return s.controller is not None and s.controller.kind.startswith("nn-")
+
+
+def _control_parts(s, d: Derived):
+    controller = uncertainty = None
+    if s.controller is not None and s.controller.kind != "none":
+        from .control import make_controller
+        from .control.base import NominalPlant
+
+        c = s.controller
+        controller = make_controller(
+            c.kind,
+            plant=NominalPlant(mass=d.mass, stiffness=d.stiffness_y, damping=d.damping_y),
+            start=c.start,
+            gains=c.gains.as_dict(),
+            neurons=c.network.neurons,
+            seed=c.network.seed,
+            max_force=c.max_force,
+            sensor_noise=c.sensor_noise,
+        )
+    if s.uncertainty is not None:
+        from .control.uncertainty import Uncertainty
+
+        u = s.uncertainty
+        uncertainty = Uncertainty(
+            start=u.start,
+            stiffness_fraction=u.stiffness_fraction,
+            actuator_fraction=u.actuator_fraction,
+            amplitude=u.disturbance.amplitude,
+            angular_frequency=u.disturbance.angular_frequency,
+            stiffness=d.stiffness_y,
+            b=d.b,
+        )
+    return controller, uncertainty
