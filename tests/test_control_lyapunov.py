@@ -26,7 +26,12 @@ def _run(kind: str, dt: float):
         return float(w_true @ net.activations(y, vy, u_prev, lift_held))
 
     r = simulate(
-        c, t_end=40.0, dt=dt, y0=0.6, hold_lift=True, delta=delta,
+        c,
+        t_end=40.0,
+        dt=dt,
+        y0=0.6,
+        hold_lift=True,
+        delta=delta,
         lift=lambda t: 0.8 * np.sin(OMEGA_N * t),
     )
     g = c.gains

@@ -4,8 +4,9 @@ Plant: paper structure, lift 0.8 sin(w_n t), the paper's uncertainty on from t =
 from t = 0 at y = 0.6 D (taken as the free-vibration amplitude: the synthetic plant has no
 fluid nonlinearity to saturate the amplitude). Suppression = 1 - max|y|(t >= 20 s) / 0.6.
 Measured (seed 1): without limits smc 95.2 %, nn-simple 95.9 %, nn-composite 99.5 %;
-max_force = 2 N/m (the unsaturated command peaks at 15.5 N/m at switch-on): 95.2 / 95.8 /
-99.5 %; sensor noise std 0.02 (D and m/s): 95.0 / 94.9 / 99.0 %.
+max_force = 2 N/m (the unsaturated command peaks at 15.5 N/m at switch-on and at 1.96 N/m
+after 20 s): 95.2 / 95.8 / 99.5 %; max_force = 1.8 N/m: 92.8 / 94.2 / 97.8 %; sensor noise
+std 0.02 (D and m/s): 95.0 / 94.9 / 99.0 %.
 """
 
 import numpy as np

@@ -126,7 +126,9 @@ def controlled_metrics(ts: dict, start: float, y_max_free: float) -> dict:
     out.update(cost_metrics(y[window(t, start, t[-1])]))
     if "delta" in ts and np.any(ts["delta"] != 0):
         on = window(t, start, t[-1]) & (ts["delta"] != 0)
-        out["delta_error_rms"] = float(np.sqrt(np.mean((ts["delta"][on] - ts["delta_hat"][on]) ** 2)))
+        out["delta_error_rms"] = float(
+            np.sqrt(np.mean((ts["delta"][on] - ts["delta_hat"][on]) ** 2))
+        )
     return out
 
 

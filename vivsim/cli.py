@@ -177,6 +177,83 @@ def animate(
         console.print(f"wrote {animate_vorticity(_result(result), out, fps)}")
 
 
+@app.command()
+def sweep(
+    ur: str = typer.Option(..., "--ur", help="reduced velocities START:END[:STEP] (step 0.5)"),
+    base: Path = typer.Option(
+        Path("scenarios/paper-free.yaml"), "--base", help="base scenario (Ur is overridden)"
+    ),
+    jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes (cores)"),
+    scheduler: Optional[str] = typer.Option(
+        None, "--scheduler", help="Dask scheduler address, e.g. tcp://host:8786"
+    ),
+    out: Path = typer.Option(Path("results/sweep"), "--out", help="output directory"),
+    end: Optional[float] = typer.Option(None, "--end", help="override time.end (s)"),
+    dof: Optional[str] = typer.Option(None, "--dof", help="override structure.dof: 'x,y' or 'y'"),
+    quiet: bool = typer.Option(False, "--quiet", "-q"),
+):
+    """Free-vibration runs over reduced velocity: one HDF5 per point, a CSV and a PNG."""
+    from . import sweep as sw
+    from .scenario import with_overrides
+
+    with _exit_codes():
+        urs = sw.parse_range(ur)
+        loaded = _load(base)
+        if end is not None:
+            if end <= 0:
+                raise ScenarioError(f"--end: {end} is not allowed: must be > 0")
+            loaded = with_overrides(loaded, **{"time.end": float(end)})
+        axes = None
+        if dof is not None:
+            axes = [a.strip() for a in dof.split(",") if a.strip()]
+            if not axes or any(a not in ("x", "y") for a in axes) or "y" not in axes:
+                raise ScenarioError(f"--dof: '{dof}' is not allowed: use 'x,y' or 'y'")
+        points = sw.sweep_points(loaded, urs, axes)
+        with sweep_bar(len(points), quiet) as bar:
+            results = sw.run_many(points, out, jobs=jobs, scheduler=scheduler, progress=bar)
+        rows = sw.sweep_table(urs, results)
+        csv_path = sw.write_csv(rows, out / "sweep.csv")
+        png = sw.plot_sweep(rows, out / "sweep.png", f"{loaded.scenario.name}: amplitude response")
+        _print_sweep(rows)
+        console.print(f"wrote {csv_path} and {png}")
+        if not any(r.ok for r in results):
+            raise typer.Exit(1)
+
+
+@contextmanager
+def sweep_bar(total: int, quiet: bool):
+    if quiet or not sys.stderr.isatty():
+        yield None
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    with Progress(
+        "sweep", BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), console=err_console
+    ) as bar:
+        task = bar.add_task("sweep", total=total)
+        yield lambda done, n: bar.update(task, completed=done)
+
+
+def _print_sweep(rows: list[dict]) -> None:
+    from rich.table import Table
+
+    table = Table(title="sweep")
+    for col in ("Ur", "y_max/D", "x'/D", "f_y/f_n", "St", "Cd mean", "wall (s)", "status"):
+        table.add_column(col, justify="right")
+    for r in rows:
+        table.add_row(
+            f"{r['ur']:.2f}",
+            f"{r['y_max_over_D']:.4f}",
+            f"{r['x_amplitude_over_D']:.4f}",
+            f"{r['f_y_over_f_n']:.3f}",
+            f"{r['strouhal']:.4f}",
+            f"{r['cd_mean']:.3f}",
+            f"{r['wall_time_s']:.1f}",
+            r["status"] + (f": {r['error'][:60]}" if r["error"] else ""),
+        )
+    console.print(table)
+
+
 def _result(path: Path):
     from .io import Result
 

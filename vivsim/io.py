@@ -183,8 +183,13 @@ class ResultWriter:
             for name, units in (("vorticity", "1/s"), ("pressure", "Pa")):
                 shape = fields[name].shape
                 ds = g.create_dataset(
-                    name, (0, *shape), maxshape=(None, *shape), dtype="f4", chunks=(1, *shape),
-                    compression="gzip", compression_opts=1,
+                    name,
+                    (0, *shape),
+                    maxshape=(None, *shape),
+                    dtype="f4",
+                    chunks=(1, *shape),
+                    compression="gzip",
+                    compression_opts=1,
                 )
                 ds.attrs["units"] = units
         g = self.h5["fields"]
@@ -222,7 +227,7 @@ class ResultWriter:
 
 
 def read_snapshots(path: Path, until: float) -> list[tuple[float, dict]]:
-    """Field snapshots with t <= until from a (possibly partial) file, for resume; [] if unreadable."""
+    """Snapshots with t <= until from a (possibly partial) file, for resume; [] if unreadable."""
     try:
         with h5py.File(path, "r") as h5:
             if "fields" not in h5:

@@ -117,7 +117,7 @@ def _make_output_dir(final: Path) -> None:
     except OSError as exc:
         from .errors import OutputError
 
-        raise OutputError(f"cannot create output directory {final.parent}: {exc.strerror}")
+        raise OutputError(f"cannot create output directory {final.parent}: {exc.strerror}") from None
 
 
 def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress) -> dict:
@@ -127,7 +127,9 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
             raise ScenarioError(f"--resume: no checkpoint {ckpt} to resume from")
         sim.restore(io.load_checkpoint(ckpt))
         old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
-    writer = io.ResultWriter(final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid())
+    writer = io.ResultWriter(
+        final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid()
+    )
     try:
         # Replay what the checkpoint holds, so the new partial file is complete up to sim.t.
         for k, row in enumerate(sim.sampler.rows):
@@ -143,6 +145,7 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
             last_ckpt.update(path=ckpt, t=s.t)
 
         with _interrupt_guard() as flag:
+
             def tick(t, k):
                 if progress is not None:
                     progress(t, k)
@@ -159,11 +162,14 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
                 writer.close()
                 where = (
                     f"; last good checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s)"
-                    if last_ckpt["path"] else "; no checkpoint was written"
+                    if last_ckpt["path"]
+                    else "; no checkpoint was written"
                 )
                 raise DivergenceError(
                     f"{exc}{where}; partial time series kept in {writer.partial}",
-                    t=exc.t, step=exc.step, cfl=exc.cfl,
+                    t=exc.t,
+                    step=exc.step,
+                    cfl=exc.cfl,
                 ) from None
         summary = sim.summary()
         summary["wall_time_s"] = sim.wall_time

@@ -19,7 +19,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from .errors import ScenarioError
-from .units import DISPLACED_MASS, FREESTREAM_VELOCITY, DIAMETER
+from .units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY
 
 # Coarsest polar grid the Navier-Stokes solver accepts (vivsim.fluid.navier_stokes.MIN_GRID).
 MIN_N_THETA = 32
@@ -89,9 +89,11 @@ class Initial(Strict):
 
 class Structure(Strict):
     dof: list[Literal["x", "y"]] = Field(description="free degrees of freedom: [x, y], [y] or []")
-    mass: Positive | None = Field(None, description="mass per unit span m (kg/m)")
+    mass: Positive | None = Field(None, description="mass m, per metre of span (kg)")
     mass_ratio: Positive | None = Field(None, description="m* = m / (rho pi D^2 / 4) (-)")
-    stiffness: Positive | None = Field(None, description="spring stiffness K of the y axis (N/m^2)")
+    stiffness: Positive | None = Field(
+        None, description="spring stiffness K of the y axis, per metre of span (N/m)"
+    )
     reduced_velocity: Positive | None = Field(None, description="Ur = U / (f_n D) (-)")
     damping_ratio: Annotated[float, Field(ge=0, lt=1)] = Field(
         0.0, description="structural damping ratio zeta, both axes (-)"
@@ -138,7 +140,9 @@ class Controller(Strict):
     start: NonNegative = Field(100.0, description="switch-on time (s)")
     gains: Gains = Field(default_factory=Gains, description="controller gains (paper table)")
     network: Network = Field(default_factory=Network, description="RBF network")
-    max_force: Positive | None = Field(None, description="actuator saturation |u| <= max (N/m)")
+    max_force: Positive | None = Field(
+        None, description="actuator saturation: abs(u) <= max_force (N/m)"
+    )
     sensor_noise: NonNegative = Field(0.0, description="std of noise on measured y (m), y' (m/s)")
 
 
@@ -150,7 +154,9 @@ class Disturbance(Strict):
 class Uncertainty(Strict):
     start: NonNegative = Field(105.0, description="switch-on time (s)")
     stiffness_fraction: float = Field(-0.2, description="Delta1 = fraction * K * y (-)")
-    actuator_fraction: float = Field(-0.2, description="Delta2 = fraction * b (-); -1 = no actuator")
+    actuator_fraction: float = Field(
+        -0.2, description="Delta2 = fraction * b (-); -1 = no actuator"
+    )
     disturbance: Disturbance = Field(default_factory=Disturbance, description="Delta3(t)")
 
     @model_validator(mode="after")
@@ -207,8 +213,7 @@ class Scenario(Strict):
             raise ValueError(f"uncertainty: acts on y, but structure.dof is {self.structure.dof}")
         if isinstance(self.fluid.dt, float) and self.fluid.dt > self.time.sample_every:
             raise ValueError(
-                f"fluid.dt: {self.fluid.dt} must be <= time.sample_every "
-                f"({self.time.sample_every})"
+                f"fluid.dt: {self.fluid.dt} must be <= time.sample_every ({self.time.sample_every})"
             )
         return self
 
@@ -286,9 +291,7 @@ def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bo
     return loader.construct_mapping(node, deep=deep)
 
 
-_UniqueKeyLoader.add_constructor(
-    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping
-)
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
 
 def parse_yaml(text: str) -> dict:
@@ -335,10 +338,30 @@ def _short(value: Any) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _format_error(err: dict) -> str:
-    loc = tuple(str(p) for p in err["loc"])
+_UNION_TAGS = {
+    "float",
+    "int",
+    "str",
+    "bool",
+    "none",
+    "list",
+    "dict",
+    "constrained-float",
+    "constrained-int",
+}
+
+
+def _clean_loc(loc: tuple) -> tuple[str, ...]:
+    """Drop pydantic's union-member tags ('literal[...]', 'float', ...) from a location."""
+    return tuple(str(p) for p in loc if "[" not in str(p) and str(p) not in _UNION_TAGS)
+
+
+def _format_error(err: dict, alternatives: list[str] | None = None) -> str:
+    loc = _clean_loc(err["loc"])
     key = ".".join(loc) or "scenario"
     kind, msg, value = err["type"], err["msg"], err.get("input")
+    if alternatives and len(alternatives) > 1:
+        msg = " or ".join(dict.fromkeys(a[0].lower() + a[1:] for a in alternatives))
     if kind == "extra_forbidden":
         model = _model_at(loc[:-1])
         names = [f.alias or n for n, f in model.model_fields.items()] if model else []
@@ -361,9 +384,11 @@ def scenario_from_dict(data: dict) -> Scenario:
         errors = exc.errors()
         # Report a missing or unknown key first: it usually explains the rest.
         errors.sort(key=lambda e: (e["type"] not in ("extra_forbidden", "missing"), len(e["loc"])))
-        raise ScenarioError(_format_error(errors[0])) from None
+        first = errors[0]
+        same = [e["msg"] for e in errors if _clean_loc(e["loc"]) == _clean_loc(first["loc"])]
+        raise ScenarioError(_format_error(first, same)) from None
     except (RecursionError, OverflowError) as exc:
-        raise ScenarioError(f"scenario too deeply nested or too large: {type(exc).__name__}")
+        raise ScenarioError(f"scenario too deeply nested or too large: {type(exc).__name__}") from None
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 import time as _time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 
@@ -114,10 +114,12 @@ class Simulation:
     def _controllability_det(self) -> float:
         if self.controller is None:
             return math.nan
+        from .control.controllability import controllability_det
+
         fraction = 0.0
         if self.uncertainty is not None and self.t >= self.uncertainty.start:
             fraction = self.uncertainty.actuator_fraction
-        return -((self.derived.b * (1.0 + fraction)) ** 2)
+        return controllability_det(self.derived.b, fraction)
 
     # ------------------------------------------------------------------ the step
 
@@ -216,15 +218,16 @@ class Simulation:
         return f"{self.loaded.content_hash}|dt={self.dt!r}|{sorted(self.fluid.settings().items())}"
 
     def state(self) -> dict[str, np.ndarray]:
+        f, n_names = self.forces, len(self.sampler.names)
         arrays = {
             "identity": np.array(self.identity()),
             "vivsim_version": np.array(__version__),
             "step_index": np.array(self.step_index),
             "q": self.q, "z": self.z,
             "values": np.array([getattr(self.values, n) for n in StageValues.__dataclass_fields__]),
-            "forces": np.array([self.forces.fx, self.forces.fy, self.forces.added_mass, self.forces.cfl]),
+            "forces": np.array([f.fx, f.fy, f.added_mass, f.cfl]),
             "controller_active": np.array(self.structure.controller_active),
-            "samples": np.array(self.sampler.rows, dtype=float).reshape(-1, len(self.sampler.names)),
+            "samples": np.array(self.sampler.rows, dtype=float).reshape(-1, n_names),
             "w_hat": np.array(self.sampler.w_hat, dtype=float).reshape(-1, max(self.neurons, 1)),
             "wall_time": np.array(self.wall_time),
         }  # fmt: skip

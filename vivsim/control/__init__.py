@@ -5,7 +5,7 @@ kinds: "none" (free vibration), "smc", "nn-simple", "nn-composite" (SPEC section
 
 from __future__ import annotations
 
-from vivsim.control.base import ControlOutput, Controller, NominalPlant
+from vivsim.control.base import Controller, ControlOutput, NominalPlant
 from vivsim.control.nn import NNCompositeController, NNSimpleController
 from vivsim.control.smc import DEFAULT_GAINS, SlidingModeController, sliding_surface
 
@@ -40,9 +40,7 @@ def make_controller(
     )
     if kind == "smc":
         return SlidingModeController(plant, **common)
-    return _NETWORK_CONTROLLERS[kind](
-        plant, neurons=neurons, input_scales=input_scales, **common
-    )
+    return _NETWORK_CONTROLLERS[kind](plant, neurons=neurons, input_scales=input_scales, **common)
 
 
 __all__ = [

@@ -50,8 +50,8 @@ class Controller(Protocol):
     #: length of the state vector z
     n_states: int
 
-    def initial_state(self) -> np.ndarray:
-        """z at switch-on (e.g. W_hat = 0, y_hat = y, y_hat' = y')."""
+    def initial_state(self, y: float = 0.0, vy: float = 0.0) -> np.ndarray:
+        """z at switch-on, from the y, y' measured then (W_hat = 0, y_hat = y, y_hat' = y')."""
 
     def begin_step(self, t: float, y: float, vy: float, lift: float, z: np.ndarray) -> None:
         """Called once per fluid step before the stages: latch the sensor sample (lift,

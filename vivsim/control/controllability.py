@@ -40,8 +40,17 @@ def controllability_matrix() -> dict[str, sp.Basic]:
     M = sp.Matrix.hstack(g, bracket)
     det = sp.factor(sp.simplify(M.det()))
     return {
-        "x": x, "m": m, "K": K, "b": b, "stiffness_fraction": c, "actuator_fraction": a,
-        "f": f, "g": g, "bracket": bracket, "M": M, "det": det,
+        "x": x,
+        "m": m,
+        "K": K,
+        "b": b,
+        "stiffness_fraction": c,
+        "actuator_fraction": a,
+        "f": f,
+        "g": g,
+        "bracket": bracket,
+        "M": M,
+        "det": det,
     }
 
 

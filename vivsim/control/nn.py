@@ -42,8 +42,12 @@ class NNSimpleController(SlidingModeController):
         input_scales: dict | None = None,
     ):
         super().__init__(
-            plant, start=start, gains=gains, max_force=max_force,
-            sensor_noise=sensor_noise, seed=seed,
+            plant,
+            start=start,
+            gains=gains,
+            max_force=max_force,
+            sensor_noise=sensor_noise,
+            seed=seed,
         )
         self.network = RBFNetwork.random(neurons, seed, input_scales)
         self.n_states = self.network.neurons

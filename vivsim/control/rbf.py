@@ -18,8 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: expected magnitudes at Ur = 5, Re = 150: y ~ 0.6 D, y' ~ 0.8 m/s, the holding force
-#: u ~ 2 N/m (it must cancel the lift and the disturbance), lift f_L ~ 1 N/m
+#: expected magnitudes at Ur = 5, Re = 150: y ~ 0.6 D, y' ~ 0.8 m/s, lift f_L ~ 1 N/m. For u we
+#: take 5 N/m, between the holding force (~2 N/m: lift plus disturbance) and the switch-on
+#: transient (~15 N/m). A smaller u scale makes Delta_hat steep in u, and the one-step-delayed
+#: loop u_prev -> Delta_hat -> u then has a gain above 1 and chatters: on the synthetic plant of
+#: tests/test_control_learning.py a scale of 2 N/m gave Delta_hat jumps of 1.4 m/s^2 per step
+#: with composite learning, against 0.015 with 5 N/m.
 DEFAULT_INPUT_SCALES: dict[str, float] = {
     "y": 0.6,
     "vy": 0.8,

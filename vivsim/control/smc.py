@@ -44,9 +44,7 @@ def resolve_gains(gains: dict[str, float] | None) -> dict[str, float]:
     gains = dict(gains or {})
     unknown = sorted(set(gains) - set(DEFAULT_GAINS))
     if unknown:
-        raise ValueError(
-            f"unknown controller gain(s) {unknown}; allowed: {sorted(DEFAULT_GAINS)}"
-        )
+        raise ValueError(f"unknown controller gain(s) {unknown}; allowed: {sorted(DEFAULT_GAINS)}")
     return {**DEFAULT_GAINS, **{k: float(v) for k, v in gains.items()}}
 
 

@@ -38,9 +38,11 @@ from vivsim.fluid.poisson import FourierTridiagonalSolver, apply_operator, poiss
 #: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
 DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
 #: coarsest grid the solver runs on at all (QUICK stencils, FFT); not accurate
-MIN_GRID = dict(n_theta=16, n_r=8, r_outer=2.0)
-#: AB2 + QUICK stays stable below about this CFL; above it the run is stopped
-CFL_LIMIT = 1.0
+MIN_GRID = dict(n_theta=16, n_r=8, r_outer=1.0)
+#: a run is stopped above this CFL (AB2 + QUICK: stable to ~1 for a few steps)
+CFL_LIMIT = 1.2
+#: peak wall-adjacent speed of developed shedding / U, sets the default dt
+DEVELOPED_WALL_SPEED = 1.25
 DEFAULT_CFL = 0.5
 CONVECTION_SCHEMES = ("quick", "central")
 
@@ -115,17 +117,21 @@ class NavierStokes:
 
     # ------------------------------------------------------------------ protocol
     def stable_dt(self) -> float:
-        """cfl_target / (max CFL per unit dt), over the current field and potential flow.
+        """cfl_target / (CFL per unit dt): the larger of the current field's and an estimate.
 
-        Including the potential flow (surface speed 2U) keeps the first dt from being too
-        large after the impulsive start; in developed shedding the wall-adjacent speed is
-        ~1.5-1.8 U, so a run keeps the same dt. Default target 0.5: AB2 with QUICK.
+        The estimate, 1.25 U / (r dtheta) at the first cell centre, is the developed
+        shedding flow's (measured: the wall-adjacent speed peaks at ~1.2 U at Re 100-200),
+        so a run keeps one dt from the start; the impulsive start's potential flow (2 U on
+        the wall, ignored before the first step) briefly sees 1.6x the target. Default target 0.5: AB2 + QUICK ran stably
+        up to 0.6 in developed flow with 1.0 at the start (CFL_LIMIT stops a run at 1.2).
         """
         g = self.g
-        pot = 2.0 * abs(self.freestream) / (g.r_c[0] * g.dtheta)
-        zero = np.zeros(g.n_theta)
-        rate = max_cfl_rate(self.ur, self.ut, zero, zero, g.dr, g.r_c, g.dtheta)
-        return self.cfl_target / max(rate, pot, 1e-12)
+        developed = DEVELOPED_WALL_SPEED * abs(self.freestream) / (g.r_c[0] * g.dtheta)
+        rate = 0.0
+        if self.step_count > 0:  # the initial field is the artificial impulsive start
+            zero = np.zeros(g.n_theta)
+            rate = max_cfl_rate(self.ur, self.ut, zero, zero, g.dr, g.r_c, g.dtheta)
+        return self.cfl_target / max(rate, developed, 1e-12)
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
         """One step; the body velocity at t + dt is extrapolated as V + dt a."""
@@ -304,7 +310,7 @@ def _laplacian_ut(g: PolarGrid):
 
 
 def _unit_wall_response(model: NavierStokes, dt: float) -> float:
-    """-F_x / dt of a step from rest with wall velocity (1, 0) at t + dt (linear response)."""
+    """-F_x dt of a step from rest to wall velocity (1, 0) at t + dt, i.e. a_x = 1/dt."""
     g = model.g
     probe = object.__new__(NavierStokes)
     probe.__dict__.update(model.__dict__)
@@ -314,4 +320,4 @@ def _unit_wall_response(model: NavierStokes, dt: float) -> float:
     zero = np.zeros(g.n_theta)
     probe.step_with_boundary(dt, 0.0, 0.0, np.cos(g.theta_c), -np.sin(g.theta_f), zero, zero)
     fx, _ = probe.force(1.0, 0.0)
-    return -fx / dt
+    return -fx * dt

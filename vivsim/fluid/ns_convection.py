@@ -27,16 +27,17 @@ from numba import njit
 def face_value(f, um, uc, ud, up, quick):
     """Advected value at the face between uc (upwind side if f > 0) and ud.
 
-    um is upstream of uc, up downstream of ud; QUICK picks the upwind triple.
+    um is upstream of uc, up downstream of ud. QUICK = linear interpolation minus 1/8 of
+    the upwind-side second difference (written branch-free so that loops vectorise).
     """
+    lin = 0.5 * (uc + ud)
     if not quick:
-        return 0.5 * (uc + ud)
-    if f >= 0.0:
-        return 0.75 * uc + 0.375 * ud - 0.125 * um
-    return 0.75 * ud + 0.375 * uc - 0.125 * up
+        return lin
+    curv = (um - 2.0 * uc + ud) if f >= 0.0 else (uc - 2.0 * ud + up)
+    return lin - 0.125 * curv
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vr_f, vt_f,
                    r_f, r_c, r_m, dr, delta, dth, nu, quick, hr, ht):
     """hr, ht <- (w.grad)u - nu * (vector-Laplacian coupling) for u_r (interior faces) and u_th.

@@ -66,7 +66,9 @@ class WakeOscillator:
 
     def _wake_rhs(self, q: np.ndarray, ay: float) -> np.ndarray:
         w, e = self.omega_f, self.epsilon
-        return np.array([q[1], -e * w * (q[0] ** 2 - 1) * q[1] - w**2 * q[0] + self.A / DIAMETER * ay])
+        return np.array(
+            [q[1], -e * w * (q[0] ** 2 - 1) * q[1] - w**2 * q[0] + self.A / DIAMETER * ay]
+        )
 
     def _forces(self, body: BodyMotion) -> FluidForces:
         u_rel_x = FREESTREAM_VELOCITY - body.vx

@@ -1,0 +1,164 @@
+"""Performance and validation runs of vivsim's Navier-Stokes solver (not a test).
+
+    python benchmarks/bench_navier_stokes.py bench [--n-theta 256 --n-r 176] [--steps 400]
+        cells, dt, cell-updates/s, wall s per simulated s, cold-cache Numba compile time,
+        warm start-up time, peak memory (one process per measurement, one core)
+    python benchmarks/bench_navier_stokes.py fixed --re 150 [--n-theta N --n-r N
+        --r-outer R --end T --cfl C --convection quick] --out /tmp/run.npz
+        fixed cylinder from rest, Cd/Cl time series saved, then analysed
+    python benchmarks/bench_navier_stokes.py analyse /tmp/run.npz [--tstart T]
+        mean Cd, lift amplitude, St over whole shedding cycles
+
+Results and the commands that produced them: benchmarks/NS_RESULTS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+
+
+def analyse(t, cd, cl, tstart=None):
+    """Mean Cd, lift amplitude (mean per-cycle (max - min)/2), St by zero crossings and FFT.
+
+    The window is whole Cl cycles after `tstart` (default: the last 60 % of the record),
+    the same rule as the OpenFOAM reference's common/analyse.py.
+    """
+    t, cd, cl = map(np.asarray, (t, cd, cl))
+    if tstart is None:
+        tstart = t[0] + 0.4 * (t[-1] - t[0])
+    m = t >= tstart
+    t, cd, cl = t[m], cd[m], cl[m]
+    c = cl - cl.mean()
+    idx = np.where((c[:-1] < 0) & (c[1:] >= 0))[0]
+    tz = t[idx] - c[idx] * (t[idx + 1] - t[idx]) / (c[idx + 1] - c[idx])
+    if len(tz) < 3:
+        return {"cycles": max(len(tz) - 1, 0)}
+    w = (t >= tz[0]) & (t <= tz[-1])
+    amps = [0.5 * (cl[(t >= a) & (t < b)].max() - cl[(t >= a) & (t < b)].min())
+            for a, b in zip(tz[:-1], tz[1:])]
+    tw, clw = t[w], cl[w] - cl[w].mean()
+    dtu = np.diff(tw).mean()
+    nfft = 16 * len(clw)
+    spec = np.abs(np.fft.rfft(clw * np.hanning(len(clw)), nfft))
+    freq = np.fft.rfftfreq(nfft, dtu)
+    return {"window": [float(tz[0]), float(tz[-1])], "cycles": len(tz) - 1,
+            "cd_mean": float(cd[w].mean()), "cd_amplitude": float(0.5 * np.ptp(cd[w])),
+            "cl_amplitude": float(np.mean(amps)), "cl_rms": float(clw.std()),
+            "st_zero_crossings": float(1.0 / np.mean(np.diff(tz))),
+            "st_fft": float(freq[np.argmax(spec)])}
+
+
+def run_fixed(args) -> None:
+    from vivsim.fluid.base import BodyMotion
+    from vivsim.fluid.navier_stokes import NavierStokes
+
+    model = NavierStokes(args.re, n_theta=args.n_theta, n_r=args.n_r, r_outer=args.r_outer,
+                         cfl=args.cfl, convection=args.convection)
+    dt = model.stable_dt()
+    steps = int(round(args.end / dt))
+    body = BodyMotion()
+    t_series, cd, cl, cfl = np.empty(steps), np.empty(steps), np.empty(steps), 0.0
+    wall0 = time.perf_counter()
+    for n in range(steps):
+        f = model.advance(n * dt, dt, body)
+        t_series[n], cd[n], cl[n] = (n + 1) * dt, 2.0 * f.fx, 2.0 * f.fy
+        cfl = max(cfl, f.cfl)
+        if n % 5000 == 0:
+            print(f"t = {t_series[n]:8.2f}  Cd = {cd[n]:.4f}  Cl = {cl[n]:+.4f}  "
+                  f"CFL = {f.cfl:.3f}  wall {time.perf_counter() - wall0:.0f} s", flush=True)
+    wall = time.perf_counter() - wall0
+    info = dict(model.settings(), wall_s=wall, wall_per_sim_s=wall / args.end, cfl_max=cfl,
+                added_mass=model.added_mass(dt))
+    np.savez(args.out, t=t_series, cd=cd, cl=cl, info=json.dumps(info))
+    print(json.dumps(info, indent=1))
+    print(json.dumps(analyse(t_series, cd, cl, args.tstart), indent=1))
+
+
+def bench_child(kind: str, n_theta: int, n_r: int, steps: int) -> dict:
+    """Runs in a fresh process: 'compile' (cold cache) or 'run' (warm cache)."""
+    t0 = time.perf_counter()
+    from vivsim.fluid.base import BodyMotion
+    from vivsim.fluid.navier_stokes import NavierStokes
+
+    model = NavierStokes(150, n_theta=n_theta, n_r=n_r)
+    dt = model.stable_dt()
+    model.advance(0.0, dt, BodyMotion())
+    startup = time.perf_counter() - t0
+    out = {"startup_s": startup, "cells": model.g.cells, "dt": dt}
+    if kind == "run":
+        for n in range(50):  # past the impulsive start
+            model.advance(n * dt, dt, BodyMotion())
+        t1 = time.perf_counter()
+        for n in range(steps):
+            model.advance(n * dt, dt, BodyMotion())
+        per_step = (time.perf_counter() - t1) / steps
+        out.update(step_ms=1e3 * per_step, cell_updates_per_s=model.g.cells / per_step,
+                   wall_per_sim_s=per_step / dt)
+    out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    return out
+
+
+def bench(args) -> None:
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    cmd = [sys.executable, __file__, "child", "--n-theta", str(args.n_theta),
+           "--n-r", str(args.n_r), "--steps", str(args.steps)]
+    with tempfile.TemporaryDirectory() as cache:
+        cold = _child(cmd + ["--kind", "compile"], dict(env, NUMBA_CACHE_DIR=cache))
+        warm = _child(cmd + ["--kind", "run"], dict(env, NUMBA_CACHE_DIR=cache))
+    print(f"grid {args.n_theta} x {args.n_r} = {warm['cells']} cells, dt = {warm['dt']:.5f}")
+    print(f"cold-cache start-up (Numba compile) {cold['startup_s']:.1f} s; "
+          f"warm-cache start-up {warm['startup_s']:.2f} s")
+    print(f"{warm['step_ms']:.2f} ms/step, {warm['cell_updates_per_s'] / 1e6:.1f} M cell-updates/s, "
+          f"{warm['wall_per_sim_s']:.3f} wall s per simulated s; peak RSS {warm['peak_rss_mb']:.0f} MB")
+    print(f"vs OpenFOAM pimpleFoam (11.6-15 wall s per simulated s, reference README): "
+          f"{11.6 / warm['wall_per_sim_s']:.0f}-{15 / warm['wall_per_sim_s']:.0f}x faster")
+
+
+def _child(cmd, env) -> dict:
+    res = subprocess.run(cmd, env=env, capture_output=True, text=True, cwd=ROOT, check=True)
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("mode", choices=["bench", "fixed", "analyse", "child"])
+    ap.add_argument("file", nargs="?")
+    ap.add_argument("--re", type=float, default=150.0)
+    ap.add_argument("--n-theta", type=int, default=256)
+    ap.add_argument("--n-r", type=int, default=176)
+    ap.add_argument("--r-outer", type=float, default=40.0)
+    ap.add_argument("--cfl", type=float, default=0.5)
+    ap.add_argument("--convection", default="quick")
+    ap.add_argument("--end", type=float, default=200.0)
+    ap.add_argument("--tstart", type=float, default=None)
+    ap.add_argument("--steps", type=int, default=400)
+    ap.add_argument("--kind", default="run")
+    ap.add_argument("--out", default="/tmp/ns_run.npz")
+    args = ap.parse_args(argv)
+    sys.path.insert(0, ROOT)
+    if args.mode == "bench":
+        bench(args)
+    elif args.mode == "fixed":
+        run_fixed(args)
+    elif args.mode == "analyse":
+        d = np.load(args.file)
+        print(d["info"])
+        print(json.dumps(analyse(d["t"], d["cd"], d["cl"], args.tstart), indent=1))
+    else:
+        print(json.dumps(bench_child(args.kind, args.n_theta, args.n_r, args.steps)))
+
+
+if __name__ == "__main__":
+    main()

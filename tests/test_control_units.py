@@ -1,0 +1,164 @@
+"""Controller building blocks: registry, sliding surface, control law, RBF net, uncertainty,
+controllability."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from control_plant import OMEGA_N, PAPER_PLANT, simulate
+from hypothesis import given
+from hypothesis import strategies as st
+
+from vivsim.control import (
+    CONTROLLER_KINDS,
+    DEFAULT_GAINS,
+    Controller,
+    make_controller,
+    sliding_surface,
+)
+from vivsim.control.controllability import (
+    controllability_det,
+    controllability_matrix,
+    is_controllable,
+)
+from vivsim.control.rbf import RBFNetwork
+from vivsim.control.uncertainty import Uncertainty
+
+B = 1.0 / 1.571
+
+
+def _make(kind, **kw):
+    return make_controller(kind, plant=PAPER_PLANT, start=0.0, gains=kw.pop("gains", {}), **kw)
+
+
+# -- registry ------------------------------------------------------------------------------
+def test_registry_kinds_and_defaults():
+    assert CONTROLLER_KINDS == ("none", "smc", "nn-simple", "nn-composite")
+    assert DEFAULT_GAINS == {
+        "Gamma": 1.5,
+        "lambda": 12.0,
+        "k_C": 1.5,
+        "lambda_D": 0.01,
+        "k_SE": 0.01,
+        "k_D": 6.0,
+    }
+    assert _make("none") is None
+    sizes = {"smc": 0, "nn-simple": 15, "nn-composite": 17}
+    for kind, n in sizes.items():
+        c = _make(kind)
+        assert isinstance(c, Controller) and c.kind == kind and c.n_states == n
+        assert c.initial_state().shape == (n,)
+    assert _make("nn-composite", neurons=7).n_states == 9
+
+
+def test_registry_rejects_unknown_names():
+    with pytest.raises(ValueError, match="nn-composite"):
+        _make("pid")
+    with pytest.raises(ValueError, match="k_C"):
+        _make("smc", gains={"kc": 1.0})
+    with pytest.raises(ValueError, match="sigma_max"):
+        _make("nn-simple", input_scales={"velocity": 1.0})
+    with pytest.raises(ValueError):
+        _make("smc", max_force=0.0)
+    with pytest.raises(ValueError):
+        _make("smc", sensor_noise=-1.0)
+
+
+# -- control law ---------------------------------------------------------------------------
+def test_sliding_surface_and_smc_command():
+    assert sliding_surface(0.5, -2.0, 12.0) == pytest.approx(4.0)
+    c = _make("smc")
+    c.begin_step(0.0, 0.3, 0.4, 0.7, np.zeros(0))
+    out = c.evaluate(0.0, 0.3, 0.4, np.zeros(0))
+    f = (0.7 - 2.48 * 0.3) / 1.571
+    s = 0.4 + 12 * 0.3
+    assert out.u == pytest.approx(1.571 * (-f - 1.5 * s - 12 * 0.4))
+    assert out.delta_hat == 0.0 and out.dz.shape == (0,)
+
+
+def test_off_before_start_and_composite_initial_state():
+    c = make_controller("nn-composite", plant=PAPER_PLANT, start=100.0, gains={})
+    z = c.initial_state(y=0.4, vy=-0.3)
+    np.testing.assert_array_equal(z, np.r_[np.zeros(15), 0.4, -0.3])
+    c.begin_step(50.0, 0.4, -0.3, 1.0, z)
+    out = c.evaluate(50.0, 0.4, -0.3, z)
+    assert out.u == 0.0 and not out.dz.any()
+
+
+def test_saturation_applies_to_plant_and_estimator():
+    c = _make("nn-composite", max_force=0.5)
+    z = c.initial_state(0.6, 0.0)
+    c.begin_step(0.0, 0.6, 0.0, 0.0, z)
+    out = c.evaluate(0.0, 0.6, 0.0, z)
+    assert out.u == -0.5
+    f = PAPER_PLANT.f(0.6, 0.0, 0.0)
+    assert out.dz[-1] == pytest.approx(f + B * out.u)  # W = 0, e_D = 0: y_hat'' = f + b u
+
+
+def test_nn_input_is_previous_command_latched_per_step():
+    c = _make("nn-simple")
+    z = np.random.default_rng(0).normal(size=15)
+    c.begin_step(0.0, 0.1, 0.2, 0.3, z)
+    a = c.evaluate(0.0, 0.1, 0.2, z).delta_hat
+    c.end_step(4.0)  # stored, seen only from the next begin_step
+    assert c.evaluate(0.0, 0.1, 0.2, z).delta_hat == a
+    c.begin_step(0.01, 0.1, 0.2, 0.3, z)
+    b = c.evaluate(0.0, 0.1, 0.2, z).delta_hat
+    assert b == pytest.approx(z @ c.network.activations(0.1, 0.2, 4.0, 0.3)) and b != a
+
+
+@pytest.mark.parametrize("kind", ["nn-simple", "nn-composite"])
+def test_zero_learning_rate_reduces_to_smc_exactly(kind):
+    kw = dict(t_end=20.0, y0=0.6, lift=lambda t: 0.8 * np.sin(OMEGA_N * t))
+    smc = simulate(_make("smc"), **kw)
+    nn = simulate(_make(kind, gains={"Gamma": 0.0}), **kw)
+    np.testing.assert_array_equal(nn.y, smc.y)
+    np.testing.assert_array_equal(nn.u, smc.u)
+    assert not nn.z[:, :15].any() and not nn.delta_hat.any()
+
+
+# -- RBF network ---------------------------------------------------------------------------
+def test_rbf_activation_values_and_seed():
+    net = RBFNetwork.random(15, seed=1)
+    assert net.centres.shape == (15, 4) and net.widths.shape == (15,)
+    assert np.all(np.abs(net.centres) <= 1) and np.all((net.widths >= 0.5) & (net.widths <= 1.5))
+    x0 = net.centres[3] * net.scales
+    mu = net.activations(*x0)
+    assert mu[3] == 1.0 and np.all((mu > 0) & (mu <= 1))
+    d = np.array([0.1, 0, 0, 0])  # a step of 0.1 scaled units along y
+    expected = math.exp(-0.01 / (2 * net.widths[3] ** 2))
+    assert net.activations(*(x0 + d * net.scales))[3] == pytest.approx(expected)
+    np.testing.assert_array_equal(RBFNetwork.random(15, seed=1).centres, net.centres)
+    assert not np.array_equal(RBFNetwork.random(15, seed=2).centres, net.centres)
+
+
+# -- uncertainty ---------------------------------------------------------------------------
+def test_uncertainty_components_paper_values():
+    unc = Uncertainty()  # paper: on at 105 s, -0.2 K y, -0.2 b, 0.5 sin(pi t / 2)
+    assert unc.components(104.9, 0.5, 2.0) == (0.0, 0.0, 0.0) and unc.delta(100.0, 1, 1) == 0
+    t, y, u = 106.5, 0.5, 2.0
+    d1, d2u, d3 = unc.components(t, y, u)
+    assert d1 == pytest.approx(-0.2 * 2.48 * 0.5)
+    assert d2u == pytest.approx(-0.2 * B * 2.0)
+    assert d3 == pytest.approx(0.5 * math.sin(math.pi * t / 2))
+    assert unc.delta(t, y, u) == pytest.approx(d1 + d2u + d3)
+
+
+# -- controllability -----------------------------------------------------------------------
+def test_controllability_symbolic_closed_form():
+    sym = controllability_matrix()
+    b, a = sym["b"], sym["actuator_fraction"]
+    assert sp.simplify(sym["det"] + (b + a * b) ** 2) == 0
+    assert sym["M"][0, 0] == 0 and sp.simplify(sym["M"][1, 0] - b * (1 + a)) == 0
+
+
+@given(st.floats(0.01, 10.0), st.floats(-3.0, 3.0))
+def test_controllability_det_numeric(b, a):
+    assert controllability_det(b, a) == pytest.approx(-((b * (1 + a)) ** 2), rel=1e-12, abs=1e-15)
+
+
+def test_controllable_unless_actuator_lost():
+    assert is_controllable(-0.2) and is_controllable(0.0)
+    assert not is_controllable(-1.0)
+    assert controllability_det(B, -0.2) == pytest.approx(-((0.8 / 1.571) ** 2))

@@ -1,0 +1,145 @@
+"""Verification of the polar-grid Navier-Stokes solver against exact solutions and
+published values (vivsim.fluid.navier_stokes)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from vivsim.errors import DivergenceError
+from vivsim.fluid.base import BodyMotion
+from vivsim.fluid.navier_stokes import NavierStokes
+from vivsim.fluid.ns_convection import divergence
+
+R1, R2, OMEGA = 0.5, 1.0, 2.0  # Taylor-Couette: inner cylinder at angular speed OMEGA
+
+
+def couette_exact(r):
+    """Steady circular Couette flow u_th = A r + B / r (inner wall OMEGA R1, outer at rest)."""
+    a = -OMEGA * R1**2 / (R2**2 - R1**2)
+    b = OMEGA * R1**2 * R2**2 / (R2**2 - R1**2)
+    return a * r + b / r
+
+
+def couette_error(n_r, convection):
+    """Max error of the steady u_th after marching from the sampled exact solution."""
+    m = NavierStokes(2.0, n_theta=16, n_r=n_r, r_outer=R2, convection=convection,
+                     perturbation=0.0, freestream=0.0)
+    g = m.g
+    m.ur[:] = 0.0
+    m.ut[:] = couette_exact(g.r_c)[:, None]
+    m.p[:] = 0.0
+    m.ut_wall[:] = OMEGA * R1
+    m.ut_outer[:] = 0.0
+    zero = np.zeros(g.n_theta)
+    wall = np.full(g.n_theta, OMEGA * R1)
+    dt = 0.004
+    for _ in range(400):  # t = 1.6: the slowest viscous mode has decayed by e^-30
+        m.step_with_boundary(dt, 0.0, 0.0, zero, wall, zero, zero)
+    assert np.abs(m.ur).max() < 1e-10  # axisymmetric: no radial flow
+    return np.abs(m.ut - couette_exact(g.r_c)[:, None]).max()
+
+
+@pytest.mark.parametrize("convection", ["quick", "central"])
+def test_taylor_couette_second_order(convection):
+    errors = np.array([couette_error(n, convection) for n in (8, 16, 32)])
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert orders.min() >= 1.8, f"orders {orders}, errors {errors}"
+    assert errors[-1] < 1e-3
+
+
+def run_steps(model, n, t0=0.0, dt=None, oscillate=0.0):
+    """n steps with a fixed or transversely oscillating body; returns forces and time."""
+    dt = dt or model.stable_dt()
+    t, out = t0, []
+    for _ in range(n):
+        w = 2.0 * math.pi * 0.2
+        body = BodyMotion(y=oscillate * math.sin(w * t), vy=oscillate * w * math.cos(w * t),
+                          ay=-oscillate * w * w * math.sin(w * t))
+        out.append(model.advance(t, dt, body))
+        t += dt
+    return out, t
+
+
+def test_projected_velocity_is_divergence_free_every_step():
+    m = NavierStokes(150.0, n_theta=48, n_r=32, r_outer=15.0)
+    g = m.g
+    dt = m.stable_dt()
+    t = 0.0
+    for _ in range(25):  # moving body: wall velocity changes every step
+        run_steps(m, 1, t0=t, dt=dt, oscillate=0.3)
+        t += dt
+        div = divergence(m.ur, m.ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(m.p))
+        assert np.abs(div).max() < 1e-11
+
+
+def test_accelerating_cylinder_feels_potential_added_mass():
+    """A cylinder accelerating from rest in fluid at rest: F = -Ca rho (pi D^2/4) a, with
+    Ca = 1 in unbounded potential flow (e.g. Newman 1977, Marine Hydrodynamics, sec. 4.13)
+    and Ca = (R2^2 + R1^2)/(R2^2 - R1^2) = 1.005 inside a fixed circle R2 = 10 D. At
+    t = 0.1 D/U and Re = 1e4 the boundary layer adds ~0.5 %; asserted: 2 %."""
+    m = NavierStokes(1.0e4, n_theta=64, n_r=48, r_outer=10.0, perturbation=0.0,
+                     freestream=0.0)
+    a, dt = 1.0, 0.005
+    for n in range(20):
+        t = n * dt
+        f = m.advance(t, dt, BodyMotion(vx=a * t, ax=a, vy=0.5 * a * t, ay=0.5 * a))
+    mass = math.pi / 4.0
+    ca = (10.0**2 + 0.5**2) / (10.0**2 - 0.5**2)
+    assert -f.fx / (mass * a) == pytest.approx(ca, rel=0.02)
+    assert -f.fy / (mass * 0.5 * a) == pytest.approx(ca, rel=0.02)
+    # the reported exact discrete sensitivity: potential part plus a small viscous part
+    assert f.added_mass / mass == pytest.approx(ca, rel=0.02)
+
+
+def test_checkpoint_restore_is_bit_for_bit():
+    a = NavierStokes(150.0, n_theta=32, n_r=24, r_outer=10.0)
+    straight, _ = run_steps(a, 10, oscillate=0.2)
+    b = NavierStokes(150.0, n_theta=32, n_r=24, r_outer=10.0)
+    _, t = run_steps(b, 5, oscillate=0.2)
+    c = NavierStokes(150.0, n_theta=32, n_r=24, r_outer=10.0)
+    c.restore(b.state())
+    resumed, _ = run_steps(c, 5, t0=t, dt=b.last_dt, oscillate=0.2)
+    assert [(f.fx, f.fy) for f in straight[5:]] == [(f.fx, f.fy) for f in resumed]
+    assert np.array_equal(a.fields()["vorticity"], c.fields()["vorticity"])
+
+
+def test_outputs_have_documented_shapes():
+    m = NavierStokes(100.0, n_theta=32, n_r=20, r_outer=10.0)
+    run_steps(m, 2)
+    f, g, s = m.fields(), m.grid(), m.settings()
+    assert f["vorticity"].shape == f["pressure"].shape == (32, 20)
+    assert g["r"].shape == (20,) and g["theta"].shape == (32,)
+    assert s["cells"] == 640 and s["convection"] == "quick" and s["dt"] > 0
+
+
+def test_too_large_time_step_raises_divergence_error():
+    m = NavierStokes(100.0, n_theta=32, n_r=20, r_outer=10.0)
+    with pytest.raises(DivergenceError, match=r"t = .*step 1.*CFL") as err:
+        run_steps(m, 3, dt=10.0 * m.stable_dt())
+    assert err.value.step == 1 and err.value.cfl > 1.0
+
+
+def test_fixed_cylinder_re100_strouhal():
+    """Re = 100, coarse grid (96 x 64, r_outer 20 D), 100 D/U from rest. Reference
+    St = 0.1643 (Williamson 1996, Annu. Rev. Fluid Mech. 28, fit St = -3.3265/Re + 0.1816
+    + 1.6e-4 Re); 0.165 +- 5 % asserted. Cd ~ 1.33-1.35, lift amplitude ~0.33 (e.g. Qu et
+    al. 2013, J. Fluids Struct. 39); coarse-grid bands asserted."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from bench_navier_stokes import analyse
+
+    m = NavierStokes(100.0, n_theta=96, n_r=64, r_outer=20.0)
+    dt = m.stable_dt()
+    n = int(100.0 / dt)
+    t, cd, cl = np.empty(n), np.empty(n), np.empty(n)
+    for k in range(n):
+        f = m.advance(k * dt, dt, BodyMotion())
+        t[k], cd[k], cl[k] = (k + 1) * dt, 2.0 * f.fx, 2.0 * f.fy
+    res = analyse(t, cd, cl, tstart=60.0)
+    assert res["cycles"] >= 5
+    assert res["st_zero_crossings"] == pytest.approx(0.165, rel=0.05)
+    assert res["cd_mean"] == pytest.approx(1.34, rel=0.05)
+    assert res["cl_amplitude"] == pytest.approx(0.33, rel=0.10)

@@ -1,0 +1,88 @@
+"""Structure integrator against exact spring-mass-damper solutions."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from vivsim.fluid.base import BodyMotion, FluidForces
+from vivsim.structure import Axis, Structure
+
+MASS, K = 1.571, 2.48  # the paper's cylinder
+OMEGA = math.sqrt(K / MASS)
+NO_FORCE = FluidForces(0.0, 0.0)
+
+
+def integrate(structure, q0, dt, t_end, forces=NO_FORCE):
+    q, z = np.array(q0, float), np.zeros(0)
+    n = round(t_end / dt)
+    for k in range(n):
+        q, z, _ = structure.advance(k * dt, dt, q, z, forces, BodyMotion(), 0.0)
+    return q
+
+
+def test_free_undamped_phase_error_over_100_periods():
+    """y(t) = y0 cos(w t): phase error < 1e-6 rad over 100 periods at the default sub-stepping,
+    with dt = 0.0167 s (the wake oscillator's auto step at Re 150, the largest vivsim uses)."""
+    s = Structure(MASS, Axis(True, K, 0.0), Axis(True, K, 0.0))
+    period = 2 * math.pi / OMEGA
+    dt = period / round(period / (1 / 60))
+    t_end = 100 * period
+    x, y, vx, vy = integrate(s, [0.0, 0.1, 0.0, 0.0], dt, t_end)
+    phase = math.atan2(-vy / OMEGA, y)  # exact: 0 (mod 2 pi) after whole periods
+    assert abs(phase) < 1e-6
+    assert math.hypot(y, vy / OMEGA) == pytest.approx(0.1, rel=1e-8)  # energy conserved
+
+
+def test_damped_decay_matches_exact_envelope():
+    zeta = 0.05
+    c = 2 * zeta * math.sqrt(K * MASS)
+    s = Structure(MASS, Axis(False, K, c), Axis(True, K, c))
+    t_end = 20.0
+    _, y, _, vy = integrate(s, [0.0, 0.1, 0.0, 0.0], 0.01, t_end)
+    wd = OMEGA * math.sqrt(1 - zeta**2)
+    exact = (
+        0.1
+        * math.exp(-zeta * OMEGA * t_end)
+        * (math.cos(wd * t_end) + zeta / math.sqrt(1 - zeta**2) * math.sin(wd * t_end))
+    )
+    assert y == pytest.approx(exact, abs=1e-9)
+
+
+def test_observed_order_is_four():
+    s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0), substeps=1)
+    t_end = 10.0
+    errors = []
+    for dt in (0.2, 0.1, 0.05):
+        y = integrate(s, [0, 0.1, 0, 0], dt, t_end)[1]
+        errors.append(abs(y - 0.1 * math.cos(OMEGA * t_end)))
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(2)]
+    assert min(orders) > 3.8, orders
+
+
+def test_constant_force_static_deflection_and_locked_axis():
+    """A held force F on an undamped axis: y = F/K (1 - cos w t); the x axis is not free."""
+    s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
+    f = FluidForces(fx=1.0, fy=0.3)
+    t_end = 7.0
+    x, y, vx, vy = integrate(s, [0, 0, 0, 0], 0.01, t_end, f)
+    assert x == 0.0 and vx == 0.0
+    assert y == pytest.approx(0.3 / K * (1 - math.cos(OMEGA * t_end)), abs=1e-10)
+
+
+def test_implicit_added_mass_lowers_the_frequency():
+    """With m_a reported by the fluid, the axis oscillates at sqrt(K / (m + m_a))."""
+    m_a = 0.785
+    s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
+    q, z, dt = np.array([0, 0.1, 0, 0.0]), np.zeros(0), 0.01
+    a = 0.0
+    w = math.sqrt(K / (MASS + m_a))
+    for k in range(round(10.0 / dt)):
+        # the fluid's added-mass force -m_a a, evaluated at the acceleration it assumed
+        forces = FluidForces(-m_a * a, -m_a * a, added_mass=m_a)
+        body = BodyMotion(ax=a, ay=a)
+        q, z, v = s.advance(k * dt, dt, q, z, forces, body, 0.0)
+        a = v.ay
+    assert q[1] == pytest.approx(0.1 * math.cos(w * 10.0), abs=1e-8)

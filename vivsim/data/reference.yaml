@@ -1,0 +1,46 @@
+# Published values that vivsim is compared with: the paper's and the literature's.
+# Used by `vivsim report` and by the tests; every entry names its source.
+paper:
+  citation: >-
+    S. Ilbeigi, A. Bagherzadeh, A. Sharifi, Applied neural network-based active control for
+    vortex-induced vibrations suppression in a two-degree-of-freedom cylinder,
+    Physics of Fluids 37, 017150 (2025), doi:10.1063/5.0251228
+  fixed_re150: {cd_mean: 1.15, cl_max: 0.23}
+  ur5: {x_amplitude: 0.032, y_max: 0.615, f_ratio: 0.919}
+  time_step: 0.2
+  cells: 43000
+  suppression:   # table 'Comparison of Suppression Results' (y_max in m, suppression %)
+    free: {y_max: 0.625, y_max_uncertain: 0.769}
+    nn-simple: {y_max: 3.10e-3, suppression: 99.5, y_max_uncertain: 1.10e-2, suppression_uncertain: 98.6}
+    nn-composite: {y_max: 6.30e-4, suppression: 99.9, y_max_uncertain: 6.30e-3, suppression_uncertain: 99.2}
+  cost:          # table 'Comparison of Simulation Cost' (with uncertainty)
+    nn-composite: {sse: 0.2406, mse: 0.0005, rmse: 0.0219, mae: 0.0060}
+    smc: {sse: 0.5345, mse: 0.0011, rmse: 0.0327, mae: 0.0221}
+    difference_percent: {sse: 54.9, mse: 54.5, rmse: 33.0, mae: 72.9}
+verma2022:
+  citation: >-
+    Verma et al. (2022), three-dimensional / 2-DOF VIV at Re 150, as quoted in the paper's
+    table 'Amplitude and Frequency Response for Ur=5'
+  ur5: {x_amplitude: 0.027, y_max: 0.608, f_ratio: 0.944}
+fixed:
+  # Qu, Norberg, Davidson, Peng & Wang (2013), J. Fluids Struct. 39, 347-370 (large domain);
+  # St also from Williamson's parallel-shedding fit St = -3.3265/Re + 0.1816 + 1.6e-4 Re.
+  citation: >-
+    L. Qu, C. Norberg, L. Davidson, S.-H. Peng, F. Wang, Quantitative numerical analysis of flow
+    past a circular cylinder at Reynolds number between 50 and 200, J. Fluids Struct. 39 (2013)
+    347-370; C.H.K. Williamson, Annu. Rev. Fluid Mech. 28 (1996) 477-539
+  re100: {cd_mean: [1.31, 1.35], cl_amplitude: [0.32, 0.34], strouhal: [0.164, 0.165]}
+  re150: {cd_mean: [1.30, 1.33], cl_amplitude: [0.50, 0.53], strouhal: [0.1837, 0.1841]}
+  re200: {cd_mean: [1.32, 1.36], cl_amplitude: [0.66, 0.70], strouhal: [0.196, 0.197]}
+openfoam:
+  # shared/reference/openfoam/README.md: pimpleFoam v1912, 43,800 cells, dt 0.008, this machine kind
+  re150: {cd_mean: 1.336, cl_amplitude: 0.532, strouhal: 0.1843, wall_s_per_sim_s: 11.6}
+sweep:
+  one_dof_m2:
+    label: "1-DOF, m/(rho D^2) = 2, Re 150 (Ahn & Kallinderis 2006; Borazjani et al. 2008)"
+    citation: >-
+      H.T. Ahn, Y. Kallinderis, J. Comput. Phys. 219 (2006) 671-696; I. Borazjani, L. Ge,
+      F. Sotiropoulos, J. Comput. Phys. 227 (2008) 7587-7620
+    ur: [4.0, 5.0, 6.0, 7.0]
+    y_max_low: [0.53, 0.49, 0.435, 0.37]
+    y_max_high: [0.56, 0.52, 0.451, 0.38]
