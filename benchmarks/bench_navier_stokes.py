@@ -120,8 +120,10 @@ def bench(args) -> None:
     print(f"grid {args.n_theta} x {args.n_r} = {warm['cells']} cells, dt = {warm['dt']:.5f}")
     print(f"cold-cache start-up (Numba compile) {cold['startup_s']:.1f} s; "
           f"warm-cache start-up {warm['startup_s']:.2f} s")
-    print(f"{warm['step_ms']:.2f} ms/step, {warm['cell_updates_per_s'] / 1e6:.1f} M cell-updates/s, "
-          f"{warm['wall_per_sim_s']:.3f} wall s per simulated s; peak RSS {warm['peak_rss_mb']:.0f} MB")
+    print(f"{warm['step_ms']:.2f} ms/step, "
+          f"{warm['cell_updates_per_s'] / 1e6:.1f} M cell-updates/s, "
+          f"{warm['wall_per_sim_s']:.3f} wall s per simulated s; "
+          f"peak RSS {warm['peak_rss_mb']:.0f} MB")
     print(f"vs OpenFOAM pimpleFoam (11.6-15 wall s per simulated s, reference README): "
           f"{11.6 / warm['wall_per_sim_s']:.0f}-{15 / warm['wall_per_sim_s']:.0f}x faster")
 

@@ -220,6 +220,28 @@ def sweep(
             raise typer.Exit(1)
 
 
+@app.command()
+def report(
+    quick: bool = typer.Option(False, "--quick", help="coarse grids, short runs (< 10 min)"),
+    out: Optional[Path] = typer.Option(None, "--out", help="output directory (results/)"),
+    jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes"),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address"),
+    scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario folder"),
+    quiet: bool = typer.Option(False, "--quiet", "-q"),
+):
+    """Regenerate every table and figure of the report (SPEC section 5), cached."""
+    from .report import build_report
+
+    with _exit_codes():
+        target = out if out is not None else Path("results/quick" if quick else "results")
+        with sweep_bar(1, quiet) as bar:
+            path = build_report(
+                target, quick=quick, jobs=jobs, scheduler=scheduler, scenarios=scenarios,
+                progress=bar,
+            )
+        console.print(f"wrote {path}")
+
+
 @contextmanager
 def sweep_bar(total: int, quiet: bool):
     if quiet or not sys.stderr.isatty():
@@ -231,7 +253,7 @@ def sweep_bar(total: int, quiet: bool):
         "sweep", BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(), console=err_console
     ) as bar:
         task = bar.add_task("sweep", total=total)
-        yield lambda done, n: bar.update(task, completed=done)
+        yield lambda done, n: bar.update(task, completed=done, total=n)
 
 
 def _print_sweep(rows: list[dict]) -> None:

@@ -25,6 +25,8 @@ from .units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY
 MIN_N_THETA = 32
 MIN_N_R = 16
 MIN_R_OUTER = 5.0
+#: most time-series samples a run may ask for (time.end / time.sample_every)
+MAX_SAMPLES = 1e7
 
 
 class Strict(BaseModel):
@@ -194,6 +196,12 @@ class Scenario(Strict):
 
     @model_validator(mode="after")
     def _times(self) -> Scenario:
+        samples = self.time.end / self.time.sample_every
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"time.sample_every: {self.time.sample_every} gives {samples:.3g} samples over "
+                f"time.end = {self.time.end}; at most {MAX_SAMPLES:.0e} are allowed"
+            )
         if self.time.sample_every >= self.time.end:
             raise ValueError(
                 f"time.sample_every: {self.time.sample_every} must be < time.end ({self.time.end})"

@@ -131,7 +131,15 @@ class Simulation:
             if t >= self.controller.start - 1e-9 * dt:
                 self.structure.controller_active = True
                 self.z = self.controller.initial_state(y=self.q[1], vy=self.q[3])
-        raw = self.fluid.advance(t, dt, assumed)
+        try:
+            raw = self.fluid.advance(t, dt, assumed)
+        except DivergenceError as exc:
+            cfl = exc.cfl if math.isfinite(exc.cfl) else self.forces.cfl
+            raise DivergenceError(
+                f"the solution diverged at t = {t + dt:.6g} s, step {self.step_index + 1}, "
+                f"CFL = {cfl:.3g} ({exc})",
+                t=t + dt, step=self.step_index + 1, cfl=cfl,
+            ) from None  # fmt: skip
         q, z, values = self.structure.advance(t, dt, self.q, self.z, raw, assumed, measured_lift)
         # Force at the true end-of-step acceleration (the added-mass part was implicit).
         m_a = raw.added_mass

@@ -31,9 +31,15 @@ from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion, FluidForces
 from vivsim.fluid.forces import wall_force
 from vivsim.fluid.grid import PolarGrid
-from vivsim.fluid.ns_convection import (divergence, explicit_terms, max_cfl_rate, project,
-                                        vorticity_centres)
-from vivsim.fluid.poisson import FourierTridiagonalSolver, apply_operator, poisson_coefficients
+from vivsim.fluid.ns_convection import (
+    divergence,
+    explicit_terms,
+    max_cfl_rate,
+    project,
+    vorticity_centres,
+)
+from vivsim.fluid.ns_predictor import predictor_rhs_ur, predictor_rhs_ut
+from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
 
 #: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
 DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
@@ -122,8 +128,9 @@ class NavierStokes:
         The estimate, 1.25 U / (r dtheta) at the first cell centre, is the developed
         shedding flow's (measured: the wall-adjacent speed peaks at ~1.2 U at Re 100-200),
         so a run keeps one dt from the start; the impulsive start's potential flow (2 U on
-        the wall, ignored before the first step) briefly sees 1.6x the target. Default target 0.5: AB2 + QUICK ran stably
-        up to 0.6 in developed flow with 1.0 at the start (CFL_LIMIT stops a run at 1.2).
+        the wall, ignored before the first step) briefly sees 1.6x the target. Default
+        target 0.5: AB2 + QUICK ran stably up to 0.6 in developed flow with 1.0 at the
+        start (CFL_LIMIT stops a run at 1.2).
         """
         g = self.g
         developed = DEVELOPED_WALL_SPEED * abs(self.freestream) / (g.r_c[0] * g.dtheta)
@@ -132,6 +139,11 @@ class NavierStokes:
             zero = np.zeros(g.n_theta)
             rate = max_cfl_rate(self.ur, self.ut, zero, zero, g.dr, g.r_c, g.dtheta)
         return self.cfl_target / max(rate, developed, 1e-12)
+
+    def set_time_step(self, dt: float) -> None:
+        """Factor the viscous operators and the added-mass response for dt ahead of the run."""
+        self._implicit_solvers(dt)
+        self.added_mass(dt)
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
         """One step; the body velocity at t + dt is extrapolated as V + dt a."""
@@ -205,42 +217,33 @@ class NavierStokes:
         vr_f = vx * self._cos_f + vy * self._sin_f
         vt_f = -vx * self._sin_f + vy * self._cos_f
         cfl = dt * max_cfl_rate(self.ur, self.ut, vr_c, vt_c, g.dr, g.r_c, g.dtheta)
-        hr, ht = np.zeros_like(self.ur), np.empty_like(self.ut)
+        hr, ht = np.zeros_like(self.ur), np.empty_like(self.ut)  # rows 0, n_r of hr stay 0
         explicit_terms(self.ur, self.ut, self.ut_wall, self.ut_outer, vr_c, vt_c, vr_f, vt_f,
                        g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta, nu,
                        self.convection == "quick", hr, ht)
+        c1, c2 = 1.0, 0.0  # first step: forward Euler
         if self.dt_prev > 0.0:  # variable-step Adams-Bashforth 2
-            w = dt / self.dt_prev
-            h_r, h_t = (1 + 0.5 * w) * hr - 0.5 * w * self.hr_prev, (1 + 0.5 * w) * ht - 0.5 * w * self.ht_prev
-        else:
-            h_r, h_t = hr, ht
+            c2 = 0.5 * dt / self.dt_prev
+            c1 = 1.0 + c2
         solve_r, solve_t = self._implicit_solvers(dt)
         a = 0.5 * dt * nu
         outer_ur = _flux_balanced(outer_ur, wall_ur, g)
-        # u_r predictor on the interior faces 1..n_r-1
-        lap = apply_operator(self.ur[1:-1], *self._lap_r, self.ur[0], self.ur[-1],
-                             np.empty_like(self.ur[1:-1]))
-        grad_p = (self.p[1:] - self.p[:-1]) / g.delta[1:-1, None]
-        rhs = self.ur[1:-1] + dt * (-h_r[1:-1] - grad_p) + a * lap
-        rhs[0] += a * self._lap_r[0][0] * wall_ur
-        rhs[-1] += a * self._lap_r[2][-1] * outer_ur
+        wall_ut, outer_ut = np.asarray(wall_ut, dtype=float), np.asarray(outer_ut, dtype=float)
+        rhs = predictor_rhs_ur(self.ur, hr, self.hr_prev, self.p, c1, c2, dt, a, *self._lap_r,
+                               g.delta, wall_ur, outer_ur, np.empty((g.n_r - 1, g.n_theta)))
         ur_new = np.empty_like(self.ur)
         ur_new[1:-1] = solve_r.solve(rhs)
         ur_new[0], ur_new[-1] = wall_ur, outer_ur
-        # u_theta predictor
-        lap = apply_operator(self.ut, *self._lap_t, self.ut_wall, self.ut_outer,
-                             np.empty_like(self.ut))
-        grad_p = (self.p - np.roll(self.p, 1, axis=1)) / (g.r_c[:, None] * g.dtheta)
-        rhs = self.ut + dt * (-h_t - grad_p) + a * lap
-        rhs[0] += a * self._lap_t[0][0] * wall_ut
-        rhs[-1] += a * self._lap_t[2][-1] * outer_ut
+        rhs = predictor_rhs_ut(self.ut, ht, self.ht_prev, self.p, c1, c2, dt, a, *self._lap_t,
+                               g.r_c, g.dtheta, self.ut_wall, self.ut_outer, wall_ut, outer_ut,
+                               np.empty_like(self.ut))
         ut_new = solve_t.solve(rhs)
         # projection
         div = divergence(ur_new, ut_new, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(self.p))
         phi = self._poisson.solve(div / dt)
         project(ur_new, ut_new, phi, g.delta, g.r_c, g.dtheta, dt)
         self.ur, self.ut, self.p = ur_new, ut_new, self.p + phi
-        self.ut_wall, self.ut_outer = np.array(wall_ut, dtype=float), np.array(outer_ut, dtype=float)
+        self.ut_wall, self.ut_outer = wall_ut.copy(), outer_ut.copy()
         self.hr_prev, self.ht_prev, self.dt_prev = hr, ht, dt
         self.step_count += 1
         self.last_dt = dt
@@ -314,9 +317,9 @@ def _unit_wall_response(model: NavierStokes, dt: float) -> float:
     g = model.g
     probe = object.__new__(NavierStokes)
     probe.__dict__.update(model.__dict__)
-    probe.ur, probe.ut, probe.p = np.zeros_like(model.ur), np.zeros_like(model.ut), np.zeros_like(model.p)
-    probe.ut_wall, probe.ut_outer = np.zeros(g.n_theta), np.zeros(g.n_theta)
-    probe.hr_prev, probe.ht_prev, probe.dt_prev = np.zeros_like(probe.ur), np.zeros_like(probe.ut), 0.0
+    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
+        setattr(probe, key, np.zeros_like(getattr(model, key)))
+    probe.dt_prev = 0.0
     zero = np.zeros(g.n_theta)
     probe.step_with_boundary(dt, 0.0, 0.0, np.cos(g.theta_c), -np.sin(g.theta_f), zero, zero)
     fx, _ = probe.force(1.0, 0.0)

@@ -108,8 +108,8 @@ def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vr_f, vt_f,
             wl = 0.5 * (ut[j, i - 1] + ut[j, i]) - vt_c[i - 1]
             wr = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
             ql = face_value(wl, ut[j, i - 2], ut[j, i - 1], ut[j, i], ut[j, ip], quick)
-            qr = face_value(wr, ut[j, i - 1], ut[j, i], ut[j, ip], ut[j, ip + 1 if ip < n - 1 else 0],
-                            quick)
+            ipp = ip + 1 if ip < n - 1 else 0
+            qr = face_value(wr, ut[j, i - 1], ut[j, i], ut[j, ip], ut[j, ipp], quick)
             conv += (wr * qr - wl * ql) / (r_c[j] * dth)
             # curvature (Coriolis-like) term, u_r averaged to the u_th point
             urc_l = 0.5 * (ur[j, i - 1] + ur[j + 1, i - 1])
@@ -171,6 +171,7 @@ def vorticity_centres(ur, ut, ut_wall, ut_outer, r_f, r_c, delta, dth, out):
                 for ii in (i, ip):
                     below = r_f[0] * ut_wall[ii] if jj == 0 else r_c[jj - 1] * ut[jj - 1, ii]
                     above = r_f[nr] * ut_outer[ii] if jj == nr else r_c[jj] * ut[jj, ii]
-                    acc += ((above - below) / delta[jj] - (ur[jj, ii] - ur[jj, ii - 1]) / dth) / r_f[jj]
+                    curl = (above - below) / delta[jj] - (ur[jj, ii] - ur[jj, ii - 1]) / dth
+                    acc += curl / r_f[jj]
             out[j, i] = 0.25 * acc
     return out

@@ -82,16 +82,20 @@ class WakeOscillator:
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
         q, ay = self.q, body.ay
-        k1 = self._wake_rhs(q, ay)
-        k2 = self._wake_rhs(q + dt / 2 * k1, ay)
-        k3 = self._wake_rhs(q + dt / 2 * k2, ay)
-        k4 = self._wake_rhs(q + dt * k3, ay)
-        self.q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        with np.errstate(over="ignore", invalid="ignore"):  # reported below, as a divergence
+            k1 = self._wake_rhs(q, ay)
+            k2 = self._wake_rhs(q + dt / 2 * k1, ay)
+            k3 = self._wake_rhs(q + dt / 2 * k2, ay)
+            k4 = self._wake_rhs(q + dt * k3, ay)
+            self.q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         if not np.all(np.isfinite(self.q)):
             from ..errors import DivergenceError
 
+            # CFL has no meaning here: report dt * Omega_f, the oscillator's stability number
             raise DivergenceError(
-                f"wake oscillator diverged at t = {t + dt:.6g} s", t=t + dt, step=-1, cfl=0.0
+                f"wake oscillator state is NaN/Inf (dt * Omega_f = {dt * self.omega_f:.3g}, "
+                "RK4 is stable below 2.8)",
+                t=t + dt, step=-1, cfl=dt * self.omega_f,
             )
         return self._forces(body)
 

@@ -1,0 +1,57 @@
+"""Right-hand sides of the Crank-Nicolson / Adams-Bashforth 2 momentum predictor.
+
+For each velocity component (interior unknowns only),
+
+    rhs = u^n + dt (-(c1 H^n - c2 H^(n-1)) - grad p^(n-1/2)) + a L u^n + a L_b u_b^(n+1)
+
+with a = dt nu / 2, L the separable viscous operator (coefficients lo, mid, hi, eth as in
+vivsim.fluid.poisson) applied with the boundary values of t_n, and L_b u_b^(n+1) the part
+of L u* that involves the known boundary values of t_n+1. One fused loop per component
+instead of a dozen array temporaries.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                     wall_new, outer_new, out):
+    """out[j - 1] for the interior radial faces j = 1..n_r-1; row 0/n_r of ur are the
+    boundary values of t_n."""
+    nr, n = p.shape
+    for j in range(1, nr):
+        k = j - 1
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            lap = (lo[k] * ur[j - 1, i] + mid[k] * ur[j, i] + hi[k] * ur[j + 1, i]
+                   + eth[k] * (ur[j, ip] - 2.0 * ur[j, i] + ur[j, i - 1]))
+            h = c1 * hr[j, i] - c2 * hr_prev[j, i]
+            grad_p = (p[j, i] - p[j - 1, i]) / delta[j]
+            out[k, i] = ur[j, i] + dt * (-h - grad_p) + a * lap
+    for i in range(n):
+        out[0, i] += a * lo[0] * wall_new[i]
+        out[nr - 2, i] += a * hi[nr - 2] * outer_new[i]
+    return out
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
+                     wall_old, outer_old, wall_new, outer_new, out):
+    """out[j] for all u_theta rows; the first/last rows reach the wall/outer boundary."""
+    nr, n = ut.shape
+    for j in range(nr):
+        for i in range(n):
+            ip = i + 1 if i < n - 1 else 0
+            below = ut[j - 1, i] if j > 0 else wall_old[i]
+            above = ut[j + 1, i] if j < nr - 1 else outer_old[i]
+            lap = (lo[j] * below + mid[j] * ut[j, i] + hi[j] * above
+                   + eth[j] * (ut[j, ip] - 2.0 * ut[j, i] + ut[j, i - 1]))
+            h = c1 * ht[j, i] - c2 * ht_prev[j, i]
+            grad_p = (p[j, i] - p[j, i - 1]) / (r_c[j] * dth)
+            out[j, i] = ut[j, i] + dt * (-h - grad_p) + a * lap
+    for i in range(n):
+        out[0, i] += a * lo[0] * wall_new[i]
+        out[nr - 1, i] += a * hi[nr - 1] * outer_new[i]
+    return out
