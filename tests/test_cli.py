@@ -39,3 +39,18 @@ def test_bad_arguments_exit_2(runner, write_scenario, tmp_path):
     assert result.exit_code == 2 and "does not exist" in result.output
     result = runner.invoke(app, ["run", str(path), "--resume", "--out", str(tmp_path)])
     assert result.exit_code == 2 and "no checkpoint" in result.output
+
+
+def test_animate_writes_a_gif_of_a_small_navier_stokes_run(runner, write_scenario, tmp_path):
+    text = WAKE_FREE.replace(
+        "fluid: {model: wake-oscillator}",
+        "fluid: {model: navier-stokes, grid: {n_theta: 48, n_r: 24, r_outer: 10}}",
+    ).replace("end: 40.0", "end: 2.0").replace("fields_every: 0", "fields_every: 0.5")
+    out = tmp_path / "ns.h5"
+    result = runner.invoke(app, ["run", str(write_scenario(text)), "--out", str(out), "-q"])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(app, ["animate", str(out), "--out", str(tmp_path / "w.gif")])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "w.gif").read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+    result = runner.invoke(app, ["animate", str(tmp_path / "ns.h5").replace("ns.h5", "none.h5")])
+    assert result.exit_code == 2

@@ -8,7 +8,7 @@ import pytest
 
 from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion
-from vivsim.fluid.navier_stokes import NavierStokes
+from vivsim.fluid.navier_stokes import DEFAULT_GRID, MIN_GRID, NavierStokes
 from vivsim.fluid.ns_convection import divergence
 
 R1, R2, OMEGA = 0.5, 1.0, 2.0  # Taylor-Couette: inner cylinder at angular speed OMEGA
@@ -111,6 +111,28 @@ def test_outputs_have_documented_shapes():
     assert f["vorticity"].shape == f["pressure"].shape == (32, 20)
     assert g["r"].shape == (20,) and g["theta"].shape == (32,)
     assert s["cells"] == 640 and s["convection"] == "quick" and s["dt"] > 0
+
+
+def test_min_grid_runs_and_coarser_grids_are_rejected():
+    m = NavierStokes(150.0, **MIN_GRID)
+    forces, _ = run_steps(m, 20, oscillate=0.2)
+    assert all(math.isfinite(f.fx) and math.isfinite(f.fy) for f in forces)
+    with pytest.raises(ValueError, match="n_theta"):
+        NavierStokes(150.0, n_theta=MIN_GRID["n_theta"] - 4, n_r=MIN_GRID["n_r"])
+    with pytest.raises(ValueError, match="n_r"):
+        NavierStokes(150.0, n_theta=MIN_GRID["n_theta"], n_r=MIN_GRID["n_r"] - 1)
+    assert DEFAULT_GRID == dict(n_theta=256, n_r=176, r_outer=40.0)
+
+
+def test_central_convection_runs_and_agrees_with_quick_early_on():
+    """Both schemes after 2 D/U from rest on a small grid: the impulsive-start drag is
+    dominated by the resolved pressure field, so they agree within a few per cent."""
+    drag = {}
+    for scheme in ("quick", "central"):
+        m = NavierStokes(100.0, n_theta=64, n_r=40, r_outer=15.0, convection=scheme)
+        forces, _ = run_steps(m, 100, dt=0.02)
+        drag[scheme] = forces[-1].fx
+    assert drag["central"] == pytest.approx(drag["quick"], rel=0.05)
 
 
 def test_too_large_time_step_raises_divergence_error():

@@ -94,7 +94,7 @@ def print_summary(summary: dict, path: Path) -> None:
         ("SSE", "sse"), ("MSE", "mse"), ("RMSE", "rmse"), ("MAE", "mae"),
         ("wall time (s)", "wall_time_s"),
     ]  # fmt: skip
-    table = Table(title=f"summary: {path}", show_header=True)
+    table = Table(title="summary", show_header=True)
     table.add_column("quantity")
     table.add_column("value", justify="right")
     for label, key in rows:

@@ -125,15 +125,16 @@ class NavierStokes:
     def stable_dt(self) -> float:
         """cfl_target / (CFL per unit dt): the larger of the current field's and an estimate.
 
-        The estimate, 1.25 U / (r dtheta) at the first cell centre, is the developed
-        shedding flow's (measured: the wall-adjacent speed peaks at ~1.2 U at Re 100-200),
-        so a run keeps one dt from the start; the impulsive start's potential flow (2 U on
+        The estimate, 1.25 U / (smallest cell side; r dtheta at the wall on the default
+        grid), is the developed shedding flow's (measured: the wall-adjacent speed peaks
+        at ~1.2 U at Re 100-200), so a run keeps one dt from the start; the impulsive start's potential flow (2 U on
         the wall, ignored before the first step) briefly sees 1.6x the target. Default
         target 0.5: AB2 + QUICK ran stably up to 0.6 in developed flow with 1.0 at the
         start (CFL_LIMIT stops a run at 1.2).
         """
         g = self.g
-        developed = DEVELOPED_WALL_SPEED * abs(self.freestream) / (g.r_c[0] * g.dtheta)
+        cell = np.minimum(g.dr, g.r_c * g.dtheta).min()  # r dtheta at the wall by default
+        developed = DEVELOPED_WALL_SPEED * abs(self.freestream) / cell
         rate = 0.0
         if self.step_count > 0:  # the initial field is the artificial impulsive start
             zero = np.zeros(g.n_theta)
@@ -214,11 +215,10 @@ class NavierStokes:
         g, nu = self.g, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
         vt_c = -vx * self._sin_c + vy * self._cos_c
-        vr_f = vx * self._cos_f + vy * self._sin_f
         vt_f = -vx * self._sin_f + vy * self._cos_f
         cfl = dt * max_cfl_rate(self.ur, self.ut, vr_c, vt_c, g.dr, g.r_c, g.dtheta)
         hr, ht = np.zeros_like(self.ur), np.empty_like(self.ut)  # rows 0, n_r of hr stay 0
-        explicit_terms(self.ur, self.ut, self.ut_wall, self.ut_outer, vr_c, vt_c, vr_f, vt_f,
+        explicit_terms(self.ur, self.ut, self.ut_wall, self.ut_outer, vr_c, vt_c, vt_f,
                        g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta, nu,
                        self.convection == "quick", hr, ht)
         c1, c2 = 1.0, 0.0  # first step: forward Euler

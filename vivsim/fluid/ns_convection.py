@@ -20,6 +20,7 @@ value interpolated by QUICK (upwind-biased quadratic, Leonard 1979) or linearly
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 
@@ -37,84 +38,105 @@ def face_value(f, um, uc, ud, up, quick):
     return lin - 0.125 * curv
 
 
+@njit(cache=True)
+def pad_theta(a):
+    """Copy of a (rows, n) with two periodic ghost columns on each side."""
+    m, n = a.shape
+    out = np.empty((m, n + 4))
+    for j in range(m):
+        for i in range(n + 4):
+            out[j, i] = a[j, (i - 2) % n]
+    return out
+
+
+@njit(cache=True)
+def pad_theta_1d(a):
+    n = a.size
+    out = np.empty(n + 4)
+    for i in range(n + 4):
+        out[i] = a[(i - 2) % n]
+    return out
+
+
 @njit(cache=True, fastmath=True, error_model="numpy")
-def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vr_f, vt_f,
+def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vt_f,
                    r_f, r_c, r_m, dr, delta, dth, nu, quick, hr, ht):
     """hr, ht <- (w.grad)u - nu * (vector-Laplacian coupling) for u_r (interior faces) and u_th.
 
     ur (n_r+1, n), ut (n_r, n); ut_wall/ut_outer: u_th on the wall / outer boundary;
-    vr_c, vt_c: mesh velocity components at theta_c, vr_f, vt_f at theta_f.
+    vr_c, vt_c: mesh velocity components at theta_c, vt_f at theta_f.
     hr has the shape of ur (rows 0 and n_r unused), ht that of ut.
     """
     nr, n = ut.shape
+    # periodic copies with two ghost columns each side: no index wrapping in the loops
+    U, T = pad_theta(ur), pad_theta(ut)
+    VRC, VTC, VTF = pad_theta_1d(vr_c), pad_theta_1d(vt_c), pad_theta_1d(vt_f)
     # ---- u_r control volumes: faces j = 1..nr-1, spanning r_c[j-1]..r_c[j], theta_f[i]..[i+1]
     for j in range(1, nr):
         g = (r_f[j] - r_c[j - 1]) / delta[j]
         for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
-            ipp = ip + 1 if ip < n - 1 else 0
+            c = i + 2  # column in the padded copies
             # radial fluxes r w_r at the cell centres above (j) and below (j - 1)
-            fa = 0.5 * (r_f[j] * (ur[j, i] - vr_c[i]) + r_f[j + 1] * (ur[j + 1, i] - vr_c[i]))
-            fb = 0.5 * (r_f[j - 1] * (ur[j - 1, i] - vr_c[i]) + r_f[j] * (ur[j, i] - vr_c[i]))
+            fa = 0.5 * (r_f[j] * (U[j, c] - VRC[c]) + r_f[j + 1] * (U[j + 1, c] - VRC[c]))
+            fb = 0.5 * (r_f[j - 1] * (U[j - 1, c] - VRC[c]) + r_f[j] * (U[j, c] - VRC[c]))
             # value at centre j (between faces j, j+1): need j-1 and j+2 for QUICK
             if quick and j + 2 <= nr:
-                qa = face_value(fa, ur[j - 1, i], ur[j, i], ur[j + 1, i], ur[j + 2, i], True)
+                qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], U[j + 2, c], True)
             elif quick and fa >= 0.0:
-                qa = face_value(fa, ur[j - 1, i], ur[j, i], ur[j + 1, i], 0.0, True)
+                qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], 0.0, True)
             else:
-                qa = 0.5 * (ur[j, i] + ur[j + 1, i])
+                qa = 0.5 * (U[j, c] + U[j + 1, c])
             if quick and j >= 2:
-                qb = face_value(fb, ur[j - 2, i], ur[j - 1, i], ur[j, i], ur[j + 1, i], True)
+                qb = face_value(fb, U[j - 2, c], U[j - 1, c], U[j, c], U[j + 1, c], True)
             elif quick and fb < 0.0:
-                qb = face_value(fb, 0.0, ur[j - 1, i], ur[j, i], ur[j + 1, i], True)
+                qb = face_value(fb, 0.0, U[j - 1, c], U[j, c], U[j + 1, c], True)
             else:
-                qb = 0.5 * (ur[j - 1, i] + ur[j, i])
+                qb = 0.5 * (U[j - 1, c] + U[j, c])
             conv = (fa * qa - fb * qb) / (r_m[j] * delta[j])
             # angular faces theta_f[i] (left) and theta_f[i+1] (right), u_th interpolated to r_f[j]
-            utl = ut[j - 1, i] + g * (ut[j, i] - ut[j - 1, i])
-            utr = ut[j - 1, ip] + g * (ut[j, ip] - ut[j - 1, ip])
-            wl = utl - vt_f[i]
-            wr = utr - vt_f[ip]
-            ql = face_value(wl, ur[j, i - 2], ur[j, i - 1], ur[j, i], ur[j, ip], quick)
-            qr = face_value(wr, ur[j, i - 1], ur[j, i], ur[j, ip], ur[j, ipp], quick)
+            utl = T[j - 1, c] + g * (T[j, c] - T[j - 1, c])
+            utr = T[j - 1, c + 1] + g * (T[j, c + 1] - T[j - 1, c + 1])
+            wl = utl - VTF[c]
+            wr = utr - VTF[c + 1]
+            ql = face_value(wl, U[j, c - 2], U[j, c - 1], U[j, c], U[j, c + 1], quick)
+            qr = face_value(wr, U[j, c - 1], U[j, c], U[j, c + 1], U[j, c + 2], quick)
             conv += (wr * qr - wl * ql) / (r_m[j] * dth)
             # curvature (centrifugal) term
             utc = 0.5 * (utl + utr)
-            conv -= (utc - vt_c[i]) * utc / r_f[j]
+            conv -= (utc - VTC[c]) * utc / r_f[j]
             # viscous coupling -(2/r^2) du_th/dth, moved to the explicit side
             coupling = -2.0 * (utr - utl) / (dth * r_f[j] ** 2)
             hr[j, i] = conv - nu * coupling
     # ---- u_th control volumes: r_f[j]..r_f[j+1], theta_c[i-1]..theta_c[i]
     for j in range(nr):
         for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
+            c = i + 2
             # radial fluxes r w_r at faces j (below) and j+1 (above), averaged in theta
-            fb = 0.5 * r_f[j] * (ur[j, i - 1] - vr_c[i - 1] + ur[j, i] - vr_c[i])
-            fa = 0.5 * r_f[j + 1] * (ur[j + 1, i - 1] - vr_c[i - 1] + ur[j + 1, i] - vr_c[i])
+            fb = 0.5 * r_f[j] * (U[j, c - 1] - VRC[c - 1] + U[j, c] - VRC[c])
+            fa = 0.5 * r_f[j + 1] * (U[j + 1, c - 1] - VRC[c - 1] + U[j + 1, c] - VRC[c])
             if j == 0:
                 qb = ut_wall[i]
             elif quick and j >= 2 and j + 1 < nr:
-                qb = face_value(fb, ut[j - 2, i], ut[j - 1, i], ut[j, i], ut[j + 1, i], True)
+                qb = face_value(fb, T[j - 2, c], T[j - 1, c], T[j, c], T[j + 1, c], True)
             else:
-                qb = ut[j - 1, i] + (r_f[j] - r_c[j - 1]) / delta[j] * (ut[j, i] - ut[j - 1, i])
+                qb = T[j - 1, c] + (r_f[j] - r_c[j - 1]) / delta[j] * (T[j, c] - T[j - 1, c])
             if j == nr - 1:
                 qa = ut_outer[i]
             elif quick and j >= 1 and j + 2 < nr:
-                qa = face_value(fa, ut[j - 1, i], ut[j, i], ut[j + 1, i], ut[j + 2, i], True)
+                qa = face_value(fa, T[j - 1, c], T[j, c], T[j + 1, c], T[j + 2, c], True)
             else:
-                qa = ut[j, i] + (r_f[j + 1] - r_c[j]) / delta[j + 1] * (ut[j + 1, i] - ut[j, i])
+                qa = T[j, c] + (r_f[j + 1] - r_c[j]) / delta[j + 1] * (T[j + 1, c] - T[j, c])
             conv = (fa * qa - fb * qb) / (r_c[j] * dr[j])
             # angular fluxes at the cell centres theta_c[i-1] (left) and theta_c[i] (right)
-            wl = 0.5 * (ut[j, i - 1] + ut[j, i]) - vt_c[i - 1]
-            wr = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
-            ql = face_value(wl, ut[j, i - 2], ut[j, i - 1], ut[j, i], ut[j, ip], quick)
-            ipp = ip + 1 if ip < n - 1 else 0
-            qr = face_value(wr, ut[j, i - 1], ut[j, i], ut[j, ip], ut[j, ipp], quick)
+            wl = 0.5 * (T[j, c - 1] + T[j, c]) - VTC[c - 1]
+            wr = 0.5 * (T[j, c] + T[j, c + 1]) - VTC[c]
+            ql = face_value(wl, T[j, c - 2], T[j, c - 1], T[j, c], T[j, c + 1], quick)
+            qr = face_value(wr, T[j, c - 1], T[j, c], T[j, c + 1], T[j, c + 2], quick)
             conv += (wr * qr - wl * ql) / (r_c[j] * dth)
             # curvature (Coriolis-like) term, u_r averaged to the u_th point
-            urc_l = 0.5 * (ur[j, i - 1] + ur[j + 1, i - 1])
-            urc_r = 0.5 * (ur[j, i] + ur[j + 1, i])
-            conv += (ut[j, i] - vt_f[i]) * 0.5 * (urc_l + urc_r) / r_c[j]
+            urc_l = 0.5 * (U[j, c - 1] + U[j + 1, c - 1])
+            urc_r = 0.5 * (U[j, c] + U[j + 1, c])
+            conv += (T[j, c] - VTF[c]) * 0.5 * (urc_l + urc_r) / r_c[j]
             coupling = 2.0 * (urc_r - urc_l) / (dth * r_c[j] ** 2)
             ht[j, i] = conv - nu * coupling
 

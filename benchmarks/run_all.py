@@ -1,0 +1,88 @@
+"""`make bench`: every benchmark, results written to benchmarks/RESULTS.md.
+
+    python benchmarks/run_all.py [--quick] [--skip-sweep]
+
+Sections: the machine; the Navier-Stokes solver (bench_navier_stokes.py bench: cells,
+dt, cell-updates/s, wall s per simulated s, cold-cache compile, warm start-up, peak
+memory); the wake-oscillator model; the coupled runs (one 200 s free-vibration run on the
+default grid and the Ur 3..9 sweep with --jobs 2, from bench_coupled.py).
+Setup, warm-up (compilation) and run time are reported separately.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+
+
+def machine() -> str:
+    import numba
+    import numpy
+    import scipy
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return (
+        f"- date: {datetime.datetime.now().isoformat(timespec='seconds')}\n"
+        f"- CPU: {cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, "
+        f"numpy {numpy.__version__}, scipy {scipy.__version__}, numba {numba.__version__}\n"
+    )
+
+
+def run(cmd: list[str], timeout: float) -> str:
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    try:
+        res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)
+    except subprocess.TimeoutExpired:
+        return f"(timed out after {timeout:.0f} s: {' '.join(cmd)})\n"
+    out = res.stdout.strip()
+    if res.returncode != 0:
+        out += f"\n(exit {res.returncode}) {res.stderr.strip()[-2000:]}"
+    return out + "\n"
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true", help="short runs only")
+    ap.add_argument("--skip-sweep", action="store_true", help="no 13-point sweep")
+    args = ap.parse_args(argv)
+    py = sys.executable
+    parts = ["# vivsim benchmarks\n", "Produced by `make bench` (`python benchmarks/run_all.py`).\n",
+             "## Machine\n", machine()]
+    ns = [py, "benchmarks/bench_navier_stokes.py", "bench"]
+    parts += ["\n## Navier-Stokes solver, default grid (one core)\n",
+              f"`{' '.join(ns[1:])}`\n\n```\n", run(ns, 1800), "```\n"]
+    parts += ["\n## Wake oscillator and the structure/controller loop\n",
+              run([py, "benchmarks/bench_wake.py"], 600)]
+    coupled = [py, "benchmarks/bench_coupled.py"]
+    if args.quick:
+        coupled.append("--quick")
+    if args.skip_sweep or args.quick:
+        coupled.append("--skip-sweep")
+    parts += ["\n## Coupled fluid-structure runs\n", run(coupled, 6 * 3600)]
+    extra = HERE / "NS_RESULTS.md"
+    if extra.exists():
+        parts += ["\n---\n\n", extra.read_text()]
+    text = "".join(parts)
+    tmp = HERE / "RESULTS.md.tmp"
+    tmp.write_text(text)
+    os.replace(tmp, HERE / "RESULTS.md")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
