@@ -7,19 +7,18 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.fluid.base import BodyMotion, FluidForces
-from vivsim.structure import Axis, Structure
+from vivsim.structure import Axis, HeldForce, Structure
 
 MASS, K = 1.571, 2.48  # the paper's cylinder
 OMEGA = math.sqrt(K / MASS)
-NO_FORCE = FluidForces(0.0, 0.0)
+NO_FORCE = HeldForce.constant(0.0, 0.0)
 
 
 def integrate(structure, q0, dt, t_end, forces=NO_FORCE):
     q, z = np.array(q0, float), np.zeros(0)
     n = round(t_end / dt)
     for k in range(n):
-        q, z, _ = structure.advance(k * dt, dt, q, z, forces, BodyMotion(), 0.0)
+        q, z, _ = structure.advance(k * dt, dt, q, z, forces, 0.0)
     return q
 
 
@@ -65,7 +64,7 @@ def test_observed_order_is_four():
 def test_constant_force_static_deflection_and_locked_axis():
     """A held force F on an undamped axis: y = F/K (1 - cos w t); the x axis is not free."""
     s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
-    f = FluidForces(fx=1.0, fy=0.3)
+    f = HeldForce.constant(1.0, 0.3)
     t_end = 7.0
     x, y, vx, vy = integrate(s, [0, 0, 0, 0], 0.01, t_end, f)
     assert x == 0.0 and vx == 0.0
@@ -73,16 +72,18 @@ def test_constant_force_static_deflection_and_locked_axis():
 
 
 def test_implicit_added_mass_lowers_the_frequency():
-    """With m_a reported by the fluid, the axis oscillates at sqrt(K / (m + m_a))."""
-    m_a = 0.785
-    s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
-    q, z, dt = np.array([0, 0.1, 0, 0.0]), np.zeros(0), 0.01
-    a = 0.0
-    w = math.sqrt(K / (MASS + m_a))
-    for k in range(round(10.0 / dt)):
-        # the fluid's added-mass force -m_a a, evaluated at the acceleration it assumed
-        forces = FluidForces(-m_a * a, -m_a * a, added_mass=m_a)
-        body = BodyMotion(ax=a, ay=a)
-        q, z, v = s.advance(k * dt, dt, q, z, forces, body, 0.0)
-        a = v.ay
-    assert q[1] == pytest.approx(0.1 * math.cos(w * 10.0), abs=1e-8)
+    """A fluid force -m_a a (pure added mass: G = F + m_a a* = 0) treated implicitly: the axis
+    oscillates at sqrt(K / (m + m_a)), stably even for m_a = 10 m (m* = 0.1)."""
+    for m_a in (0.785, 15.71):
+        s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
+        y = integrate(s, [0, 0.1, 0, 0.0], 0.01, 10.0, HeldForce.constant(0.0, 0.0, m_a))[1]
+        assert y == pytest.approx(0.1 * math.cos(math.sqrt(K / (MASS + m_a)) * 10.0), abs=1e-8)
+
+
+def test_linear_force_ramp_is_integrated_exactly():
+    """G(t) = F1 t / T over one fluid step of length T: exact y for a ramp load (from rest)."""
+    s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0), substeps=50)
+    T, F1 = 2.0, 0.4
+    y = integrate(s, [0, 0, 0, 0], T, T, HeldForce(0.0, 0.0, 0.0, F1))[1]
+    exact = F1 / (K * T) * (T - math.sin(OMEGA * T) / OMEGA)
+    assert y == pytest.approx(exact, rel=1e-7)

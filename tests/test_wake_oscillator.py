@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 import pytest
 
 from vivsim.scenario import load_text, with_overrides
@@ -62,3 +64,28 @@ def test_added_mass_frequency_in_still_fluid():
         }
     )
     assert s["f_y/f_n"] == pytest.approx(math.sqrt(2 / 3), rel=0.01)
+
+
+def _y_history(dt: float, mass_ratio: float, end: float = 30.0):
+    text = BASE.replace("{model: wake-oscillator}", f"{{model: wake-oscillator, dt: {dt}}}")
+    text = text.replace("dof: [y], mass_ratio: 2.0", f"dof: [x, y], mass_ratio: {mass_ratio}")
+    text = text.replace("sample_every: 0.1", "sample_every: 0.08")
+    sim = Simulation(with_overrides(load_text(text), **{"time.end": end,
+                                                        "structure.initial.y": 0.1}))
+    sim.run()
+    return sim.timeseries()["y"]
+
+
+def test_coupled_time_step_convergence_is_second_order():
+    """Staggered wake/structure coupling with extrapolated body motion and a linear force
+    over the step: observed order >= 1.8 in dt for y(t) over 30 s (six periods), m* = 1."""
+    y1, y2, y3 = (_y_history(dt, 1.0) for dt in (0.04, 0.02, 0.01))
+    order = math.log2(np.max(np.abs(y1 - y2)) / np.max(np.abs(y2 - y3)))
+    assert order >= 1.8, order
+
+
+def test_stable_at_low_mass_ratio():
+    """Implicit added mass: m* = 0.25 (C_M / m* = 4, where an explicit exchange diverges)
+    runs and saturates at a bounded amplitude."""
+    y = _y_history(0.02, 0.25, end=150.0)
+    assert np.all(np.isfinite(y)) and 0.05 < np.max(np.abs(y)) < 2.0

@@ -23,7 +23,7 @@ from . import __version__
 from .errors import DivergenceError, ScenarioError
 from .fluid import BodyMotion, FluidForces, make_fluid_model
 from .scenario import Derived, LoadedScenario, derive
-from .structure import Axis, StageValues, Structure
+from .structure import Axis, HeldForce, StageValues, Structure
 from .units import FORCE_SCALE
 
 
@@ -90,6 +90,7 @@ class Simulation:
         self.sampler = Sampler(names=tuple(_sample_names()))
         self.neurons = s.controller.network.neurons if _is_nn(s) else 0
         self.wall_time = 0.0
+        self._have_initial_force = False
 
     # ------------------------------------------------------------------ state
 
@@ -140,9 +141,15 @@ class Simulation:
                 f"CFL = {cfl:.3g} ({exc})",
                 t=t + dt, step=self.step_index + 1, cfl=cfl,
             ) from None  # fmt: skip
-        q, z, values = self.structure.advance(t, dt, self.q, self.z, raw, assumed, measured_lift)
-        # Force at the true end-of-step acceleration (the added-mass part was implicit).
         m_a = raw.added_mass
+        g_end = (raw.fx + m_a * assumed.ax, raw.fy + m_a * assumed.ay)
+        if self.step_index == 0 and not self._have_initial_force:
+            g_start = g_end  # no force at t = 0 (impulsive start): hold the new one
+        else:  # the true force at t, with its added-mass part taken out again
+            g_start = (self.forces.fx + m_a * assumed.ax, self.forces.fy + m_a * assumed.ay)
+        force = HeldForce(*g_start, *g_end, added_mass=m_a)
+        q, z, values = self.structure.advance(t, dt, self.q, self.z, force, measured_lift)
+        # Force at the true end-of-step acceleration (the added-mass part was implicit).
         self.forces = FluidForces(
             fx=raw.fx + m_a * (assumed.ax - values.ax),
             fy=raw.fy + m_a * (assumed.ay - values.ay),
@@ -152,6 +159,20 @@ class Simulation:
         self.q, self.z, self.values = q, z, values
         self.step_index += 1
         self._check_finite()
+
+    def _initial_acceleration(self) -> None:
+        """Consistent a(0) and F(0) where the model knows its force at t = 0 (the wake
+        oscillator); a CFD impulsive start has none, and the first step holds its force."""
+        initial = getattr(self.fluid, "initial_force", None)
+        force = initial(self.body()) if initial is not None else None
+        if force is None:
+            return
+        m_a = force.added_mass
+        held = HeldForce.constant(force.fx, force.fy, m_a)  # body.a = 0: F is G here
+        _, _, values = self.structure._rhs(0.0, self.q, self.z, held, 0.0)
+        self.values = values
+        self.forces = FluidForces(force.fx - m_a * values.ax, force.fy - m_a * values.ay, m_a)
+        self._have_initial_force = True
 
     def _check_finite(self) -> None:
         f = self.forces
@@ -183,6 +204,7 @@ class Simulation:
         """Advance to `end` (default: time.end), sampling into the writer."""
         n_end = self.n_steps if end is None else min(self.n_steps, round(end / self.dt))
         if self.step_index == 0:
+            self._initial_acceleration()
             self.record(writer)
             self._snapshot(writer)
         start = _time.perf_counter()

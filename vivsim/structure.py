@@ -3,16 +3,17 @@
     m x'' = f_D - c_x x' - K_x x
     m y'' = f_L - c_y y' - K_y y + u + m Delta(t, y, u)
 
-integrated over one fluid step with the fluid force held (zero-order hold) by classical
-RK4 with `substeps` sub-steps. The controller is part of the right-hand side: it is
+integrated over one fluid step by classical RK4 with `substeps` sub-steps, the fluid force
+varying linearly in time between its values at the two ends of the step (`HeldForce`:
+second order, where a zero-order hold would be first order). The controller is part of the right-hand side: it is
 evaluated at every RK stage and its state z (network weights, estimator) is integrated
 together with the body, so its continuous dynamics are not frozen at the fluid step.
 
 Added mass is treated implicitly: the fluid model reports the force F it computed for an
 assumed acceleration a* and its sensitivity m_a = -dF/da, so the force at the true
-acceleration is F + m_a (a* - a), and the axis equation becomes
-(m + m_a) a = F + m_a a* - c v - K q + ... . This removes the classic instability of
-explicit staggered coupling at low mass ratio.
+acceleration is F + m_a (a* - a) = G - m_a a with G = F + m_a a* independent of a, and the
+axis equation becomes (m + m_a) a = G - c v - K q + ... . This removes the classic
+instability of explicit staggered coupling at low mass ratio.
 """
 
 from __future__ import annotations
@@ -22,7 +23,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .control.base import Controller
-from .fluid.base import BodyMotion, FluidForces
 
 
 @dataclass(frozen=True)
@@ -30,6 +30,26 @@ class Axis:
     free: bool
     stiffness: float
     damping: float
+
+
+@dataclass(frozen=True)
+class HeldForce:
+    """The fluid force over one step: G = F + m_a a* (its acceleration-free part) at the
+    step's start (gx0, gy0) and end (gx1, gy1), linear in between; m_a is implicit."""
+
+    gx0: float
+    gy0: float
+    gx1: float
+    gy1: float
+    added_mass: float = 0.0
+
+    @classmethod
+    def constant(cls, gx: float, gy: float, added_mass: float = 0.0) -> HeldForce:
+        return cls(gx, gy, gx, gy, added_mass)
+
+    def at(self, s: float) -> tuple[float, float]:
+        """G at the fraction s in [0, 1] of the step."""
+        return self.gx0 + s * (self.gx1 - self.gx0), self.gy0 + s * (self.gy1 - self.gy0)
 
 
 @dataclass(frozen=True)
@@ -65,9 +85,10 @@ class Structure:
 
     # -- the right-hand side -------------------------------------------------------------
 
-    def _rhs(self, t, q, z, forces: FluidForces, assumed: BodyMotion):
+    def _rhs(self, t, q, z, force: HeldForce, s: float):
         x, y, vx, vy = q
-        m_a = forces.added_mass
+        m_a = force.added_mass
+        gx, gy = force.at(s)
         u = delta_hat = 0.0
         dz = np.zeros_like(z)
         if self.controller_active:
@@ -76,10 +97,9 @@ class Structure:
         delta = self.uncertainty.delta(t, y, u) if self.uncertainty is not None else 0.0
         ax = ay = 0.0
         if self.x_axis.free:
-            fx = forces.fx + m_a * assumed.ax
-            ax = (fx - self.x_axis.damping * vx - self.x_axis.stiffness * x) / (self.mass + m_a)
+            ax = (gx - self.x_axis.damping * vx - self.x_axis.stiffness * x) / (self.mass + m_a)
         if self.y_axis.free:
-            fy = forces.fy + m_a * assumed.ay + u + self.mass * delta
+            fy = gy + u + self.mass * delta
             ay = (fy - self.y_axis.damping * vy - self.y_axis.stiffness * y) / (self.mass + m_a)
         dq = np.array([vx if self.x_axis.free else 0.0, vy if self.y_axis.free else 0.0, ax, ay])
         return dq, dz, StageValues(u, delta, delta_hat, ax, ay)
@@ -92,8 +112,7 @@ class Structure:
         dt: float,
         q: np.ndarray,
         z: np.ndarray,
-        forces: FluidForces,
-        assumed: BodyMotion,
+        force: HeldForce,
         lift: float,
     ) -> tuple[np.ndarray, np.ndarray, StageValues]:
         """Advance state q = [x, y, vx, vy] and controller state z from t to t + dt.
@@ -103,21 +122,22 @@ class Structure:
         """
         if self.controller_active:
             self.controller.begin_step(t, q[1], q[3], lift, z)
-        h = dt / self.substeps
-        for k in range(self.substeps):
-            tk = t + k * h
-            q, z = _rk4(self._rhs, tk, h, q, z, forces, assumed)
-        _, _, values = self._rhs(t + dt, q, z, forces, assumed)
+        n = self.substeps
+        h = dt / n
+        for k in range(n):
+            q, z = _rk4(self._rhs, t + k * h, h, k / n, 1.0 / n, q, z, force)
+        _, _, values = self._rhs(t + dt, q, z, force, 1.0)
         if self.controller_active:
             self.controller.end_step(values.u)
         return q, z, values
 
 
-def _rk4(rhs, t, h, q, z, forces, assumed):
-    k1q, k1z, _ = rhs(t, q, z, forces, assumed)
-    k2q, k2z, _ = rhs(t + h / 2, q + h / 2 * k1q, z + h / 2 * k1z, forces, assumed)
-    k3q, k3z, _ = rhs(t + h / 2, q + h / 2 * k2q, z + h / 2 * k2z, forces, assumed)
-    k4q, k4z, _ = rhs(t + h, q + h * k3q, z + h * k3z, forces, assumed)
+def _rk4(rhs, t, h, s, ds, q, z, force):
+    """One classical RK4 step of length h; s, ds locate it as a fraction of the fluid step."""
+    k1q, k1z, _ = rhs(t, q, z, force, s)
+    k2q, k2z, _ = rhs(t + h / 2, q + h / 2 * k1q, z + h / 2 * k1z, force, s + ds / 2)
+    k3q, k3z, _ = rhs(t + h / 2, q + h / 2 * k2q, z + h / 2 * k2z, force, s + ds / 2)
+    k4q, k4z, _ = rhs(t + h, q + h * k3q, z + h * k3z, force, s + ds)
     q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
     z = z + h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z)
     return q, z

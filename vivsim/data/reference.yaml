@@ -17,6 +17,14 @@ paper:
     nn-composite: {sse: 0.2406, mse: 0.0005, rmse: 0.0219, mae: 0.0060}
     smc: {sse: 0.5345, mse: 0.0011, rmse: 0.0327, mae: 0.0221}
     difference_percent: {sse: 54.9, mse: 54.5, rmse: 33.0, mae: 72.9}
+  # Section 'Evaluation of the FSI Model': free vibration 'reaching a steady level after
+  # approximately 80 seconds'.
+  free_saturation_time: 80.0
+  # Section 'Evaluation of the Controller' (no uncertainty): composite learning 'achieves smooth
+  # convergence to zero within 2 seconds', simple learning converges 'after approximately 10 s'.
+  convergence_time: {nn-composite: 2.0, nn-simple: 10.0}
+  # Same section, figure 'SMC compare': the NN controller gives 'nearly 80% more suppression'.
+  smc_comparison: {more_suppression_percent: 80}
 verma2022:
   citation: >-
     Verma et al. (2022), three-dimensional / 2-DOF VIV at Re 150, as quoted in the paper's

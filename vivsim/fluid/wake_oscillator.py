@@ -25,7 +25,8 @@ controller development and tests; it does not replace the Navier-Stokes solver.
 
 The added-mass part is returned as `FluidForces.added_mass` for the structure's implicit
 treatment; the wake state (q, q') is advanced by RK4 over the fluid step with the body
-acceleration held at its value at the start of the step (staggered coupling).
+acceleration extrapolated linearly from the last two steps, and the force at the step's
+end uses the body velocity extrapolated to it (staggered coupling, second order in dt).
 """
 
 from __future__ import annotations
@@ -60,33 +61,43 @@ class WakeOscillator:
         self.omega_f = 2 * math.pi * strouhal * FREESTREAM_VELOCITY / DIAMETER
         # q0 = 2 is the limit cycle of the uncoupled oscillator: the fixed cylinder's C_L0.
         self.q = np.array([q0, 0.0])
+        self.previous_ay = math.nan  # body acceleration at the last step's start (extrapolation)
 
     def stable_dt(self) -> float:
         return 2 * math.pi / self.omega_f / STEPS_PER_PERIOD
 
     def _wake_rhs(self, q: np.ndarray, ay: float) -> np.ndarray:
+        """(q', q'') of the van der Pol wake forced by the body's acceleration ay."""
         w, e = self.omega_f, self.epsilon
         return np.array(
             [q[1], -e * w * (q[0] ** 2 - 1) * q[1] - w**2 * q[0] + self.A / DIAMETER * ay]
         )
 
-    def _forces(self, body: BodyMotion) -> FluidForces:
-        u_rel_x = FREESTREAM_VELOCITY - body.vx
-        speed = math.hypot(u_rel_x, body.vy)
+    def _forces(self, body: BodyMotion, dt: float) -> FluidForces:
+        """Force at the end of the step, the body velocity extrapolated to it."""
+        vx, vy = body.vx + dt * body.ax, body.vy + dt * body.ay
+        u_rel_x = FREESTREAM_VELOCITY - vx
+        speed = math.hypot(u_rel_x, vy)
         m_a = self.cm * DISPLACED_MASS
         vortex_lift = 0.25 * DENSITY * FREESTREAM_VELOCITY**2 * DIAMETER * self.cl0 * self.q[0]
-        fluid_damping = self.stall * self.omega_f * DENSITY * DIAMETER**2 * body.vy
+        fluid_damping = self.stall * self.omega_f * DENSITY * DIAMETER**2 * vy
         fx = 0.5 * DENSITY * DIAMETER * self.cd0 * speed * u_rel_x - m_a * body.ax
         fy = vortex_lift - fluid_damping - m_a * body.ay
         return FluidForces(fx=fx, fy=fy, added_mass=m_a)
 
+    def initial_force(self, body: BodyMotion) -> FluidForces:
+        """The force at t = 0 for the initial body state (known here, unlike a CFD start)."""
+        return self._forces(body, 0.0)
+
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
-        q, ay = self.q, body.ay
+        q, a0 = self.q, body.ay
+        slope = 0.0 if math.isnan(self.previous_ay) else a0 - self.previous_ay  # per step
+        self.previous_ay = a0
         with np.errstate(over="ignore", invalid="ignore"):  # reported below, as a divergence
-            k1 = self._wake_rhs(q, ay)
-            k2 = self._wake_rhs(q + dt / 2 * k1, ay)
-            k3 = self._wake_rhs(q + dt / 2 * k2, ay)
-            k4 = self._wake_rhs(q + dt * k3, ay)
+            k1 = self._wake_rhs(q, a0)
+            k2 = self._wake_rhs(q + dt / 2 * k1, a0 + 0.5 * slope)
+            k3 = self._wake_rhs(q + dt / 2 * k2, a0 + 0.5 * slope)
+            k4 = self._wake_rhs(q + dt * k3, a0 + slope)
             self.q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         if not np.all(np.isfinite(self.q)):
             from ..errors import DivergenceError
@@ -97,13 +108,14 @@ class WakeOscillator:
                 "RK4 is stable below 2.8)",
                 t=t + dt, step=-1, cfl=dt * self.omega_f,
             )
-        return self._forces(body)
+        return self._forces(body, dt)
 
     def state(self) -> dict[str, np.ndarray]:
-        return {"q": self.q.copy()}
+        return {"q": self.q.copy(), "previous_ay": np.array(self.previous_ay)}
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         self.q = np.array(state["q"], dtype=float)
+        self.previous_ay = float(state["previous_ay"])
 
     def fields(self):
         return None

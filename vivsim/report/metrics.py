@@ -108,8 +108,8 @@ def estimation_error(ts: dict, start: float) -> dict:
     err = ts["delta_hat"][w] - ts["delta"][w]
     rms_delta = float(np.sqrt(np.mean(ts["delta"][w] ** 2))) if np.any(w) else math.nan
     rms_err = float(np.sqrt(np.mean(err**2))) if np.any(w) else math.nan
-    return {"rms_error": rms_err, "rms_delta": rms_delta,
-            "relative_percent": 100 * rms_err / rms_delta if rms_delta > 0 else math.nan}  # fmt: skip
+    relative = 100 * rms_err / rms_delta if rms_delta > 0 else math.nan
+    return {"rms_error": rms_err, "rms_delta": rms_delta, "relative_percent": relative}
 
 
 def weight_drift(t: np.ndarray, w_hat: np.ndarray, start: float, tail: float = 0.2) -> dict:

@@ -1,0 +1,107 @@
+"""`vivsim report`: every table and figure of SPEC section 5, from the scenarios, cached.
+
+    build_report(target, quick, jobs, scheduler, scenarios, progress) -> target/REPORT.md
+
+Runs go to `target/runs/` through vivsim.sweep.run_many (worker processes or Dask), which
+reuses a file whose scenario hash and solver version match: a second report with nothing
+changed reruns nothing. Tables are written as Markdown into REPORT.md and as CSV beside it,
+figures as PNG (150 dpi). `quick=True` runs coarse, short versions of the same scenarios
+(vivsim.report.runs); `models='wake'` (or VIVSIM_REPORT_MODEL=wake) swaps every scenario to
+the wake-oscillator model, for tests and for a look at the control part in seconds.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import time
+from pathlib import Path
+
+from .. import __version__
+from ..analysis import CONTROLLED_WINDOW_DELAY
+from ..reference import load_reference
+from .context import Context
+from .runs import execute, plan_runs, resolve_mode
+from .sections_control import section4, section5, section6, section7
+from .sections_flow import section1, section2
+from .sections_free import section3
+from .timing import section8
+
+__all__ = ["build_report", "SECTIONS"]
+
+#: the section headings, in order (tests check every one is written)
+SECTIONS = (
+    "## 1. Fixed cylinder at Re = 150",
+    "## 2. Validation sweep: amplitude response at m* = 2.56",
+    "## 3. Free vibration without and with uncertainty",
+    "## 4. Uncertainty estimate and network weights",
+    "## 5. Suppression of the vibration",
+    "## 6. NN composite learning against sliding-mode control",
+    "## 7. Controllability along the controlled runs",
+    "## 8. Run times and the machine",
+)
+
+
+def build_report(
+    target: Path,
+    quick: bool = False,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    scenarios: Path = Path("scenarios"),
+    progress=None,
+    models: str | None = None,
+    urs: list[float] | None = None,
+) -> Path:
+    """Run (or reuse) every run the report needs and write target/REPORT.md; returns its path.
+
+    models: None (each scenario's own fluid model), 'wake' or 'navier-stokes' to swap every
+    scenario to one model; defaults to the VIVSIM_REPORT_MODEL environment variable.
+    urs: the sweep's reduced velocities (default 3..9 step 0.5, quick: whole numbers).
+    """
+    start = time.perf_counter()
+    target = Path(target)
+    target.mkdir(parents=True, exist_ok=True)
+    mode = resolve_mode(quick, models, urs)
+    plan = plan_runs(Path(scenarios), mode)  # all scenarios validated before anything runs
+    runs = execute(plan, target / "runs", jobs, scheduler, progress)
+    ctx = Context(target, plan, runs, mode, load_reference())
+    body = [
+        section1(ctx), section2(ctx), section3(ctx), section4(ctx),
+        section5(ctx), section6(ctx), section7(ctx),
+    ]  # fmt: skip
+    body.append(section8(ctx, time.perf_counter() - start))
+    text = _header(ctx, Path(scenarios)) + "\n" + "\n".join(body)
+    path = target / "REPORT.md"
+    tmp = path.with_name(f"REPORT.md.tmp{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)  # a reader never sees half a report
+    return path
+
+
+def _header(ctx: Context, scenarios: Path) -> str:
+    cite = " ".join(ctx.ref["paper"]["citation"].split())
+    lines = [
+        "# vivsim report: VIV of a spring-mounted cylinder and its active control\n",
+        f"Generated {_dt.datetime.now().strftime('%Y-%m-%d %H:%M')} by vivsim {__version__} "
+        f"from the scenarios in `{scenarios}`; it reproduces {cite}.\n",
+    ]
+    if ctx.mode.label:
+        lines.append(
+            f"> **{ctx.mode.label.upper() if ctx.mode.quick else ctx.mode.label}.** "
+            "Every number and figure below comes from these reduced runs, not from the "
+            "scenarios as written; they show that the pipeline works and the trends, not "
+            "converged values. Run `vivsim report` without `--quick` for the real report.\n"
+        )
+    failed = [r for r in ctx.runs.values() if not r.ok]
+    reused = sum(r.point.reused for r in ctx.runs.values())
+    lines.append(
+        f"{len(ctx.runs)} runs ({reused} reused from `runs/`, {len(failed)} failed). Metric "
+        f"windows (vivsim.analysis): free-vibration y_max is the largest |y| after the "
+        f"amplitude has saturated (95 % of its final envelope), up to the controller's start; a "
+        f"controlled run's y_max is the largest |y| from {CONTROLLED_WINDOW_DELAY:g} s after "
+        f"the controller starts to the end; SSE, MSE, RMSE and MAE are of y against y_d = 0 "
+        f"over [controller start, end]. Lengths are in D = 1 m, times in D/U = 1 s.\n"
+    )
+    for r in failed:
+        lines.append(f"- run `{r.name}` failed: {r.point.error.splitlines()[0][:300]}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,65 @@
+"""What every report section reads (the runs, the reference data) and how it writes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .runs import Mode, Plan, Run
+from .tables import Table
+
+
+@dataclass
+class Context:
+    out: Path
+    plan: Plan
+    runs: dict[str, Run]
+    mode: Mode
+    ref: dict
+    tables: list[Path] = field(default_factory=list)
+    figures: list[Path] = field(default_factory=list)
+
+    def run(self, name: str | None) -> Run | None:
+        """A run that finished and could be read; None otherwise (the section says so)."""
+        r = self.runs.get(name) if name else None
+        return r if r is not None and r.ok else None
+
+    def paper(self, key: str) -> Run | None:
+        return self.run(self.plan.paper.get(key))
+
+    @property
+    def tag(self) -> str:
+        """Prefix of every caption in quick or swapped mode."""
+        if not self.mode.label:
+            return ""
+        parts = (["QUICK MODE"] if self.mode.quick else []) + (
+            [f"{self.mode.model} model"] if self.mode.model else []
+        )
+        return f"**[{', '.join(parts)}]** "
+
+    def table(self, table: Table, caption: str) -> str:
+        self.tables.append(table.write_csv(self.out))
+        n = len(self.tables)
+        return (
+            f"**Table {n}. {table.title}.** {self.tag}{caption}\n\n{table.markdown()}\n\n"
+            f"CSV: [{table.stem}.csv]({table.stem}.csv)\n"
+        )
+
+    def figure(self, path: Path, title: str, caption: str) -> str:
+        self.figures.append(path)
+        n = len(self.figures)
+        return f"![{title}]({path.name})\n\n*Figure {n}. {title}.* {self.tag}{caption}\n"
+
+    def missing(self, *names: str | None) -> str:
+        """A line naming the runs a table or figure needs and did not get."""
+        bad = []
+        for name in names:
+            r = self.runs.get(name) if name else None
+            if r is None:
+                bad.append(f"`{name}` (not planned)")
+            elif not r.ok:
+                bad.append(f"`{name}` ({r.point.error.splitlines()[0][:200] or 'failed'})")
+        return "Not available: the run(s) " + ", ".join(bad) + " did not finish.\n"
+
+    def figure_path(self, stem: str) -> Path:
+        return self.out / f"{stem}.png"

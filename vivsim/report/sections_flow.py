@@ -1,0 +1,214 @@
+"""Report sections 1-3: the fixed cylinder, the validation sweep, free vibration."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..sweep import sweep_table
+from . import figures
+from .context import Context
+from .metrics import grid_spacing, observed_order, percent_difference
+from .tables import Table, fmt, pct
+
+FIXED_KEYS = {"cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude", "strouhal": "St"}
+
+
+def _inputs_note(run) -> str:
+    if run.result.attrs.get("fluid_model") == "wake-oscillator":
+        return (" These runs use the wake-oscillator model, whose C_D0, C_L0 and St are inputs"
+                " (Facchinetti et al. 2004), so this table checks the set-up, not a prediction.")
+    return ""
+
+
+def _versus(value: float, lo: float, hi: float, source: str) -> str:
+    if not math.isfinite(value):
+        return f"vivsim gives no value to compare with {source}"
+    if lo <= value <= hi:
+        return f"{fmt(value)} lies inside {source}'s {lo:g}-{hi:g}"
+    off = pct(percent_difference(value, 0.5 * (lo + hi)))
+    return f"{fmt(value)} is {off} from the middle of {source}'s {lo:g}-{hi:g}"
+
+
+def _closer(run, lit: dict, paper: dict) -> str:
+    """Which of the literature and the paper each of vivsim's values is nearer to."""
+    near = {"literature": [], "paper": []}
+    for key, ref in paper.items():
+        v = run.value(key)
+        if math.isfinite(v):
+            to_lit = abs(v - 0.5 * sum(lit[key]))
+            near["literature" if to_lit <= abs(v - ref) else "paper"].append(FIXED_KEYS[key])
+    parts = [f"{', '.join(v)} nearer the {k}" for k, v in near.items() if v]
+    return f"vivsim's {' and '.join(parts)}." if parts else ""
+
+
+def section1(ctx: Context) -> str:
+    out = ["## 1. Fixed cylinder at Re = 150\n"]
+    fixed = ctx.run(ctx.plan.grids["default"])
+    if fixed is None:
+        return "\n".join(out + [ctx.missing(ctx.plan.grids["default"])])
+    lit, paper = ctx.ref["fixed"]["re150"], ctx.ref["paper"]["fixed_re150"]
+    foam = ctx.ref["openfoam"]["re150"]
+    t = Table("table1_fixed", "Fixed cylinder at Re = 150 against the paper and the literature",
+              {"quantity": "quantity", "run": "run", "vivsim": "vivsim",
+               "paper": "Ilbeigi et al. (2025)", "literature_low": "Qu et al. (2013) low",
+               "literature_high": "Qu et al. (2013) high", "openfoam": "OpenFOAM (reference case)",
+               "vs_literature_percent": "vivsim vs literature mid (%)"})  # fmt: skip
+    paper_values = {"cd_mean": paper["cd_mean"], "cl_amplitude": paper["cl_max"]}
+    for key, name in FIXED_KEYS.items():
+        lo, hi = lit[key]
+        off = percent_difference(fixed.value(key), 0.5 * (lo + hi))
+        t.add(quantity=name, run=fixed.name, vivsim=fixed.value(key),
+              paper=paper_values.get(key, math.nan), literature_low=lo, literature_high=hi,
+              openfoam=foam[key], vs_literature_percent=off)  # fmt: skip
+    st_lit = 0.5 * sum(lit["strouhal"])
+    steps = 1.0 / (st_lit * ctx.ref["paper"]["time_step"])
+    caption = (
+        f"Mean C_D {_versus(fixed.value('cd_mean'), *lit['cd_mean'], 'Qu et al.')}, the C_L "
+        f"amplitude {_versus(fixed.value('cl_amplitude'), *lit['cl_amplitude'], 'Qu et al.')} "
+        f"and St {_versus(fixed.value('strouhal'), *lit['strouhal'], 'Qu et al.')}. The paper's "
+        f"C_D = {paper['cd_mean']} and maximum C_L = {paper['cl_max']} are "
+        f"{pct(percent_difference(paper['cd_mean'], 0.5 * sum(lit['cd_mean'])))} and "
+        f"{pct(percent_difference(paper['cl_max'], 0.5 * sum(lit['cl_amplitude'])))} from the "
+        f"literature, which is consistent with its first-order implicit time step of "
+        f"{ctx.ref['paper']['time_step']} s (about {steps:.0f} steps per shedding period) damping "
+        f"the shedding. {_closer(fixed, lit, paper_values)}{_inputs_note(fixed)}"
+    )
+    out.append(ctx.table(t, caption))
+    out.append(_convergence(ctx))
+    return "\n".join(out)
+
+
+def _convergence(ctx: Context) -> str:
+    names = ctx.plan.grids
+    runs = {level: ctx.run(name) for level, name in names.items()}
+    if any(r is None for r in runs.values()):
+        return ctx.missing(*names.values())
+    levels = []
+    for level, run in runs.items():
+        g = run.scenario.fluid.grid
+        levels.append({"level": level, "n_theta": g.n_theta, "n_r": g.n_r,
+                       "h": grid_spacing(g.n_theta, g.n_r),
+                       **{k: run.value(k) for k in FIXED_KEYS}})  # fmt: skip
+    fine, default, coarse = (next(lv for lv in levels if lv["level"] == n)
+                             for n in ("fine", "default", "coarse"))  # fmt: skip
+    heads = {lv["level"]: f"{lv['level']} {lv['n_theta']} x {lv['n_r']}" for lv in levels}
+    t = Table("table1_convergence", "Grid convergence of the fixed cylinder (three grids)",
+              {"quantity": "quantity", "coarse": heads["coarse"], "default": heads["default"],
+               "fine": heads["fine"], "convergence": "convergence", "order": "observed order p",
+               "richardson": "Richardson value", "gci_fine_percent": "GCI fine (%)"})  # fmt: skip
+    studies = {}
+    for key, name in FIXED_KEYS.items():
+        c = observed_order(fine[key], default[key], coarse[key], fine["h"], default["h"],
+                           coarse["h"])  # fmt: skip
+        studies[key] = c
+        t.add(quantity=name, coarse=coarse[key], default=default[key], fine=fine[key],
+              convergence=c.kind, order=c.order, richardson=c.extrapolated,
+              gci_fine_percent=c.gci_fine_percent)  # fmt: skip
+    r21, r32 = default["h"] / fine["h"], coarse["h"] / default["h"]
+    monotone = [FIXED_KEYS[k] for k, c in studies.items() if c.kind == "monotone"]
+    others = [f"{FIXED_KEYS[k]} ({c.kind})" for k, c in studies.items() if c.kind != "monotone"]
+    caption = (
+        f"The grids scale n_theta and n_r of the scenario's grid by 2/3, 1 and 3/2 (r_outer "
+        f"kept; refinement ratios r21 = {r21:.3f}, r32 = {r32:.3f}, from the cell counts). "
+        + (f"{', '.join(monotone)} converge monotonically, with observed orders "
+           + ", ".join(f"{studies[k].order:.2f}" for k in FIXED_KEYS if studies[k].kind ==
+                       "monotone") + " (the scheme is nominally second order). "
+           if monotone else "")
+        + (f"No order is defined for {', '.join(others)}: p needs 0 < (f2 - f1)/(f3 - f2) < 1."
+           if others else "")
+    )  # fmt: skip
+    md = ctx.table(t, caption)
+    path = figures.convergence(levels, studies, {k: ctx.ref["fixed"]["re150"][k]
+                               for k in FIXED_KEYS}, ctx.figure_path("fig1_convergence"),
+                               ctx.mode.label)  # fmt: skip
+    best = {k: studies[k].extrapolated if math.isfinite(studies[k].extrapolated) else fine[k]
+            for k in FIXED_KEYS}  # fmt: skip
+    cap = (f"Mean C_D, C_L amplitude and St on the three grids against the cell size; the star is "
+           f"the Richardson value where defined, the band Qu et al.'s range. The best estimates "
+           f"(Richardson, else the fine grid) are C_D {fmt(best['cd_mean'])}, C_L "
+           f"{fmt(best['cl_amplitude'])}, St {fmt(best['strouhal'])}.")  # fmt: skip
+    return md + "\n" + ctx.figure(path, "Grid convergence, fixed cylinder", cap)
+
+
+def section2(ctx: Context) -> str:
+    out = ["## 2. Validation sweep: amplitude response at m* = 2.56\n"]
+    urs = list(ctx.mode.urs)
+    rows = {label: sweep_table(urs, [ctx.runs[n].point for n in names])
+            for label, names in ctx.plan.sweep.items()}  # fmt: skip
+    lit = ctx.ref["sweep"]["one_dof_m2"]
+    t = Table("table2_sweep", "Amplitude response y_max/D against Ur (Re 150, m* = 2.56)",
+              {"ur": "Ur", "y_max_2dof": "y_max/D 2-DOF", "x_amplitude_2dof": "x'/D 2-DOF",
+               "f_ratio_2dof": "f_y/f_n 2-DOF", "y_max_1dof": "y_max/D 1-DOF",
+               "f_ratio_1dof": "f_y/f_n 1-DOF", "literature_low": "literature 1-DOF low",
+               "literature_high": "literature 1-DOF high", "status": "status"})  # fmt: skip
+    inside, devs = 0, []
+    for two, one in zip(rows["2dof"], rows["1dof"]):
+        ur = two["ur"]
+        k = next((i for i, u in enumerate(lit["ur"]) if abs(u - ur) < 1e-9), None)
+        lo = lit["y_max_low"][k] if k is not None else math.nan
+        hi = lit["y_max_high"][k] if k is not None else math.nan
+        if k is not None and math.isfinite(one["y_max_over_D"]):
+            inside += lo <= one["y_max_over_D"] <= hi
+            devs.append(percent_difference(one["y_max_over_D"], 0.5 * (lo + hi)))
+        t.add(ur=ur, y_max_2dof=two["y_max_over_D"], x_amplitude_2dof=two["x_amplitude_over_D"],
+              f_ratio_2dof=two["f_y_over_f_n"], y_max_1dof=one["y_max_over_D"],
+              f_ratio_1dof=one["f_y_over_f_n"], literature_low=lo, literature_high=hi,
+              status=f"{two['status']}/{one['status']}")  # fmt: skip
+    amp = np.array([r["y_max_over_D"] for r in rows["2dof"]], dtype=float)
+    lock = [u for u, a in zip(urs, amp) if math.isfinite(a) and a >= 0.5 * np.nanmax(amp)]
+    peak = urs[int(np.nanargmax(amp))] if np.any(np.isfinite(amp)) else math.nan
+    lock_text = f"{min(lock):g} <= Ur <= {max(lock):g}" if lock else "n/a"
+    caption = (
+        f"The 2-DOF response peaks at Ur = {peak:g} with y_max/D = {fmt(np.nanmax(amp))}; the "
+        f"large-amplitude (lock-in) branch, y_max above half the peak, spans {lock_text} "
+        f"against the paper's 5 < Ur < 7. At the {len(devs)} Ur where the 1-DOF literature has "
+        f"points, {inside} of vivsim's 1-DOF amplitudes lie inside its range, with a mean "
+        f"deviation of {pct(float(np.mean(np.abs(devs))) if devs else math.nan)} from its middle "
+        f"(the literature's m/(rho D^2) = 2 is m* = 2.55, the same cylinder)."
+    )
+    out.append(ctx.table(t, caption))
+    path = figures.sweep(rows, ctx.ref, ctx.figure_path("fig2_sweep"), ctx.mode.label)
+    fig_caption = (f"vivsim's 2-DOF and 1-DOF sweeps with the 1-DOF literature's ranges (bars) "
+                   f"and the paper's and Verma et al.'s Ur = 5 points; the 2-DOF peak is "
+                   f"{fmt(np.nanmax(amp))} at Ur = {peak:g}, the paper's Ur = 5 value "
+                   f"{ctx.ref['paper']['ur5']['y_max']}.")
+    out.append(ctx.figure(path, "Amplitude response, Re 150, m* = 2.56", fig_caption))
+    out.append(_ur5(ctx))
+    return "\n".join(out)
+
+
+def _ur5(ctx: Context) -> str:
+    two = next((ctx.runs[n] for n in ctx.plan.sweep["2dof"] if n.endswith("ur05.00")), None)
+    one = next((ctx.runs[n] for n in ctx.plan.sweep["1dof"] if n.endswith("ur05.00")), None)
+    paper, verma = ctx.ref["paper"]["ur5"], ctx.ref["verma2022"]["ur5"]
+    t = Table("table2_ur5", "Amplitude and frequency response for Ur = 5",
+              {"source": "source", "run": "run", "x_amplitude": "x'/D", "y_max": "y_max/D",
+               "f_ratio": "f_y/f_ny"})  # fmt: skip
+    keys = {"x_amplitude": "x_amplitude", "y_max": "y_max", "f_ratio": "f_y/f_n"}
+    sources = [("vivsim 2-DOF, m* = 2.56", two), ("vivsim 1-DOF, m* = 2.56", one),
+               ("vivsim paper cylinder, m* = 2.0", ctx.runs.get(ctx.plan.paper["free"]))]
+    for label, run in sources:
+        ok = run is not None and run.ok
+        t.add(source=label, run=run.name if run else "",
+              **{c: run.value(k) if ok else math.nan for c, k in keys.items()})  # fmt: skip
+    t.add(source="Ilbeigi et al. (2025)", run="", **{c: paper[c] for c in keys})
+    t.add(source="Verma et al. (2022)", run="", **{c: verma[c] for c in keys})
+    ours = two if two is not None and two.ok else None
+    diff = {c: percent_difference(ours.value(k), verma[c]) if ours else math.nan
+            for c, k in keys.items()}  # fmt: skip
+    t.add(source="vivsim 2-DOF vs Verma (%)", run="", **diff)
+    t.add(source="paper vs Verma (%)", run="",
+          **{c: percent_difference(paper[c], verma[c]) for c in keys})  # fmt: skip
+    caption = (
+        f"At Ur = 5, vivsim's 2-DOF y_max/D differs from Verma et al.'s by "
+        f"{pct(diff['y_max'])} (the paper: "
+        f"{pct(percent_difference(paper['y_max'], verma['y_max']))}), x'/D by "
+        f"{pct(diff['x_amplitude'])} (paper: "
+        f"{pct(percent_difference(paper['x_amplitude'], verma['x_amplitude']))}) and f_y/f_ny by "
+        f"{pct(diff['f_ratio'])}. x'/D is the smallest and most grid- and window-sensitive of "
+        f"the three (half the peak-to-peak of a motion at twice the shedding frequency), so the "
+        f"largest relative differences are expected there."
+    )
+    return ctx.table(t, caption)

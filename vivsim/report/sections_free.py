@@ -1,0 +1,136 @@
+"""Report section 3: free vibration without and with uncertainty, fixed against free flow."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from . import figures
+from .context import Context
+from .metrics import frequency_ratio_xy, percent_difference
+from .tables import Table, fmt, pct
+
+
+def section3(ctx: Context) -> str:
+    out = ["## 3. Free vibration without and with uncertainty\n"]
+    fixed = ctx.run(ctx.plan.grids["default"])
+    free, unc = ctx.paper("free"), ctx.paper("free-uncertain")
+    if free is None or unc is None:
+        return "\n".join(out + [ctx.missing(ctx.plan.paper["free"],
+                                            ctx.plan.paper["free-uncertain"])])
+    paper = ctx.ref["paper"]["suppression"]["free"]
+    t = Table("table3_free", "Free vibration of the paper's cylinder (Ur = 5, m* = 2.0)",
+              {"run": "run", "y_max": "y_max/D", "paper_y_max": "paper y_max/D",
+               "x_amplitude": "x'/D", "f_ratio": "f_y/f_n", "cd_mean": "mean C_D",
+               "cl_amplitude": "C_L amplitude", "strouhal": "St (of C_L)",
+               "saturation_time": "saturated from (s)"})  # fmt: skip
+    rows = [(fixed, math.nan), (free, paper["y_max"]), (unc, paper["y_max_uncertain"])]
+    for run, ref_y in rows:
+        if run is None:
+            continue
+        t.add(run=run.name, y_max=run.value("y_max"), paper_y_max=ref_y,
+              x_amplitude=run.value("x_amplitude"), f_ratio=run.value("f_y/f_n"),
+              cd_mean=run.value("cd_mean"),
+              cl_amplitude=run.value("cl_amplitude"), strouhal=run.value("strouhal"),
+              saturation_time=run.value("saturation_time"))  # fmt: skip
+    y0, y1 = free.value("y_max"), unc.value("y_max")
+    ours_up = percent_difference(y1, y0)
+    paper_up = percent_difference(paper["y_max_uncertain"], paper["y_max"])
+    drag = ""
+    if fixed is not None:
+        change = percent_difference(free.value("cd_mean"), fixed.value("cd_mean"))
+        drag = (f" The mean drag rises by {pct(change)} from the fixed to the free cylinder "
+                f"({fmt(fixed.value('cd_mean'))} to {fmt(free.value('cd_mean'))}); the paper "
+                f"also reports an increase.")  # fmt: skip
+    caption = (
+        f"Free vibration gives y_max/D = {fmt(y0)} ({pct(percent_difference(y0, paper['y_max']))}"
+        f" from the paper's {paper['y_max']}); with the uncertainty on at "
+        f"{unc.uncertainty_start:g} s, {fmt(y1)} "
+        f"({pct(percent_difference(y1, paper['y_max_uncertain']))} from the paper's "
+        f"{paper['y_max_uncertain']}). The uncertainty raises y_max by {pct(ours_up)} in vivsim "
+        f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{drag}"
+    )
+    out.append(ctx.table(t, caption))
+    end = free.result.timeseries["t"][-1]
+    sat = free.value("saturation_time")
+    ratio = frequency_ratio_xy(free.result.timeseries, sat, end)
+    path = figures.free_response({"free": free, "free-uncertain": unc},
+                                 ctx.figure_path("fig3_free_response"), ctx.mode.label)
+    out.append(ctx.figure(path, "Free vibration, y(t) and x(t)", (
+        f"The cross-flow amplitude saturates from t = {sat:.0f} s (paper: about "
+        f"{ctx.ref['paper'].get('free_saturation_time', 80):g} s); x oscillates about a mean "
+        f"in-line offset set by the mean drag, at {fmt(ratio)} times the frequency of y.")))
+    u_end = unc.result.timeseries["t"][-1]
+    windows = {"free": (sat, end),
+               "free-uncertain": (0.5 * (unc.uncertainty_start + u_end), u_end)}  # fmt: skip
+    path = figures.orbit({"free": free, "free-uncertain": unc}, windows,
+                         ctx.figure_path("fig3_orbit"), ctx.mode.label)
+    eight = "a figure-eight" if math.isfinite(ratio) and abs(ratio - 2) < 0.2 else "no clean eight"
+    out.append(ctx.figure(path, "x-y orbit", (
+        f"f_x / f_y = {fmt(ratio)} over the saturated window gives {eight} (the paper's orbit is "
+        f"a figure-eight: the drag fluctuates at twice the lift frequency); with uncertainty the "
+        f"disturbance at 0.25 Hz smears the orbit.")))
+    path = figures.forces({k: r for k, r in (("fixed", fixed), ("free", free),
+                                             ("free-uncertain", unc)) if r is not None},
+                          ctx.figure_path("fig3_forces"), ctx.mode.label)  # fmt: skip
+    cl_text = ""
+    if fixed is not None:
+        cl_text = (f"The C_L amplitude goes from {fmt(fixed.value('cl_amplitude'))} (fixed) to "
+                   f"{fmt(free.value('cl_amplitude'))} (free): ")
+        cl_text += ("the moving cylinder sheds stronger vortices, as in the paper's figure "
+                    "'fixvsfree'." if free.value("cl_amplitude") > fixed.value("cl_amplitude")
+                    else "unlike the paper, where the free case has the larger lift.")
+    out.append(ctx.figure(path, "Lift and drag coefficients, fixed and free", cl_text))
+    out.append(_vorticity(ctx, fixed, free))
+    return "\n".join(out)
+
+
+def _uncertainty_note(run) -> str:
+    """What the uncertainty does to the free plant, from the run's own parameters."""
+    u = run.scenario.uncertainty
+    mass = json.loads(run.result.attrs.get("derived", "{}")).get("mass", math.nan)
+    shift = math.sqrt(max(1.0 - u.stiffness_fraction * mass, 0.0)) - 1.0
+    d = u.disturbance
+    return (f"Delta1 = {u.stiffness_fraction:g} K y acts as an extra stiffness of "
+            f"{-u.stiffness_fraction * mass:.2f} K in the y equation (f_n up by {pct(100 * shift)}"
+            f") and Delta3 = {d.amplitude:g} sin({d.angular_frequency:.3g} t)"
+            f" forces the cylinder at {d.angular_frequency / (2 * math.pi):.3g} Hz.")
+
+
+def _vorticity(ctx: Context, fixed, free) -> str:
+    have = [r for r in (fixed, free) if r is not None and r.result.has_fields
+            and len(r.result.field_times) and r.result.grid is not None]  # fmt: skip
+    if len(have) < 2:
+        model = free.result.attrs.get("fluid_model", "?")
+        return (f"**Vorticity snapshots, fixed against free:** not produced: the fixed and free "
+                f"runs hold no field snapshots (fluid model '{model}'; snapshots need the "
+                f"navier-stokes model and output.fields_every > 0).\n")
+    res = free.result
+    ts = res.timeseries
+    sat = free.value("saturation_time")
+    times = res.field_times
+    y_at = np.interp(times, ts["t"], ts["y"])
+    late = np.nonzero(times >= sat)[0]
+    late = late if len(late) else np.arange(len(times))
+    hi, lo = late[np.argmax(y_at[late])], late[np.argmin(y_at[late])]
+    panels = [("fixed cylinder", fixed.result, len(fixed.result.field_times) - 1),
+              (f"free cylinder, highest snapshot (y = {y_at[hi]:.2f} D)", res, int(hi)),
+              (f"free cylinder, lowest snapshot (y = {y_at[lo]:.2f} D)", res, int(lo))]
+    path = figures.vorticity(panels, ctx.figure_path("fig3_vorticity"), ctx.mode.label)
+    peak = [_wake_peak(r, k) for _, r, k in panels]
+    return ctx.figure(path, "Vorticity, fixed against free cylinder", (
+        f"Vorticity in the body-fixed frame (the cylinder at the origin), clipped to +-3 U/D; "
+        f"of the {len(times)} snapshots every {times[1] - times[0] if len(times) > 1 else 0:g} s "
+        f"the free panels show those nearest the highest and lowest positions (the paper shows "
+        f"the exact extremes). The peak |omega| D/U in the wake, 1 D to 6 D from the centre, is "
+        f"{fmt(peak[0])} for the fixed and {fmt(max(peak[1:]))} for the free cylinder."))
+
+
+def _wake_peak(res, k: int) -> float:
+    """max |vorticity| between r = 1 D and 6 D: the shed vortices, not the wall layer."""
+    r = res.grid["r"]
+    keep = (r >= 1.0) & (r <= 6.0)
+    omega = res.field("vorticity", k)
+    return float(np.max(np.abs(omega[:, keep]))) if np.any(keep) else math.nan

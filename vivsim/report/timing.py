@@ -1,0 +1,84 @@
+"""Report section 8: how long each run took, and the machine."""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import sys
+
+from .. import __version__
+from .context import Context
+from .tables import Table, fmt
+
+
+def machine() -> dict[str, str]:
+    import numpy
+
+    try:
+        import numba
+
+        numba_version = numba.__version__
+    except ImportError:  # numba is a dependency, but the report must not die on it
+        numba_version = "not installed"
+    return {
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "CPU count": str(os.cpu_count()),
+        "python": sys.version.split()[0],
+        "numpy": numpy.__version__,
+        "numba": numba_version,
+        "vivsim": __version__,
+    }
+
+
+def section8(ctx: Context, report_wall_s: float) -> str:
+    out = ["## 8. Run times and the machine\n"]
+    t = Table("table8_timing", "Wall time of each run (from the run file's summary)",
+              {"run": "run", "model": "fluid model", "grid": "grid", "dt": "dt (s)",
+               "steps": "steps", "simulated_s": "simulated (s)", "wall_s": "wall (s)",
+               "wall_per_simulated_s": "wall s per simulated s", "status": "status"})  # fmt: skip
+    total, ran, reused, failed = 0.0, 0, 0, 0
+    for name, run in ctx.runs.items():
+        s = run.scenario
+        status = "reused" if run.point.reused else ("ran" if run.ok else "failed")
+        if not run.ok:
+            failed += 1
+            t.add(run=name, model=s.fluid.model, status=f"failed: {run.point.error[:120]}")
+            continue
+        ran += status == "ran"
+        reused += status == "reused"
+        attrs = run.result.attrs
+        wall = run.value("wall_time_s")
+        total += wall if math.isfinite(wall) else 0.0
+        model = str(attrs.get("fluid_model", s.fluid.model))
+        grid = (f"{int(attrs['fluid_n_theta'])} x {int(attrs['fluid_n_r'])}"
+                if "fluid_n_theta" in attrs else "-")  # fmt: skip
+        sim = float(run.result.timeseries["t"][-1])
+        t.add(run=name, model=model, grid=grid, dt=float(attrs.get("dt", math.nan)),
+              steps=int(run.value("steps")) if math.isfinite(run.value("steps")) else None,
+              simulated_s=sim, wall_s=wall, wall_per_simulated_s=wall / sim if sim else math.nan,
+              status=status)  # fmt: skip
+    fixed = ctx.run(ctx.plan.grids["default"])
+    foam = ctx.ref["openfoam"]["re150"]["wall_s_per_sim_s"]
+    speed = ""
+    if fixed is not None and fixed.result.attrs.get("fluid_model") == "navier-stokes":
+        ours = fixed.value("wall_time_s") / float(fixed.result.timeseries["t"][-1])
+        cells = int(fixed.result.attrs.get("fluid_cells", 0))
+        speed = (f" The fixed cylinder on {cells} cells took {fmt(ours)} wall s per simulated s,"
+                 f" against {foam} for the OpenFOAM reference case (pimpleFoam, 43,800 cells, one"
+                 f" core of this machine kind): {fmt(foam / ours)} times faster.")
+    caption = (
+        f"{ran} runs ran now, {reused} were reused from the cache (their wall time is that of "
+        f"the run that wrote the file) and {failed} failed; the runs took {fmt(total)} s of "
+        f"wall time in all, the whole report {fmt(report_wall_s)} s.{speed}"
+    )
+    out.append(ctx.table(t, caption))
+    m = Table("table8_machine", "The machine and the software",
+              {"item": "item", "value": "value"})
+    for k, v in machine().items():
+        m.add(item=k, value=v)
+    m.add(item="report wall time (s)", value=f"{report_wall_s:.1f}")
+    m.add(item="runs executed / reused / failed", value=f"{ran} / {reused} / {failed}")
+    out.append(ctx.table(m, "Where the times above were measured."))
+    return "\n".join(out)
