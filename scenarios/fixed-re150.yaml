@@ -9,5 +9,5 @@ time:
   end: 200.0
   sample_every: 0.05
 output:
-  fields_every: 5.0
+  fields_every: 1.0
   checkpoint_every: 20.0

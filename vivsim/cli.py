@@ -227,17 +227,22 @@ def report(
     jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes"),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address"),
     scenarios: Path = typer.Option(Path("scenarios"), "--scenarios", help="scenario folder"),
+    model: Optional[str] = typer.Option(
+        None, "--model", help="'wake': swap every scenario to the wake-oscillator model"
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q"),
 ):
     """Regenerate every table and figure of the report (SPEC section 5), cached."""
     from .report import build_report
 
     with _exit_codes():
+        if model not in (None, "wake"):
+            raise ScenarioError(f"--model: '{model}' is not allowed: only 'wake'")
         target = out if out is not None else Path("results/quick" if quick else "results")
         with sweep_bar(1, quiet) as bar:
             path = build_report(
                 target, quick=quick, jobs=jobs, scheduler=scheduler, scenarios=scenarios,
-                progress=bar,
+                progress=bar, models=model,
             )
         console.print(f"wrote {path}")
 

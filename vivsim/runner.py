@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import io
+from . import io, solver_revision
 from .errors import DivergenceError, ScenarioError
 from .scenario import LoadedScenario
 from .simulation import Simulation
@@ -39,6 +39,7 @@ def root_attributes(sim: Simulation) -> dict:
     attrs = {
         "scenario": sim.loaded.text,
         "scenario_hash": sim.loaded.content_hash,
+        "solver_revision": solver_revision(),
         "name": s.name,
         "fluid_model": sim.fluid.name,
         "dt": sim.dt,

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from . import __version__, solver_revision
 from .errors import ScenarioError, VivsimError
 from .scenario import LoadedScenario, load_text, with_overrides
 
@@ -91,6 +91,7 @@ def _reusable(path: Path, content_hash: str) -> dict | None:
     except (OSError, KeyError):
         return None
     same = res.attrs.get("scenario_hash") == content_hash
+    same = same and res.attrs.get("solver_revision") == solver_revision()
     if same and res.attrs.get("vivsim_version") == __version__ and res.summary:
         return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
     return None
@@ -120,11 +121,15 @@ def run_point(text: str, out: str) -> PointResult:
 
 
 def warm_numba_cache(points: list[LoadedScenario]) -> None:
-    """Compile the CFD kernels once, here, before workers read the cache."""
+    """Compile the CFD kernels once, here, before workers read the cache: one step of a tiny
+    grid compiles every kernel for the same argument types as any grid."""
     if any(p.scenario.fluid.model == "navier-stokes" for p in points):
-        from .fluid.navier_stokes import warm_up
+        from .fluid.base import BodyMotion
+        from .fluid.navier_stokes import NavierStokes
 
-        warm_up()
+        model = NavierStokes(reynolds=100.0, n_theta=32, n_r=16, r_outer=10.0)
+        model.set_time_step(model.stable_dt())
+        model.advance(0.0, model.stable_dt(), BodyMotion())
 
 
 def run_many(

@@ -43,6 +43,8 @@ fixed:
 openfoam:
   # shared/reference/openfoam/README.md: pimpleFoam v1912, 43,800 cells, dt 0.008, this machine kind
   re150: {cd_mean: 1.336, cl_amplitude: 0.532, strouhal: 0.1843, wall_s_per_sim_s: 11.6}
+  # same README: about 2.1 microseconds per cell and time step on one core; 43,800 cells
+  cost: {us_per_cell_step: 2.1, cells: 43800}
 sweep:
   one_dof_m2:
     label: "1-DOF, m/(rho D^2) = 2, Re 150 (Ahn & Kallinderis 2006; Borazjani et al. 2008)"

@@ -142,7 +142,9 @@ class NavierStokes:
         return self.cfl_target / max(rate, developed, 1e-12)
 
     def set_time_step(self, dt: float) -> None:
-        """Factor the viscous operators and the added-mass response for dt ahead of the run."""
+        """Fix the run's dt: factors the viscous operators and the added-mass response, and
+        makes settings()["dt"] that dt from the start (checkpoint keys compare settings)."""
+        self.last_dt = float(dt)
         self._implicit_solvers(dt)
         self.added_mass(dt)
 

@@ -87,7 +87,7 @@ def _header(ctx: Context, scenarios: Path) -> str:
     ]
     if ctx.mode.label:
         lines.append(
-            f"> **{ctx.mode.label.upper() if ctx.mode.quick else ctx.mode.label}.** "
+            f"> **{ctx.mode.label}.** "
             "Every number and figure below comes from these reduced runs, not from the "
             "scenarios as written; they show that the pipeline works and the trends, not "
             "converged values. Run `vivsim report` without `--quick` for the real report.\n"

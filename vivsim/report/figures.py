@@ -17,11 +17,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..analysis import window  # noqa: E402
-from ..plotting import draw_vorticity, mark_switches  # noqa: E402
+from ..plotting import draw_vorticity  # noqa: E402
 
 DPI = 150
 RUN_STYLE = {"fixed": ("0.4", "-"), "free": ("C0", "-"), "free-uncertain": ("C3", "-"),
              "nn-simple": ("C2", "-"), "nn-composite": ("C1", "-"), "smc": ("C4", "-")}  # fmt: skip
+
+
+SWITCH_STYLE = {"controller on": "--", "uncertainty on": ":"}
+
+
+def mark_switches(ax, marks: dict[str, float]) -> None:
+    """Controller (dashed) and uncertainty (dotted) switch-on times, the same style everywhere."""
+    for name, style in SWITCH_STYLE.items():
+        if name in marks:
+            ax.axvline(marks[name], color="k", lw=0.8, ls=style, label=name)
 
 
 def save(fig, path: Path, label: str = "") -> Path:
@@ -85,13 +95,17 @@ def sweep(rows: dict[str, list[dict]], ref: dict, path: Path, label: str = "") -
     return save(fig, path, label)
 
 
-def free_response(runs: dict, path: Path, label: str = "") -> Path:
-    """y(t) and x(t) of the free-vibration runs, the uncertainty switch-on marked."""
+def free_response(runs: dict, paper: dict[str, float], path: Path, label: str = "") -> Path:
+    """y(t) and x(t) of the free-vibration runs, the paper's +-y_max, the switch-on marked."""
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 4.8), sharex=True)
     marks = {}
     for role, run in runs.items():
         ts = run.result.timeseries
         color = RUN_STYLE[role][0]
+        if role in paper:
+            for sign in (1, -1):
+                axes[0].axhline(sign * paper[role], color=color, lw=0.6, ls="-.", alpha=0.7,
+                                label=f"paper y_max, {role}" if sign > 0 else None)
         axes[0].plot(ts["t"], ts["y"], lw=0.7, color=color, label=role)
         axes[1].plot(ts["t"], ts["x"], lw=0.7, color=color, label=role)
         marks.update(run.switches)
@@ -142,16 +156,18 @@ def forces(runs: dict, path: Path, label: str = "") -> Path:
 
 def vorticity(panels: list[tuple[str, object, int]], path: Path, label: str = "") -> Path:
     """Vorticity snapshots (title, Result, snapshot index), diverging colormap, cylinder drawn."""
-    fig, axes = plt.subplots(len(panels), 1, figsize=(6.5, 2.4 * len(panels)))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(6, 2.5 * len(panels)), sharex=True,
+                             layout="constrained")  # fmt: skip
     axes = np.atleast_1d(axes)
     cs = None
     for ax, (title, res, k) in zip(axes, panels):
         omega = res.field("vorticity", k)
         cs = draw_vorticity(ax, res.grid["r"], res.grid["theta"], omega)
         ax.set_title(f"{title}, t = {res.field_times[k]:.1f} s", fontsize=8)
+        ax.label_outer()
     fig.colorbar(cs, ax=list(axes), label="vorticity $\\omega_z$ D / U (-)", shrink=0.8)
-    if label:
-        fig.text(0.995, 0.004, label, ha="right", va="bottom", fontsize=5.5, color="C3")
+    if label:  # as a suptitle, so that the constrained layout keeps it clear of the axes
+        fig.suptitle(label, fontsize=5.5, color="C3")
     fig.savefig(path, dpi=DPI)  # no tight_layout: the shared colorbar axis
     plt.close(fig)
     return path

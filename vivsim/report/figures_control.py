@@ -6,8 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plotting import mark_switches
-from .figures import RUN_STYLE, plt, save
+from .figures import RUN_STYLE, mark_switches, plt, save
 
 TITLES = {"nn-simple": "simple learning", "nn-composite": "composite learning",
           "smc": "sliding-mode control", "free": "free vibration"}  # fmt: skip
@@ -56,8 +55,9 @@ def weights(runs: dict, path: Path, label: str = "") -> Path:
     return save(fig, path, label)
 
 
-def controlled(panels: dict[str, dict], path: Path, label: str = "") -> Path:
-    """y(t) (left) and |y| on a log scale (right) for free, simple and composite learning."""
+def controlled(panels: dict[str, dict], paper: dict[str, dict], path: Path,
+               label: str = "") -> Path:
+    """y(t) (left) and |y| on a log scale (right), with the paper's controlled y_max levels."""
     fig, axes = plt.subplots(len(panels), 2, figsize=(9, 2.6 * len(panels)), squeeze=False)
     for row, (title, runs) in zip(axes, panels.items()):
         marks = {}
@@ -67,6 +67,9 @@ def controlled(panels: dict[str, dict], path: Path, label: str = "") -> Path:
             row[0].plot(ts["t"], ts["y"], lw=0.6, color=color, label=TITLES[kind])
             w = ts["t"] >= (run.controller_start or ts["t"][0])
             row[1].semilogy(ts["t"][w], np.abs(ts["y"][w]) + 1e-12, lw=0.6, color=color)
+            if kind in paper.get(title, {}):
+                row[1].axhline(paper[title][kind], color=color, lw=0.9, ls="-.",
+                               label=f"paper y_max, {TITLES[kind]}")  # fmt: skip
             marks.update(run.switches)
         for ax in row:
             mark_switches(ax, marks)
@@ -78,6 +81,7 @@ def controlled(panels: dict[str, dict], path: Path, label: str = "") -> Path:
         for ax in row:
             ax.title.set_fontsize(8)
         row[0].legend(fontsize=6, loc="lower left", ncol=2)
+        row[1].legend(fontsize=6, loc="lower left")
     return save(fig, path, label)
 
 
@@ -106,7 +110,9 @@ def controllability(runs: dict[str, object], theory: dict[str, float], path: Pat
     for k, (name, run) in enumerate(runs.items()):
         ts = run.result.timeseries
         ls = "--" if run.uncertainty_start is not None else "-"
-        ax.plot(ts["t"], ts["controllability_det"], lw=1.2, ls=ls, color=f"C{k}", label=name)
+        # widths shrink run by run so that coinciding curves all stay visible
+        ax.plot(ts["t"], ts["controllability_det"], lw=3.0 - 0.4 * k, ls=ls, color=f"C{k}",
+                label=name)  # fmt: skip
         marks.update(run.switches)
     for text, level in theory.items():
         ax.axhline(level, color="0.5", lw=0.6, ls=":")

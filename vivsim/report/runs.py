@@ -51,9 +51,10 @@ class Mode:
         parts = []
         if self.quick:
             g = QUICK_GRID
+            grid = ("" if self.model == "wake-oscillator" else f"Navier-Stokes grid "
+                    f"{g['n_theta']} x {g['n_r']} (r_outer {g['r_outer']:g} D), ")  # fmt: skip
             parts.append(
-                f"QUICK MODE: Navier-Stokes grid {g['n_theta']} x {g['n_r']} (r_outer "
-                f"{g['r_outer']:g} D), runs of {QUICK_END:g} s, controller on at "
+                f"QUICK MODE: {grid}runs of {QUICK_END:g} s, controller on at "
                 f"{QUICK_CONTROLLER_START:g} s, uncertainty at {QUICK_UNCERTAINTY_START:g} s"
             )
         if self.model:

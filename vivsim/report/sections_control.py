@@ -133,12 +133,16 @@ def section5(ctx: Context) -> str:
         if all(r is not None for r in runs.values()):
             panels[title] = runs
     if panels:
-        path = figs.controlled(panels, ctx.figure_path("fig5_controlled"), ctx.mode.label)
+        levels = {"without uncertainty": {k: paper[k]["y_max"] for k in NN},
+                  "with uncertainty": {k: paper[k]["y_max_uncertain"] for k in NN}}
+        path = figs.controlled(panels, levels, ctx.figure_path("fig5_controlled"),
+                               ctx.mode.label)
         settle = {k: ctx.paper(k).value("settling_time") if ctx.paper(k) else math.nan
                   for k in NN}  # fmt: skip
         conv = ctx.ref["paper"].get("convergence_time", {})
         out.append(ctx.figure(path, "Controlled cross-flow response", (
-            f"y(t) and |y| (log scale) under simple and composite learning; without uncertainty "
+            f"y(t) and |y| (log scale) under simple and composite learning, the dash-dotted "
+            f"lines the paper's controlled y_max; without uncertainty "
             f"|y| stays below 2 % of the free amplitude from {fmt(settle['nn-composite'])} s after "
             f"switch-on for composite and {fmt(settle['nn-simple'])} s for simple learning (paper:"
             f" about {conv.get('nn-composite', 2):g} s and {conv.get('nn-simple', 10):g} s).")))
@@ -195,12 +199,14 @@ def section6(ctx: Context) -> str:
     path = figs.nn_vs_smc(panels, ctx.figure_path("fig6_nn_vs_smc"), ctx.mode.label)
     nn, smc = pairs["-uncertain"]
     more = reduction_percent(nn.value("y_max_controlled"), smc.value("y_max_controlled"))
+    claim = ctx.ref["paper"].get("smc_comparison", {}).get("more_suppression_percent", 80)
+    why = ("; SMC has no estimate of Delta and leaves the disturbance's response, which the "
+           "network's Delta_hat cancels." if more > 0 else
+           "; here the network's estimate does not beat SMC, unlike in the paper.")  # fmt: skip
     out.append(ctx.figure(path, "NN composite learning against SMC", (
         f"With uncertainty the controlled y_max is {fmt(nn.value('y_max_controlled'))} under the "
         f"NN and {fmt(smc.value('y_max_controlled'))} under SMC, {fmt(more)} % smaller (paper: "
-        f"'nearly {ctx.ref['paper'].get('smc_comparison', {}).get('more_suppression_percent', 80)}"
-        f" % more suppression'); SMC has no estimate of Delta and leaves the disturbance's "
-        f"response, while the NN cancels most of it.")))
+        f"'nearly {claim} % more suppression'){why}")))
     return "\n".join(out)
 
 

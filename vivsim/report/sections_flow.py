@@ -15,8 +15,12 @@ from .tables import Table, fmt, pct
 FIXED_KEYS = {"cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude", "strouhal": "St"}
 
 
+def _is_wake(run) -> bool:
+    return run.result.attrs.get("fluid_model") == "wake-oscillator"
+
+
 def _inputs_note(run) -> str:
-    if run.result.attrs.get("fluid_model") == "wake-oscillator":
+    if _is_wake(run):
         return (" These runs use the wake-oscillator model, whose C_D0, C_L0 and St are inputs"
                 " (Facchinetti et al. 2004), so this table checks the set-up, not a prediction.")
     return ""
@@ -39,8 +43,9 @@ def _closer(run, lit: dict, paper: dict) -> str:
         if math.isfinite(v):
             to_lit = abs(v - 0.5 * sum(lit[key]))
             near["literature" if to_lit <= abs(v - ref) else "paper"].append(FIXED_KEYS[key])
-    parts = [f"{', '.join(v)} nearer the {k}" for k, v in near.items() if v]
-    return f"vivsim's {' and '.join(parts)}." if parts else ""
+    parts = [f"{' and '.join(v)} {'is' if len(v) == 1 else 'are'} nearer the {k}"
+             for k, v in near.items() if v]  # fmt: skip
+    return f"vivsim's {'; its '.join(parts)}." if parts else ""
 
 
 def section1(ctx: Context) -> str:
@@ -108,6 +113,8 @@ def _convergence(ctx: Context) -> str:
               gci_fine_percent=c.gci_fine_percent)  # fmt: skip
     r21, r32 = default["h"] / fine["h"], coarse["h"] / default["h"]
     monotone = [FIXED_KEYS[k] for k, c in studies.items() if c.kind == "monotone"]
+    if monotone:  # it starts a sentence
+        monotone[0] = monotone[0][0].upper() + monotone[0][1:]
     others = [f"{FIXED_KEYS[k]} ({c.kind})" for k, c in studies.items() if c.kind != "monotone"]
     caption = (
         f"The grids scale n_theta and n_r of the scenario's grid by 2/3, 1 and 3/2 (r_outer "
@@ -118,6 +125,8 @@ def _convergence(ctx: Context) -> str:
            if monotone else "")
         + (f"No order is defined for {', '.join(others)}: p needs 0 < (f2 - f1)/(f3 - f2) < 1."
            if others else "")
+        + (" The runs use the wake-oscillator model, which has no grid: the three values are "
+           "the same by construction." if _is_wake(runs["default"]) else "")
     )  # fmt: skip
     md = ctx.table(t, caption)
     path = figures.convergence(levels, studies, {k: ctx.ref["fixed"]["re150"][k]

@@ -49,19 +49,22 @@ def section3(ctx: Context) -> str:
         f" from the paper's {paper['y_max']}); with the uncertainty on at "
         f"{unc.uncertainty_start:g} s, {fmt(y1)} "
         f"({pct(percent_difference(y1, paper['y_max_uncertain']))} from the paper's "
-        f"{paper['y_max_uncertain']}). The uncertainty raises y_max by {pct(ours_up)} in vivsim "
+        f"{paper['y_max_uncertain']}). The uncertainty changes y_max by {pct(ours_up)} in vivsim "
         f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{drag}"
     )
     out.append(ctx.table(t, caption))
     end = free.result.timeseries["t"][-1]
     sat = free.value("saturation_time")
     ratio = frequency_ratio_xy(free.result.timeseries, sat, end)
-    path = figures.free_response({"free": free, "free-uncertain": unc},
+    levels = {"free": paper["y_max"], "free-uncertain": paper["y_max_uncertain"]}
+    path = figures.free_response({"free": free, "free-uncertain": unc}, levels,
                                  ctx.figure_path("fig3_free_response"), ctx.mode.label)
     out.append(ctx.figure(path, "Free vibration, y(t) and x(t)", (
         f"The cross-flow amplitude saturates from t = {sat:.0f} s (paper: about "
         f"{ctx.ref['paper'].get('free_saturation_time', 80):g} s); x oscillates about a mean "
-        f"in-line offset set by the mean drag, at {fmt(ratio)} times the frequency of y.")))
+        f"in-line offset set by the mean drag, at {fmt(ratio)} times the frequency of y. The "
+        f"dash-dotted lines are the paper's y_max, {paper['y_max']} and "
+        f"{paper['y_max_uncertain']}.")))
     u_end = unc.result.timeseries["t"][-1]
     windows = {"free": (sat, end),
                "free-uncertain": (0.5 * (unc.uncertainty_start + u_end), u_end)}  # fmt: skip

@@ -51,7 +51,8 @@ class Table:
         lines = ["| " + " | ".join(self.columns[k] for k in keys) + " |",
                  "|" + "|".join(" --- " for _ in keys) + "|"]  # fmt: skip
         for row in self.rows:
-            lines.append("| " + " | ".join(fmt(row.get(k)) for k in keys) + " |")
+            # a cell not given is blank; a value given as None or NaN is 'n/a'
+            lines.append("| " + " | ".join(fmt(row[k]) if k in row else "" for k in keys) + " |")
         return "\n".join(lines)
 
     def write_csv(self, out_dir: Path) -> Path:

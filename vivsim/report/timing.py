@@ -60,14 +60,9 @@ def section8(ctx: Context, report_wall_s: float) -> str:
               simulated_s=sim, wall_s=wall, wall_per_simulated_s=wall / sim if sim else math.nan,
               status=status)  # fmt: skip
     fixed = ctx.run(ctx.plan.grids["default"])
-    foam = ctx.ref["openfoam"]["re150"]["wall_s_per_sim_s"]
     speed = ""
     if fixed is not None and fixed.result.attrs.get("fluid_model") == "navier-stokes":
-        ours = fixed.value("wall_time_s") / float(fixed.result.timeseries["t"][-1])
-        cells = int(fixed.result.attrs.get("fluid_cells", 0))
-        speed = (f" The fixed cylinder on {cells} cells took {fmt(ours)} wall s per simulated s,"
-                 f" against {foam} for the OpenFOAM reference case (pimpleFoam, 43,800 cells, one"
-                 f" core of this machine kind): {fmt(foam / ours)} times faster.")
+        speed = _versus_openfoam(fixed, ctx.ref["openfoam"])
     caption = (
         f"{ran} runs ran now, {reused} were reused from the cache (their wall time is that of "
         f"the run that wrote the file) and {failed} failed; the runs took {fmt(total)} s of "
@@ -82,3 +77,18 @@ def section8(ctx: Context, report_wall_s: float) -> str:
     m.add(item="runs executed / reused / failed", value=f"{ran} / {reused} / {failed}")
     out.append(ctx.table(m, "Where the times above were measured."))
     return "\n".join(out)
+
+
+def _versus_openfoam(fixed, foam: dict) -> str:
+    """Speed of the fixed-cylinder run against the OpenFOAM reference case, like for like."""
+    wall, steps = fixed.value("wall_time_s"), fixed.value("steps")
+    cells = int(fixed.result.attrs.get("fluid_cells", 0))
+    per_sim = wall / float(fixed.result.timeseries["t"][-1])
+    per_cell_step = 1e6 * wall / (cells * steps) if cells and steps else math.nan
+    ref = foam["cost"]["us_per_cell_step"]
+    return (f" The fixed cylinder ({cells} cells, {int(steps)} steps) took {fmt(per_sim)} wall s "
+            f"per simulated s and {fmt(per_cell_step)} us per cell and step, against "
+            f"{foam['re150']['wall_s_per_sim_s']} s and {ref} us for the OpenFOAM reference case "
+            f"(pimpleFoam, {foam['cost']['cells']} cells, one core of this machine kind); the "
+            f"per-cell figure is the fair one when the grids differ, and vivsim shares the 2 cores "
+            f"with the other runs of the pool.")

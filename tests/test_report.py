@@ -1,0 +1,169 @@
+"""`vivsim report`, reduced: quick mode on the wake-oscillator model, a two-point sweep.
+
+Checks every section heading, table (Markdown and CSV) and figure; that a second report
+reruns nothing (the cache); that the tables' numbers are those of the run files' /summary;
+and the report's own arithmetic (observed order, resampled SSE) on exact cases.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from vivsim.io import Result
+from vivsim.report import SECTIONS, build_report
+from vivsim.report import runs as report_runs
+from vivsim.report.metrics import observed_order, resampled_cost
+from vivsim.scenario import load
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+URS = [4.0, 5.0]
+N_RUNS = 3 + 8 + 2 * len(URS)  # three grids, the eight paper runs, two sweeps
+TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "table3_free",
+          "table4_estimation", "table5_suppression", "table6_cost", "table7_controllability",
+          "table8_timing", "table8_machine")  # fmt: skip
+FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
+           "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
+           "fig7_controllability")  # fmt: skip
+
+
+def _build(out: Path, progress=None) -> Path:
+    return build_report(out, quick=True, jobs=2, scheduler=None, scenarios=SCENARIOS,
+                        progress=progress, models="wake", urs=URS)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("report")
+    calls = []
+    start = time.perf_counter()
+    path = _build(out, lambda done, total: calls.append((done, total)))
+    return out, path, time.perf_counter() - start, calls
+
+
+def _csv(out: Path, stem: str) -> list[dict]:
+    with open(out / f"{stem}.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _summary(out: Path, run: str) -> dict:
+    return {k: float(v) for k, v in Result(out / "runs" / f"{run}.h5").summary.items()}
+
+
+def test_every_section_table_and_figure_is_written(report):
+    out, path, wall, calls = report
+    assert path == out / "REPORT.md"
+    text = path.read_text()
+    positions = [text.index(h) for h in SECTIONS]
+    assert positions == sorted(positions), "sections out of order"
+    assert "QUICK MODE" in text.split("## 1.")[0], "quick mode not labelled at the top"
+    captions = re.findall(r"^\*\*Table \d+\..*$|^\*Figure \d+\..*$", text, flags=re.M)
+    assert len(captions) == len(TABLES) + len(FIGURES)
+    assert all("[QUICK MODE, wake-oscillator model]" in c for c in captions)
+    for stem in TABLES:
+        assert f"({stem}.csv)" in text and len(_csv(out, stem)) >= 1, stem
+    assert text.count("| --- |") >= len(TABLES)
+    for stem in FIGURES:
+        png = out / f"{stem}.png"
+        assert png.stat().st_size > 10_000 and f"]({stem}.png)" in text, stem
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "no field snapshots" in text  # the wake model has no fields, and the report says so
+    assert calls and calls[-1][0] == calls[-1][1] == N_RUNS
+    assert wall < 60
+
+
+def test_second_report_reuses_every_run(report, monkeypatch):
+    out, _, _, _ = report
+    seen = []
+
+    def recording(*args, **kwargs):
+        results = real(*args, **kwargs)
+        seen.extend(results)
+        return results
+
+    real = report_runs.run_many
+    monkeypatch.setattr(report_runs, "run_many", recording)
+    mtimes = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.h5")}
+    start = time.perf_counter()
+    _build(out)
+    assert len(seen) == N_RUNS
+    assert all(r.ok and r.reused for r in seen), [r.name for r in seen if not r.reused]
+    assert {p: p.stat().st_mtime_ns for p in mtimes} == mtimes
+    assert time.perf_counter() - start < 30
+    assert {row["status"] for row in _csv(out, "table8_timing")} == {"reused"}
+
+
+def test_table_numbers_are_the_run_files_summaries(report):
+    out = report[0]
+    close = dict(rel=1e-5, abs=1e-12)
+    for row in _csv(out, "table5_suppression"):
+        for run_key, y_key, s_key in (("run", "y_max", "suppression"),
+                                      ("run_uncertain", "y_max_uncertain",
+                                       "suppression_uncertain")):  # fmt: skip
+            s = _summary(out, row[run_key])
+            key = "y_max" if row["method"] == "free vibration" else "y_max_controlled"
+            assert float(row[y_key]) == pytest.approx(s[key], **close)
+            if row["method"] != "free vibration":  # against the matching free run
+                free = _summary(out, "paper-free" + ("-uncertain" if "unc" in y_key else ""))
+                expected = 100 * (1 - s[key] / free["y_max"])
+                assert float(row[s_key]) == pytest.approx(expected, rel=1e-4)
+    for row in _csv(out, "table3_free"):
+        s = _summary(out, row["run"])
+        for key in ("y_max", "x_amplitude", "cd_mean", "cl_amplitude", "strouhal"):
+            assert float(row[key]) == pytest.approx(s[key], **close), (row["run"], key)
+    for row in _csv(out, "table6_cost"):
+        if row["run"]:
+            s = _summary(out, row["run"])
+            for key in ("sse", "mse", "rmse", "mae"):
+                assert float(row[key]) == pytest.approx(s[key], **close)
+    fixed = _summary(out, "fixed-re150")
+    keys = {"mean C_D": "cd_mean", "C_L amplitude": "cl_amplitude", "St": "strouhal"}
+    for row in _csv(out, "table1_fixed"):
+        assert float(row["vivsim"]) == pytest.approx(fixed[keys[row["quantity"]]], **close)
+    for row in _csv(out, "table2_sweep"):
+        s = _summary(out, f"validation-2dof-ur{float(row['ur']):05.2f}")
+        assert float(row["y_max_2dof"]) == pytest.approx(s["y_max"], **close)
+
+
+def test_quick_mode_shortens_and_full_mode_keeps_the_scenarios():
+    loaded = load(SCENARIOS / "paper-nn-composite-uncertain.yaml")
+    quick = report_runs.prepare(loaded, report_runs.resolve_mode(True, None, None))
+    s = quick.scenario
+    assert (s.time.end, s.controller.start, s.uncertainty.start) == (60.0, 30.0, 35.0)
+    assert (s.fluid.grid.n_theta, s.fluid.grid.n_r, s.fluid.grid.r_outer) == (64, 48, 15.0)
+    full = report_runs.prepare(loaded, report_runs.resolve_mode(False, None, None))
+    assert full.content_hash == loaded.content_hash  # the full report runs them as written
+    plan = report_runs.plan_runs(SCENARIOS, report_runs.resolve_mode(False, None, None))
+    assert plan.mode.urs == tuple(3.0 + 0.5 * k for k in range(13))
+    grids = [plan.points[n].scenario.fluid.grid for n in plan.grids.values()]
+    assert [(g.n_theta, g.n_r) for g in grids] == [(168, 116), (256, 176), (384, 264)]
+
+
+def test_observed_order_recovers_a_known_order():
+    # f = 1 + h^2: p = 2, Richardson value 1, for constant and for unequal refinement ratios
+    for h in ((1.0, 1.5, 2.25), (1.0, 1.5, 2.4)):
+        f = [1 + x**2 for x in h]
+        c = observed_order(*f, *h)
+        assert c.kind == "monotone"
+        assert c.order == pytest.approx(2.0, rel=1e-8)
+        assert c.extrapolated == pytest.approx(1.0, rel=1e-8)
+    assert observed_order(1.0, 1.1, 1.0, 1, 2, 4).kind == "oscillatory"
+    assert observed_order(1.0, 1.0, 1.0, 1, 2, 4).kind == "identical"
+    assert observed_order(1.0, 2.0, 2.5, 1, 2, 4).kind == "diverging"
+    assert math.isnan(observed_order(1.0, 2.0, 2.5, 1, 2, 4).order)
+
+
+def test_sse_resampled_at_the_papers_time_step():
+    t = np.arange(0, 200.0 + 1e-9, 0.05)
+    ts = {"t": t, "y": np.full_like(t, 0.1)}
+    cost = resampled_cost(ts, start=100.0)
+    assert cost["samples"] == 501  # t = 100, 100.2, ..., 200
+    assert cost["sse"] == pytest.approx(501 * 0.01)
+    assert cost["mse"] == pytest.approx(0.01) and cost["mae"] == pytest.approx(0.1)
