@@ -26,8 +26,8 @@ import json, resource, time
 from vivsim import runner
 from vivsim.scenario import load
 t0 = time.perf_counter()
-loaded = load({str(ROOT / 'scenarios/paper-free.yaml')!r})
-path, summary, sim = runner.run(loaded, out={str(out / 'paper-free.h5')!r}, end={end!r})
+loaded = load({str(ROOT / "scenarios/paper-free.yaml")!r})
+path, summary, sim = runner.run(loaded, out={str(out / "paper-free.h5")!r}, end={end!r})
 print(json.dumps(dict(wall=time.perf_counter() - t0, loop=sim.wall_time, steps=sim.step_index,
       dt=sim.dt, end=sim.t, rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
       y_max=summary['y_max'], x_amp=summary['x_amplitude'], f=summary['f_y/f_n'])))
@@ -49,23 +49,42 @@ def main(argv=None) -> None:
         f.unlink()  # measure, do not reuse
     end = 20.0 if args.quick else None
     r = one_run(args.out, end)
-    print("| run | simulated s | steps | dt | wall s (total) | wall s (loop) | "
-          "wall s per simulated s | peak RSS MB |")
+    print(
+        "| run | simulated s | steps | dt | wall s (total) | wall s (loop) | "
+        "wall s per simulated s | peak RSS MB |"
+    )
     print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-    print(f"| paper-free (default grid) | {r['end']:.0f} | {r['steps']} | {r['dt']:.5f} | "
-          f"{r['wall']:.1f} | {r['loop']:.1f} | {r['loop'] / r['end']:.3f} | {r['rss_mb']:.0f} |")
+    print(
+        f"| paper-free (default grid) | {r['end']:.0f} | {r['steps']} | {r['dt']:.5f} | "
+        f"{r['wall']:.1f} | {r['loop']:.1f} | {r['loop'] / r['end']:.3f} | {r['rss_mb']:.0f} |"
+    )
     print(f"\ny_max/D = {r['y_max']:.3f}, x'/D = {r['x_amp']:.4f}, f_y/f_n = {r['f']:.3f}\n")
     if not args.skip_sweep:
         t0 = time.perf_counter()
-        cmd = [sys.executable, "-m", "vivsim.cli", "sweep", "--ur", "3:9", "--base",
-               str(ROOT / "scenarios/validation-sweep-base.yaml"), "--jobs", "2", "--out",
-               str(args.out / "sweep"), "-q"]
+        cmd = [
+            sys.executable,
+            "-m",
+            "vivsim.cli",
+            "sweep",
+            "--ur",
+            "3:9",
+            "--base",
+            str(ROOT / "scenarios/validation-sweep-base.yaml"),
+            "--jobs",
+            "2",
+            "--out",
+            str(args.out / "sweep"),
+            "-q",
+        ]
         res = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.perf_counter() - t0
-        print(f"Sweep Ur 3..9 (13 points, m* = 2.56, --jobs 2): {wall / 60:.1f} min wall "
-              f"(exit {res.returncode}).\n")
+        print(
+            f"Sweep Ur 3..9 (13 points, m* = 2.56, --jobs 2): {wall / 60:.1f} min wall "
+            f"(exit {res.returncode}).\n"
+        )
         print("```\n" + res.stdout.strip() + "\n```")
-    print(f"\n(peak RSS of this driver {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB)")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"\n(peak RSS of this driver {rss:.0f} MB)")
 
 
 if __name__ == "__main__":

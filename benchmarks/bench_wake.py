@@ -13,8 +13,13 @@ from vivsim.scenario import load
 from vivsim.simulation import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
-CASES = ["scenarios/demo.yaml", "scenarios/wake/wake-free.yaml", "scenarios/wake/wake-smc.yaml",
-         "scenarios/wake/wake-nn-simple.yaml", "scenarios/wake/wake-nn-composite-uncertain.yaml"]
+CASES = [
+    "scenarios/demo.yaml",
+    "scenarios/wake/wake-free.yaml",
+    "scenarios/wake/wake-smc.yaml",
+    "scenarios/wake/wake-nn-simple.yaml",
+    "scenarios/wake/wake-nn-composite-uncertain.yaml",
+]
 
 
 def main() -> None:
@@ -27,8 +32,10 @@ def main() -> None:
         sim.run()
         wall = time.perf_counter() - t0
         end = loaded.scenario.time.end
-        print(f"| {case} | {end:.0f} | {sim.step_index} | {wall:.2f} | "
-              f"{sim.step_index / wall:.0f} | {wall / end:.4f} |")
+        print(
+            f"| {case} | {end:.0f} | {sim.step_index} | {wall:.2f} | "
+            f"{sim.step_index / wall:.0f} | {wall / end:.4f} |"
+        )
 
 
 if __name__ == "__main__":

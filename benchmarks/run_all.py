@@ -46,7 +46,9 @@ def machine() -> str:
 def run(cmd: list[str], timeout: float) -> str:
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     try:
-        res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env)
+        res = subprocess.run(
+            cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env
+        )
     except subprocess.TimeoutExpired:
         return f"(timed out after {timeout:.0f} s: {' '.join(cmd)})\n"
     out = res.stdout.strip()
@@ -61,13 +63,23 @@ def main(argv=None) -> None:
     ap.add_argument("--skip-sweep", action="store_true", help="no 13-point sweep")
     args = ap.parse_args(argv)
     py = sys.executable
-    parts = ["# vivsim benchmarks\n", "Produced by `make bench` (`python benchmarks/run_all.py`).\n",
-             "## Machine\n", machine()]
+    parts = [
+        "# vivsim benchmarks\n",
+        "Produced by `make bench` (`python benchmarks/run_all.py`).\n",
+        "## Machine\n",
+        machine(),
+    ]
     ns = [py, "benchmarks/bench_navier_stokes.py", "bench"]
-    parts += ["\n## Navier-Stokes solver, default grid (one core)\n",
-              f"`{' '.join(ns[1:])}`\n\n```\n", run(ns, 1800), "```\n"]
-    parts += ["\n## Wake oscillator and the structure/controller loop\n",
-              run([py, "benchmarks/bench_wake.py"], 600)]
+    parts += [
+        "\n## Navier-Stokes solver, default grid (one core)\n",
+        f"`{' '.join(ns[1:])}`\n\n```\n",
+        run(ns, 1800),
+        "```\n",
+    ]
+    parts += [
+        "\n## Wake oscillator and the structure/controller loop\n",
+        run([py, "benchmarks/bench_wake.py"], 600),
+    ]
     coupled = [py, "benchmarks/bench_coupled.py"]
     if args.quick:
         coupled.append("--quick")

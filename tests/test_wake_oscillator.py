@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
 import pytest
 
 from vivsim.scenario import load_text, with_overrides
@@ -70,8 +69,9 @@ def _y_history(dt: float, mass_ratio: float, end: float = 30.0):
     text = BASE.replace("{model: wake-oscillator}", f"{{model: wake-oscillator, dt: {dt}}}")
     text = text.replace("dof: [y], mass_ratio: 2.0", f"dof: [x, y], mass_ratio: {mass_ratio}")
     text = text.replace("sample_every: 0.1", "sample_every: 0.08")
-    sim = Simulation(with_overrides(load_text(text), **{"time.end": end,
-                                                        "structure.initial.y": 0.1}))
+    sim = Simulation(
+        with_overrides(load_text(text), **{"time.end": end, "structure.initial.y": 0.1})
+    )
     sim.run()
     return sim.timeseries()["y"]
 

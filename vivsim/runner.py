@@ -118,7 +118,9 @@ def _make_output_dir(final: Path) -> None:
     except OSError as exc:
         from .errors import OutputError
 
-        raise OutputError(f"cannot create output directory {final.parent}: {exc.strerror}") from None
+        raise OutputError(
+            f"cannot create output directory {final.parent}: {exc.strerror}"
+        ) from None
 
 
 def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress) -> dict:

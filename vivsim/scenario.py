@@ -396,7 +396,9 @@ def scenario_from_dict(data: dict) -> Scenario:
         same = [e["msg"] for e in errors if _clean_loc(e["loc"]) == _clean_loc(first["loc"])]
         raise ScenarioError(_format_error(first, same)) from None
     except (RecursionError, OverflowError) as exc:
-        raise ScenarioError(f"scenario too deeply nested or too large: {type(exc).__name__}") from None
+        raise ScenarioError(
+            f"scenario too deeply nested or too large: {type(exc).__name__}"
+        ) from None
 
 
 @dataclass(frozen=True)
