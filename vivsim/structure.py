@@ -6,8 +6,9 @@
 integrated over one fluid step by classical RK4 with `substeps` sub-steps, the fluid force
 varying linearly in time between its values at the two ends of the step (`HeldForce`:
 second order, where a zero-order hold would be first order). The controller is part of
-the right-hand side: it is evaluated at every RK stage and its state z (network weights, estimator) is integrated
-together with the body, so its continuous dynamics are not frozen at the fluid step.
+the right-hand side: it is evaluated at every RK stage and its state z (network weights,
+estimator) is integrated together with the body, so its continuous dynamics are not
+frozen at the fluid step.
 
 Added mass is treated implicitly: the fluid model reports the force F it computed for an
 assumed acceleration a* and its sensitivity m_a = -dF/da, so the force at the true
