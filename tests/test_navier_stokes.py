@@ -92,6 +92,19 @@ def test_accelerating_cylinder_feels_potential_added_mass():
     assert f.added_mass / mass == pytest.approx(ca, rel=0.02)
 
 
+def test_added_mass_is_the_exact_sensitivity_of_the_step_force():
+    """-dF/da of a step of a developed flow equals the reported added_mass (the step is
+    affine in the assumed acceleration), in x and in y."""
+    m = NavierStokes(150.0, n_theta=48, n_r=32, r_outer=15.0)
+    _, t = run_steps(m, 30, oscillate=0.3)
+    dt, saved, da = m.last_dt, m.state(), 1e-3
+    base = m.advance(t, dt, BodyMotion(vx=0.1, vy=0.2))
+    m.restore(saved)
+    kicked = m.advance(t, dt, BodyMotion(vx=0.1, vy=0.2, ax=da, ay=-da))
+    assert -(kicked.fx - base.fx) / da == pytest.approx(base.added_mass, rel=1e-6)
+    assert (kicked.fy - base.fy) / da == pytest.approx(base.added_mass, rel=1e-6)
+
+
 def test_checkpoint_restore_is_bit_for_bit():
     a = NavierStokes(150.0, n_theta=32, n_r=24, r_outer=10.0)
     straight, _ = run_steps(a, 10, oscillate=0.2)

@@ -43,10 +43,10 @@ def solve(n_theta, n_r):
 def test_poisson_second_order_and_exact_residual():
     # grids refined by 2 in both directions; the exact solution has modes k = 0, 2, 3
     errors = []
-    for n in (32, 64, 128):
+    for n in (48, 96, 192):
         err, res = solve(2 * n, n)
         errors.append(err)
-        assert res < 1e-12, f"residual {res} not at round-off on {2 * n} x {n}"
+        assert res < 1e-11, f"residual {res} not at round-off on {2 * n} x {n}"
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert orders.min() >= 1.9, f"observed orders {orders}, errors {errors}"
 

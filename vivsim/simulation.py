@@ -90,7 +90,8 @@ class Simulation:
         self.sampler = Sampler(names=tuple(_sample_names()))
         self.neurons = s.controller.network.neurons if _is_nn(s) else 0
         self.wall_time = 0.0
-        self._have_initial_force = False
+        #: G = F + m_a a* of the last step (the linear force history); None before the first
+        self.g_prev: np.ndarray | None = None
 
     # ------------------------------------------------------------------ state
 
@@ -141,24 +142,32 @@ class Simulation:
                 f"CFL = {cfl:.3g} ({exc})",
                 t=t + dt, step=self.step_index + 1, cfl=cfl,
             ) from None  # fmt: skip
-        m_a = raw.added_mass
-        g_end = (raw.fx + m_a * assumed.ax, raw.fy + m_a * assumed.ay)
-        if self.step_index == 0 and not self._have_initial_force:
-            g_start = g_end  # no force at t = 0 (impulsive start): hold the new one
-        else:  # the true force at t, with its added-mass part taken out again
-            g_start = (self.forces.fx + m_a * assumed.ax, self.forces.fy + m_a * assumed.ay)
-        force = HeldForce(*g_start, *g_end, added_mass=m_a)
+        force = self._held_force(raw, assumed)
         q, z, values = self.structure.advance(t, dt, self.q, self.z, force, measured_lift)
-        # Force at the true end-of-step acceleration (the added-mass part was implicit).
-        self.forces = FluidForces(
-            fx=raw.fx + m_a * (assumed.ax - values.ax),
-            fy=raw.fy + m_a * (assumed.ay - values.ay),
-            added_mass=m_a,
-            cfl=raw.cfl,
-        )
+        # Force at the end of the step, at the true acceleration (its added-mass part was
+        # implicit): F(t + dt) = G(1) - m_a a(t + dt).
+        gx1, gy1 = force.at(1.0)
+        m_a = force.added_mass
+        self.forces = FluidForces(gx1 - m_a * values.ax, gy1 - m_a * values.ay, m_a, raw.cfl)
         self.q, self.z, self.values = q, z, values
         self.step_index += 1
         self._check_finite()
+
+    def _held_force(self, raw: FluidForces, assumed: BodyMotion) -> HeldForce:
+        """The acceleration-free force G = F + m_a a* over the step, linear in time through
+        this step's value (at the fraction `raw.time` of the step) and the last one's."""
+        m_a = raw.added_mass
+        a_x = assumed.ax if raw.assumed_ax is None else raw.assumed_ax
+        a_y = assumed.ay if raw.assumed_ay is None else raw.assumed_ay
+        g_new = np.array([raw.fx + m_a * a_x, raw.fy + m_a * a_y])
+        if self.g_prev is None:  # first step of an impulsive start: no history, hold it
+            slope = np.zeros(2)
+        else:  # the last value lies one step before this one
+            slope = g_new - self.g_prev
+        self.g_prev = g_new
+        g0 = g_new - raw.time * slope
+        g1 = g_new + (1.0 - raw.time) * slope
+        return HeldForce(g0[0], g0[1], g1[0], g1[1], added_mass=m_a)
 
     def _initial_acceleration(self) -> None:
         """Consistent a(0) and F(0) where the model knows its force at t = 0 (the wake
@@ -172,7 +181,7 @@ class Simulation:
         _, _, values = self.structure._rhs(0.0, self.q, self.z, held, 0.0)
         self.values = values
         self.forces = FluidForces(force.fx - m_a * values.ax, force.fy - m_a * values.ay, m_a)
-        self._have_initial_force = True
+        self.g_prev = np.array([force.fx, force.fy])  # G at t = 0, one step before t + dt
 
     def _check_finite(self) -> None:
         f = self.forces
@@ -256,6 +265,7 @@ class Simulation:
             "q": self.q, "z": self.z,
             "values": np.array([getattr(self.values, n) for n in StageValues.__dataclass_fields__]),
             "forces": np.array([f.fx, f.fy, f.added_mass, f.cfl]),
+            "g_prev": np.array([]) if self.g_prev is None else self.g_prev,
             "controller_active": np.array(self.structure.controller_active),
             "samples": np.array(self.sampler.rows, dtype=float).reshape(-1, n_names),
             "w_hat": np.array(self.sampler.w_hat, dtype=float).reshape(-1, max(self.neurons, 1)),
@@ -278,6 +288,8 @@ class Simulation:
         self.values = StageValues(*map(float, arrays["values"]))
         fx, fy, m_a, cfl = map(float, arrays["forces"])
         self.forces = FluidForces(fx, fy, m_a, cfl)
+        g_prev = np.array(arrays["g_prev"], dtype=float)
+        self.g_prev = g_prev if g_prev.size == 2 else None
         self.structure.controller_active = bool(arrays["controller_active"])
         self.sampler.rows = [tuple(r) for r in arrays["samples"]]
         self.sampler.w_hat = [np.array(w) for w in arrays["w_hat"]] if self.neurons else []

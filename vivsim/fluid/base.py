@@ -42,6 +42,13 @@ class FluidForces:
     added_mass: float = 0.0
     #: largest CFL number of the step (0 for models without a grid)
     cfl: float = 0.0
+    #: where in the step the force applies, as a fraction of dt: 1 = at t + dt; 0.5 = at the
+    #: midpoint, e.g. a projection method whose pressure is p^(n+1/2)
+    time: float = 1.0
+    #: the acceleration the force was computed for, when the model used another one than
+    #: `BodyMotion.ax/ay` of the step (e.g. extrapolated to the midpoint); None = that one
+    assumed_ax: float | None = None
+    assumed_ay: float | None = None
 
 
 @runtime_checkable
