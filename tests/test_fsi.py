@@ -118,12 +118,34 @@ def test_energy_exchanged_with_the_fluid_balances_the_structure():
     assert abs(change - work) < 0.01 * max(abs(work), abs(change - (e1 - e0))), (change, work)
 
 
-@pytest.mark.parametrize("mass_ratio", [1.0, 0.5])
+@pytest.mark.parametrize("mass_ratio", [1.0, 0.5, 0.1])
 def test_stable_at_low_mass_ratio(mass_ratio):
-    """Implicit added mass keeps the staggered loop stable at m* = 1 and 0.5 (Ca/m* = 1, 2)."""
+    """Implicit added mass plus the exact wall-velocity correction keep the staggered loop
+    stable at m* = 1, 0.5 and 0.1 (Ca/m* = 1, 2, 10; explicit exchange fails near 1)."""
     loaded = scenario(f"{{dof: [x, y], mass_ratio: {mass_ratio}, reduced_velocity: 5.0, "
                       "initial: {y: 0.1}}", end=20.0, dt=0.02, sample=0.04)
     sim = Simulation(loaded)
     sim.run()
     y = sim.timeseries()["y"]
     assert np.all(np.isfinite(y)) and np.max(np.abs(y)) < 1.5
+
+
+def test_wall_velocity_correction_is_exact():
+    """A step taken with an assumed wall velocity and then corrected equals the step taken
+    with the true one (the step is affine in the wall velocity)."""
+    from vivsim.fluid.base import BodyMotion
+
+    a = NavierStokes(RE, n_theta=48, n_r=32, r_outer=10.0)
+    b = NavierStokes(RE, n_theta=48, n_r=32, r_outer=10.0)
+    dt = 0.01
+    for k in range(20):  # develop a little, moving
+        body = BodyMotion(vx=0.01 * k, vy=0.02, ax=0.1, ay=0.0)
+        for m in (a, b):
+            m.advance(k * dt, dt, body)
+            m.correct(BodyMotion(vx=0.01 * k + 0.001, vy=0.02))
+    true = BodyMotion(vx=0.3, vy=-0.1)
+    a.advance(0.2, dt, BodyMotion(vx=0.2, vy=0.05, ax=1.0, ay=-2.0))  # assumes V + dt a
+    a.correct(true)
+    b.advance(0.2, dt, BodyMotion(vx=0.2, vy=0.05, ax=(0.3 - 0.2) / dt, ay=(-0.1 - 0.05) / dt))
+    for key in ("ur", "ut", "p", "ut_wall"):
+        np.testing.assert_allclose(getattr(a, key), getattr(b, key), rtol=0, atol=1e-12)

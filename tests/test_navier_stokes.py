@@ -8,6 +8,7 @@ import pytest
 
 from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion
+from vivsim.fluid.forces import wall_shear_stress
 from vivsim.fluid.navier_stokes import DEFAULT_GRID, MIN_GRID, NavierStokes
 from vivsim.fluid.ns_convection import divergence
 
@@ -22,7 +23,8 @@ def couette_exact(r):
 
 
 def couette_error(n_r, convection):
-    """Max error of the steady u_th after marching from the sampled exact solution."""
+    """Max error of the steady u_th, and error of the inner-wall shear stress, after
+    marching from the sampled exact solution."""
     m = NavierStokes(2.0, n_theta=16, n_r=n_r, r_outer=R2, convection=convection,
                      perturbation=0.0, freestream=0.0)
     g = m.g
@@ -37,15 +39,20 @@ def couette_error(n_r, convection):
     for _ in range(400):  # t = 1.6: the slowest viscous mode has decayed by e^-30
         m.step_with_boundary(dt, 0.0, 0.0, zero, wall, zero, zero)
     assert np.abs(m.ur).max() < 1e-10  # axisymmetric: no radial flow
-    return np.abs(m.ut - couette_exact(g.r_c)[:, None]).max()
+    # wall stress mu r d(u/r)/dr = mu (du'/dr - u_w/R), u' = u - u_w; exact -2 mu B / R^2
+    b = OMEGA * R1**2 * R2**2 / (R2**2 - R1**2)
+    tau = wall_shear_stress(m.ut, wall, g.r_c, R1, m.nu, 0) - m.nu * OMEGA
+    return (np.abs(m.ut - couette_exact(g.r_c)[:, None]).max(),
+            abs(tau + 2.0 * m.nu * b / R1**2))
 
 
 @pytest.mark.parametrize("convection", ["quick", "central"])
 def test_taylor_couette_second_order(convection):
+    """Velocity and wall shear stress (the one the force uses) converge at 2nd order."""
     errors = np.array([couette_error(n, convection) for n in (8, 16, 32)])
     orders = np.log2(errors[:-1] / errors[1:])
-    assert orders.min() >= 1.8, f"orders {orders}, errors {errors}"
-    assert errors[-1] < 1e-3
+    assert orders.min() >= 1.8, f"orders (velocity, wall shear) {orders}, errors {errors}"
+    assert errors[-1, 0] < 1e-3
 
 
 def run_steps(model, n, t0=0.0, dt=None, oscillate=0.0):
@@ -155,17 +162,21 @@ def test_too_large_time_step_raises_divergence_error():
     assert err.value.step == 1 and err.value.cfl > 1.0
 
 
+def shedding_stats(t, cd, cl, tstart):
+    """St from upward zero crossings of Cl, mean Cd and lift amplitude over whole cycles."""
+    m = t >= tstart
+    t, cd, cl = t[m], cd[m], cl[m] - cl[m].mean()
+    k = np.where((cl[:-1] < 0) & (cl[1:] >= 0))[0]
+    tz = t[k] - cl[k] * (t[k + 1] - t[k]) / (cl[k + 1] - cl[k])
+    w = (t >= tz[0]) & (t <= tz[-1])
+    return len(tz) - 1, 1.0 / np.diff(tz).mean(), cd[w].mean(), 0.5 * np.ptp(cl[w])
+
+
 def test_fixed_cylinder_re100_strouhal():
     """Re = 100, coarse grid (96 x 64, r_outer 20 D), 100 D/U from rest. Reference
     St = 0.1643 (Williamson 1996, Annu. Rev. Fluid Mech. 28, fit St = -3.3265/Re + 0.1816
     + 1.6e-4 Re); 0.165 +- 5 % asserted. Cd ~ 1.33-1.35, lift amplitude ~0.33 (e.g. Qu et
     al. 2013, J. Fluids Struct. 39); coarse-grid bands asserted."""
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    from bench_navier_stokes import analyse
-
     m = NavierStokes(100.0, n_theta=96, n_r=64, r_outer=20.0)
     dt = m.stable_dt()
     n = int(100.0 / dt)
@@ -173,8 +184,8 @@ def test_fixed_cylinder_re100_strouhal():
     for k in range(n):
         f = m.advance(k * dt, dt, BodyMotion())
         t[k], cd[k], cl[k] = (k + 1) * dt, 2.0 * f.fx, 2.0 * f.fy
-    res = analyse(t, cd, cl, tstart=60.0)
-    assert res["cycles"] >= 5
-    assert res["st_zero_crossings"] == pytest.approx(0.165, rel=0.05)
-    assert res["cd_mean"] == pytest.approx(1.34, rel=0.05)
-    assert res["cl_amplitude"] == pytest.approx(0.33, rel=0.10)
+    cycles, st, cd_mean, cl_amplitude = shedding_stats(t, cd, cl, tstart=60.0)
+    assert cycles >= 5
+    assert st == pytest.approx(0.165, rel=0.05)
+    assert cd_mean == pytest.approx(1.34, rel=0.05)
+    assert cl_amplitude == pytest.approx(0.33, rel=0.10)

@@ -144,6 +144,9 @@ class Simulation:
             ) from None  # fmt: skip
         force = self._held_force(raw, assumed)
         q, z, values = self.structure.advance(t, dt, self.q, self.z, force, measured_lift)
+        correct = getattr(self.fluid, "correct", None)
+        if correct is not None:  # the fluid takes the body's true end-of-step motion
+            correct(BodyMotion(q[0], q[1], q[2], q[3], values.ax, values.ay))
         # Force at the end of the step, at the true acceleration (its added-mass part was
         # implicit): F(t + dt) = G(1) - m_a a(t + dt).
         gx1, gy1 = force.at(1.0)

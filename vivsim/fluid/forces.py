@@ -23,12 +23,14 @@ def wall_pressure(p, r_c, r_wall, i):
 
 @njit(cache=True)
 def wall_shear_stress(ut, vt_f, r_c, r_wall, mu, i):
-    """mu du'_theta/dr on the wall at theta_f[i], one-sided quadratic through u'(R) = 0."""
-    h1 = r_c[0] - r_wall
-    h2 = r_c[1] - r_wall
-    f1 = ut[0, i] - vt_f[i]
-    f2 = ut[1, i] - vt_f[i]
-    return mu * (f1 * h2 * h2 - f2 * h1 * h1) / (h1 * h2 * (h2 - h1))
+    """mu du'_theta/dr on the wall at theta_f[i]: the solver's own wall viscous flux.
+
+    The half-cell difference u'_theta(r_c[0]) / (r_c[0] - R) is the flux the momentum
+    equation of the first cell uses, so it is second-order accurate as a flux (verified
+    on Taylor-Couette flow); a one-sided quadratic through the first two centres would
+    differentiate their O(h^2) error and converge at first order only.
+    """
+    return mu * (ut[0, i] - vt_f[i]) / (r_c[0] - r_wall)
 
 
 @njit(cache=True)

@@ -19,6 +19,12 @@ One step t_n -> t_n + dt (incremental pressure-correction projection, 2nd order)
 Outer boundary: Dirichlet free stream where cos(theta) < 0 (upstream half), convective
 outflow du/dt + U cos(theta) du/dr = 0 downstream, the outflow flux corrected so that the
 net flux through the domain is zero (to round-off; the Poisson problem is pure Neumann).
+
+Body coupling: `advance` imposes the wall velocity V^(n+1) = V^n + dt a^n (the motion the
+time loop assumed). The step is affine in V^(n+1), so `FluidForces.added_mass` is its exact
+discrete sensitivity -dF/da, the force of one step's response to a unit wall-velocity
+change (potential-flow rho pi D^2/4 plus ~2 % impulsive viscous part on the default grid),
+computed once per dt with the same direct solvers.
 """
 
 from __future__ import annotations
@@ -45,7 +51,7 @@ from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
 DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
 #: coarsest grid the solver runs on at all (QUICK stencils, FFT); not accurate
 MIN_GRID = dict(n_theta=16, n_r=8, r_outer=1.0)
-#: a run is stopped above this CFL (AB2 + QUICK: stable to ~1 for a few steps)
+#: a run is stopped above this CFL (AB2 + QUICK: ~1.1 survives the start, 1.4 does not)
 CFL_LIMIT = 1.2
 #: peak wall-adjacent speed of developed shedding / U, sets the default dt
 DEVELOPED_WALL_SPEED = 1.25
@@ -108,6 +114,9 @@ class NavierStokes:
         self.dt_prev = 0.0  # 0: no previous step, the first step uses forward Euler
         self.step_count = 0
         self.last_dt = 0.0
+        self.previous_viscous = np.array([math.nan, math.nan])  # viscous force at t_n
+        self.assumed_wall_velocity = np.zeros(2)  # the wall velocity the last step took
+        self._responses: dict[float, tuple] = {}
 
     def _implicit_solvers(self, dt: float):
         """Crank-Nicolson viscous operators I - dt nu/2 L, factored once per dt."""
@@ -127,10 +136,11 @@ class NavierStokes:
 
         The estimate, 1.25 U / (smallest cell side; r dtheta at the wall on the default
         grid), is the developed shedding flow's (measured: the wall-adjacent speed peaks
-        at ~1.2 U at Re 100-200), so a run keeps one dt from the start; the impulsive start's potential flow (2 U on
-        the wall, ignored before the first step) briefly sees 1.6x the target. Default
-        target 0.5: AB2 + QUICK ran stably up to 0.6 in developed flow with 1.0 at the
-        start (CFL_LIMIT stops a run at 1.2).
+        at ~1.2 U at Re 100-200), so a run keeps one dt from the start. The impulsive
+        start's potential flow (2 U on the wall, ignored before the first step) briefly
+        sees 1.6x the target. Default target 0.5: AB2 + QUICK ran stably at 0.7 in
+        developed flow (1.1 at the start) and blew up at 0.9; a body oscillating at 0.7 U
+        raises the developed CFL of target 0.5 to ~0.7. CFL_LIMIT stops a run at 1.2.
         """
         g = self.g
         cell = np.minimum(g.dr, g.r_c * g.dtheta).min()  # r dtheta at the wall by default
@@ -149,21 +159,51 @@ class NavierStokes:
         self.added_mass(dt)
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
-        """One step; the body velocity at t + dt is extrapolated as V + dt a."""
+        """One step; returns the force at the step's midpoint t + dt/2 (FluidForces.time).
+
+        The projection's pressure is p^(n+1/2), so the pressure force is a midpoint value;
+        the viscous force is averaged over the step's ends to match. The wall velocity at
+        t + dt is taken as V + dt a; once the structure has moved, `correct` puts the true
+        one in (the step is affine in it), so the fluid never carries a wall-velocity error.
+        """
         vx1, vy1 = body.vx + dt * body.ax, body.vy + dt * body.ay
+        self.assumed_wall_velocity = np.array([vx1, vy1])
         wall_ur = vx1 * self._cos_c + vy1 * self._sin_c
         wall_ut = -vx1 * self._sin_f + vy1 * self._cos_f
         outer_ur, outer_ut = self._outer_boundary(dt)
         cfl = self.step_with_boundary(dt, body.vx, body.vy, wall_ur, wall_ut, outer_ur, outer_ut)
         self._check(t + dt, cfl)
-        fx, fy = self.force(vx1, vy1)
-        return FluidForces(fx=fx, fy=fy, added_mass=self.added_mass(dt), cfl=cfl)
+        fx, fy, sx, sy = self.force_parts(vx1, vy1)
+        sx0, sy0 = self.previous_viscous if math.isfinite(self.previous_viscous[0]) else (sx, sy)
+        self.previous_viscous = np.array([sx, sy])
+        fx, fy = fx - 0.5 * (sx - sx0), fy - 0.5 * (sy - sy0)
+        return FluidForces(fx=fx, fy=fy, added_mass=self.added_mass(dt), cfl=cfl, time=0.5)
+
+    def correct(self, body: BodyMotion) -> None:
+        """Replace the assumed wall velocity of the last step by the body's true one.
+
+        The step is affine in the wall velocity V^(n+1) (convection is explicit), so adding
+        dV times the step's response to a unit wall velocity (precomputed per dt with the
+        direct solvers) gives exactly the step taken with the true V^(n+1): the coupled
+        fluid-structure step is then the monolithic one, stable at any mass ratio.
+        """
+        dvx, dvy = body.vx - self.assumed_wall_velocity[0], body.vy - self.assumed_wall_velocity[1]
+        if dvx == 0.0 and dvy == 0.0:
+            return
+        rx, ry = self._unit_responses(self.last_dt)
+        for key in ("ur", "ut", "p", "ut_wall"):
+            setattr(self, key, getattr(self, key) + dvx * rx[key] + dvy * ry[key])
+        self.ur[0] = body.vx * self._cos_c + body.vy * self._sin_c
+        self.previous_viscous = self.previous_viscous + dvx * rx["viscous"] + dvy * ry["viscous"]
+        self.assumed_wall_velocity = np.array([body.vx, body.vy])
 
     def state(self) -> dict[str, np.ndarray]:
         return {"ur": self.ur.copy(), "ut": self.ut.copy(), "p": self.p.copy(),
                 "ut_wall": self.ut_wall.copy(), "ut_outer": self.ut_outer.copy(),
                 "hr_prev": self.hr_prev.copy(), "ht_prev": self.ht_prev.copy(),
-                "scalars": np.array([self.dt_prev, self.step_count, self.last_dt])}
+                "scalars": np.array([self.dt_prev, self.step_count, self.last_dt]),
+                "previous_viscous": self.previous_viscous.copy(),
+                "assumed_wall_velocity": self.assumed_wall_velocity.copy()}
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
@@ -172,6 +212,8 @@ class NavierStokes:
                                  f"the grid needs {getattr(self, key).shape}")
             setattr(self, key, np.array(state[key], dtype=float))
         self.dt_prev, steps, self.last_dt = (float(v) for v in state["scalars"])
+        self.previous_viscous = np.array(state["previous_viscous"], dtype=float)
+        self.assumed_wall_velocity = np.array(state["assumed_wall_velocity"], dtype=float)
         self.step_count = int(steps)
 
     def fields(self) -> dict[str, np.ndarray]:
@@ -273,6 +315,14 @@ class NavierStokes:
                                     g.theta_f, g.dtheta, self.nu)
         return px + sx, py + sy, sx, sy
 
+    def _unit_responses(self, dt: float) -> tuple[dict, dict]:
+        """Fields of one step from rest to a unit wall velocity in x and in y (cached)."""
+        if dt not in self._responses:
+            self._responses[dt] = tuple(_unit_wall_fields(self, dt, axis) for axis in (0, 1))
+            if len(self._responses) > 2:
+                self._responses.pop(next(iter(self._responses)))
+        return self._responses[dt]
+
     def added_mass(self, dt: float) -> float:
         """Exact discrete -dF_x/da_x of one step (kg/m), a = (V^(n+1) - V^n) / dt.
 
@@ -324,5 +374,25 @@ def _unit_wall_response(model: NavierStokes, dt: float) -> float:
     probe.dt_prev = 0.0
     zero = np.zeros(g.n_theta)
     probe.step_with_boundary(dt, 0.0, 0.0, np.cos(g.theta_c), -np.sin(g.theta_f), zero, zero)
-    fx, _ = probe.force(1.0, 0.0)
-    return -fx * dt
+    fx, _, sx, _ = probe.force_parts(1.0, 0.0)
+    # advance() reports the viscous force averaged over the step's ends: half its response
+    return -(fx - 0.5 * sx) * dt
+
+
+def _unit_wall_fields(model: NavierStokes, dt: float, axis: int) -> dict[str, np.ndarray]:
+    """ur, ut, p, ut_wall and the viscous force of a step from rest to a unit wall velocity
+    along x (axis 0) or y (axis 1), all else zero: the step's linear part in V^(n+1)."""
+    g = model.g
+    probe = object.__new__(NavierStokes)
+    probe.__dict__.update(model.__dict__)
+    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
+        setattr(probe, key, np.zeros_like(getattr(model, key)))
+    probe.dt_prev = 0.0
+    vx, vy = (1.0, 0.0) if axis == 0 else (0.0, 1.0)
+    zero = np.zeros(g.n_theta)
+    wall_ur = vx * np.cos(g.theta_c) + vy * np.sin(g.theta_c)
+    wall_ut = -vx * np.sin(g.theta_f) + vy * np.cos(g.theta_f)
+    probe.step_with_boundary(dt, 0.0, 0.0, wall_ur, wall_ut, zero, zero)
+    _, _, sx, sy = probe.force_parts(vx, vy)
+    return {"ur": probe.ur, "ut": probe.ut, "p": probe.p, "ut_wall": probe.ut_wall,
+            "viscous": np.array([sx, sy])}

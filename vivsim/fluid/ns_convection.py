@@ -141,44 +141,51 @@ def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vt_f,
             ht[j, i] = conv - nu * coupling
 
 
-@njit(cache=True)
+# The simple loops below keep the periodic wrap out of the inner loop (the last or first
+# column is done apart), so that it vectorises.
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
 def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
     """max over cells of |w_r|/dr + |w_th|/(r dth): the CFL number per unit time step."""
     nr, n = ut.shape
     worst = 0.0
     for j in range(nr):
+        a, b = 1.0 / dr[j], 1.0 / (r_c[j] * dth)
         for i in range(n):
             ip = i + 1 if i < n - 1 else 0
             wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
             wt = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
-            c = abs(wr) / dr[j] + abs(wt) / (r_c[j] * dth)
-            if c > worst:
-                worst = c
+            worst = max(worst, abs(wr) * a + abs(wt) * b)
     return worst
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def divergence(ur, ut, r_f, r_c, dr, dth, out):
     """Discrete divergence per unit area of every cell."""
     nr, n = ut.shape
     for j in range(nr):
-        for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
-            out[j, i] = ((r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) / (r_c[j] * dr[j])
-                         + (ut[j, ip] - ut[j, i]) / (r_c[j] * dth))
+        a, b = 1.0 / (r_c[j] * dr[j]), 1.0 / (r_c[j] * dth)
+        for i in range(n - 1):
+            out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a + (ut[j, i + 1] - ut[j, i]) * b
+        i = n - 1
+        out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a + (ut[j, 0] - ut[j, i]) * b
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=True, error_model="numpy")
 def project(ur, ut, phi, delta, r_c, dth, scale):
     """u <- u - scale * grad(phi) on the interior faces (boundary normal velocities kept)."""
     nr, n = ut.shape
     for j in range(1, nr):
+        a = scale / delta[j]
         for i in range(n):
-            ur[j, i] -= scale * (phi[j, i] - phi[j - 1, i]) / delta[j]
+            ur[j, i] -= a * (phi[j, i] - phi[j - 1, i])
     for j in range(nr):
-        for i in range(n):
-            ut[j, i] -= scale * (phi[j, i] - phi[j, i - 1]) / (r_c[j] * dth)
+        b = scale / (r_c[j] * dth)
+        ut[j, 0] -= b * (phi[j, 0] - phi[j, n - 1])
+        for i in range(1, n):
+            ut[j, i] -= b * (phi[j, i] - phi[j, i - 1])
 
 
 @njit(cache=True)
