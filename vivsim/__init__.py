@@ -6,19 +6,32 @@ Reproduces Ilbeigi, Bagherzadeh & Sharifi (2025), Physics of Fluids 37, 017150.
 __version__ = "0.1.0"
 
 
+#: the modules whose code determines a run's numbers (solver_revision hashes them)
+NUMERICS = (
+    "fluid",
+    "control",
+    "structure.py",
+    "simulation.py",
+    "scenario.py",
+    "analysis.py",
+    "units.py",
+)
+
+
 def solver_revision() -> str:
-    """Hash of the source that determines a run's numbers (everything but the CLI, plots and
-    the report): results cached by `vivsim sweep`/`report` are reused only while it holds."""
+    """Hash of the code that determines a run's numbers: results cached by `vivsim sweep`
+    and `vivsim report` are reused only while it holds. It hashes the syntax tree, so
+    comments and formatting do not count, code and docstrings do."""
+    import ast
     import hashlib
     from pathlib import Path
 
     root = Path(__file__).parent
-    skip = {"cli.py", "plotting.py", "docs.py"}
     h = hashlib.sha256(__version__.encode())
-    for path in sorted(root.rglob("*.py")):
-        rel = path.relative_to(root)
-        if rel.parts[0] == "report" or rel.name in skip:
-            continue
-        h.update(str(rel).encode())
-        h.update(path.read_bytes())
+    for name in NUMERICS:
+        for path in (
+            sorted((root / name).rglob("*.py")) if (root / name).is_dir() else [root / name]
+        ):
+            h.update(str(path.relative_to(root)).encode())
+            h.update(ast.dump(ast.parse(path.read_text(encoding="utf-8"))).encode())
     return h.hexdigest()[:16]

@@ -152,11 +152,13 @@ def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
     worst = 0.0
     for j in range(nr):
         a, b = 1.0 / dr[j], 1.0 / (r_c[j] * dth)
-        for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
+        for i in range(n - 1):
             wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
-            wt = 0.5 * (ut[j, i] + ut[j, ip]) - vt_c[i]
+            wt = 0.5 * (ut[j, i] + ut[j, i + 1]) - vt_c[i]
             worst = max(worst, abs(wr) * a + abs(wt) * b)
+        wr = 0.5 * (ur[j, n - 1] + ur[j + 1, n - 1]) - vr_c[n - 1]
+        wt = 0.5 * (ut[j, n - 1] + ut[j, 0]) - vt_c[n - 1]
+        worst = max(worst, abs(wr) * a + abs(wt) * b)
     return worst
 
 
@@ -166,10 +168,11 @@ def divergence(ur, ut, r_f, r_c, dr, dth, out):
     nr, n = ut.shape
     for j in range(nr):
         a, b = 1.0 / (r_c[j] * dr[j]), 1.0 / (r_c[j] * dth)
+        for i in range(n):
+            out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a - ut[j, i] * b
         for i in range(n - 1):
-            out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a + (ut[j, i + 1] - ut[j, i]) * b
-        i = n - 1
-        out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a + (ut[j, 0] - ut[j, i]) * b
+            out[j, i] += ut[j, i + 1] * b
+        out[j, n - 1] += ut[j, 0] * b
     return out
 
 
