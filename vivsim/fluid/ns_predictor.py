@@ -15,21 +15,31 @@ from __future__ import annotations
 from numba import njit
 
 
+@njit(cache=True, inline="always")
+def _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta, j, im, i, ip):
+    k = j - 1
+    lap = (lo[k] * ur[j - 1, i] + mid[k] * ur[j, i] + hi[k] * ur[j + 1, i]
+           + eth[k] * (ur[j, ip] - 2.0 * ur[j, i] + ur[j, im]))
+    h = c1 * hr[j, i] - c2 * hr_prev[j, i]
+    grad_p = (p[j, i] - p[j - 1, i]) / delta[j]
+    return ur[j, i] + dt * (-h - grad_p) + a * lap
+
+
 @njit(cache=True, fastmath=True, error_model="numpy")
 def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
                      wall_new, outer_new, out):
     """out[j - 1] for the interior radial faces j = 1..n_r-1; row 0/n_r of ur are the
-    boundary values of t_n."""
+    boundary values of t_n. The periodic ends are done apart so the inner loop vectorises."""
     nr, n = p.shape
     for j in range(1, nr):
-        k = j - 1
-        for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
-            lap = (lo[k] * ur[j - 1, i] + mid[k] * ur[j, i] + hi[k] * ur[j + 1, i]
-                   + eth[k] * (ur[j, ip] - 2.0 * ur[j, i] + ur[j, i - 1]))
-            h = c1 * hr[j, i] - c2 * hr_prev[j, i]
-            grad_p = (p[j, i] - p[j - 1, i]) / delta[j]
-            out[k, i] = ur[j, i] + dt * (-h - grad_p) + a * lap
+        row = out[j - 1]
+        row[0] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                           j, n - 1, 0, 1)
+        for i in range(1, n - 1):
+            row[i] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                               j, i - 1, i, i + 1)
+        row[n - 1] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                               j, n - 2, n - 1, 0)
     for i in range(n):
         out[0, i] += a * lo[0] * wall_new[i]
         out[nr - 2, i] += a * hi[nr - 2] * outer_new[i]
