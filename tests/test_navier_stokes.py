@@ -131,6 +131,10 @@ def test_outputs_have_documented_shapes():
     assert f["vorticity"].shape == f["pressure"].shape == (32, 20)
     assert g["r"].shape == (20,) and g["theta"].shape == (32,)
     assert s["cells"] == 640 and s["convection"] == "quick" and s["dt"] > 0
+    clustered = NavierStokes(100.0, n_theta=32, n_r=20, r_outer=10.0, wall_spacing=0.01)
+    forces, _ = run_steps(clustered, 2)
+    assert clustered.settings()["wall_spacing"] == pytest.approx(0.01)
+    assert clustered.grid()["r"][-1] < 10.0 and math.isfinite(forces[-1].fx)
 
 
 def test_min_grid_runs_and_coarser_grids_are_rejected():

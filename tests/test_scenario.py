@@ -64,6 +64,8 @@ BAD = [
     ("no stiffness", WAKE_FREE.replace(", stiffness: 2.48", ""), "stiffness"),
     ("unknown model", WAKE_FREE.replace("wake-oscillator", "lattice-boltzmann"), "fluid.model"),
     ("unknown kind", WAKE_FREE + "controller: {kind: pid}\n", "controller.kind"),
+    ("n_theta not a multiple of 4", WAKE_FREE.replace("model: wake-oscillator", "grid: {n_theta: 66}"), "multiple of 4"),
+    ("cfl above the limit", WAKE_FREE.replace("model: wake-oscillator", "model: wake-oscillator, cfl: 1.5"), "fluid.cfl"),
     ("grid too coarse", WAKE_FREE.replace("model: wake-oscillator", "grid: {n_theta: 8}"), "n_theta"),
     ("negative dt", WAKE_FREE.replace("model: wake-oscillator", "model: wake-oscillator, dt: -0.1"), "fluid.dt"),
     ("missing name", WAKE_FREE.replace("name: wake-free\n", ""), "name"),

@@ -46,6 +46,15 @@ class Flow(Strict):
 
 
 class Grid(Strict):
+    @model_validator(mode="after")
+    def _fft_friendly(self) -> Grid:
+        if self.n_theta % 4:
+            raise ValueError(
+                f"fluid.grid.n_theta: {self.n_theta} is not allowed: must be a multiple of 4 "
+                "(the grid's quarter symmetry)"
+            )
+        return self
+
     n_theta: int = Field(256, ge=MIN_N_THETA, description="cells around the cylinder (-)")
     n_r: int = Field(176, ge=MIN_N_R, description="cells from the wall to the outer boundary (-)")
     r_outer: float = Field(40.0, ge=MIN_R_OUTER, description="outer boundary radius (D)")
@@ -71,7 +80,7 @@ class Fluid(Strict):
     dt: Literal["auto"] | Positive = Field(
         "auto", description="time step (s): auto = from the model's CFL/resolution target"
     )
-    cfl: Annotated[float, Field(gt=0, le=2.0)] = Field(
+    cfl: Annotated[float, Field(gt=0, le=1.2)] = Field(
         0.5, description="CFL target of dt: auto (navier-stokes) (-)"
     )
     convection: Literal["quick", "central"] = Field(
@@ -394,7 +403,9 @@ def scenario_from_dict(data: dict) -> Scenario:
         errors.sort(key=lambda e: (e["type"] not in ("extra_forbidden", "missing"), len(e["loc"])))
         first = errors[0]
         same = [e["msg"] for e in errors if _clean_loc(e["loc"]) == _clean_loc(first["loc"])]
-        raise ScenarioError(_format_error(first, same)) from None
+        # one line, whatever odd characters a key or value holds
+        message = " ".join(_format_error(first, same).split())
+        raise ScenarioError(message) from None
     except (RecursionError, OverflowError) as exc:
         raise ScenarioError(
             f"scenario too deeply nested or too large: {type(exc).__name__}"
