@@ -33,9 +33,19 @@ def straight_and_resumed(text: str, split: float):
     return straight, resumed
 
 
-@pytest.mark.parametrize("text", [WAKE_FREE, WAKE_NN], ids=["wake", "wake+nn-composite"])
+NS_NN = WAKE_NN.replace(
+    "fluid: {model: wake-oscillator}",
+    "fluid: {model: navier-stokes, grid: {n_theta: 48, n_r: 32, r_outer: 10}}",
+).replace("start: 30.0", "start: 3.0").replace("start: 35.0", "start: 4.0").replace(
+    "end: 60.0", "end: 8.0"
+)
+
+
+@pytest.mark.parametrize(
+    "text", [WAKE_FREE, WAKE_NN, NS_NN], ids=["wake", "wake+nn-composite", "navier-stokes+nn"]
+)
 def test_resume_is_identical_to_a_straight_run(text):
-    straight, resumed = straight_and_resumed(text, split=33.3)
+    straight, resumed = straight_and_resumed(text, split=3.7 if "navier-stokes" in text else 33.3)
     a, b = straight.timeseries(), resumed.timeseries()
     for name in a:
         np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=0, err_msg=name)
