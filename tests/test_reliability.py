@@ -48,7 +48,11 @@ def test_resume_is_identical_to_a_straight_run(text):
     straight, resumed = straight_and_resumed(text, split=3.7 if "navier-stokes" in text else 33.3)
     a, b = straight.timeseries(), resumed.timeseries()
     for name in a:
-        np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=0, err_msg=name)
+        # relative to each series' scale: numpy's SIMD sums can round differently for
+        # differently aligned copies of the same array (the NS flux balance), ~1e-17
+        scale = np.nanmax(np.abs(a[name])) if np.any(np.isfinite(a[name])) else 0.0
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12 * scale,
+                                   err_msg=name)
     if straight.neurons:
         np.testing.assert_array_equal(np.array(resumed.sampler.w_hat), np.array(straight.sampler.w_hat))
 
