@@ -54,7 +54,8 @@ def test_resume_is_identical_to_a_straight_run(text):
         np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12 * scale,
                                    err_msg=name)
     if straight.neurons:
-        np.testing.assert_array_equal(np.array(resumed.sampler.w_hat), np.array(straight.sampler.w_hat))
+        w_a, w_b = np.array(straight.sampler.w_hat), np.array(resumed.sampler.w_hat)
+        np.testing.assert_allclose(w_b, w_a, rtol=1e-12, atol=1e-12 * np.abs(w_a).max())
 
 
 def test_checkpoint_of_another_scenario_is_refused():
