@@ -76,6 +76,13 @@ def main(argv=None) -> None:
         run(ns, 1800),
         "```\n",
     ]
+    of = [py, "benchmarks/openfoam/compare.py", "--end", "2" if args.quick else "5"]
+    parts += [
+        "\n## Side by side with OpenFOAM (same flow, one core each)\n",
+        f"`{' '.join(of[1:])}`\n\n```\n",
+        run(of, 3600),
+        "```\n",
+    ]
     parts += [
         "\n## Wake oscillator and the structure/controller loop\n",
         run([py, "benchmarks/bench_wake.py"], 600),
