@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: run test lint bench report report-quick clean
+.PHONY: run test lint bench robustness report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,9 @@ test: $(STAMP) lint
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
+
+robustness: $(STAMP)
+	$(BIN)/python benchmarks/robustness.py --out benchmarks/ROBUSTNESS.md
 
 report: $(STAMP)
 	$(BIN)/vivsim report
