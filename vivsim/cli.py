@@ -194,15 +194,11 @@ def sweep(
 ):
     """Free-vibration runs over reduced velocity: one HDF5 per point, a CSV and a PNG."""
     from . import sweep as sw
-    from .scenario import with_overrides
+    from .runner import with_end
 
     with _exit_codes():
         urs = sw.parse_range(ur)
-        loaded = _load(base)
-        if end is not None:
-            if end <= 0:
-                raise ScenarioError(f"--end: {end} is not allowed: must be > 0")
-            loaded = with_overrides(loaded, **{"time.end": float(end)})
+        loaded = with_end(_load(base), end)
         axes = None
         if dof is not None:
             axes = [a.strip() for a in dof.split(",") if a.strip()]

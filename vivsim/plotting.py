@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import shutil
 from pathlib import Path
 
@@ -128,7 +127,3 @@ def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Pat
     anim.save(out, writer=writer, dpi=100)
     plt.close(fig)
     return out
-
-
-def derived_of(res: Result) -> dict:
-    return json.loads(res.attrs.get("derived", "{}"))

@@ -95,12 +95,7 @@ def run(
 ) -> tuple[Path, dict, Simulation]:
     """Run a scenario to its HDF5 file; returns (path, summary, simulation)."""
     final = default_output(loaded, out)
-    if end is not None:
-        from .scenario import with_overrides
-
-        if end <= 0:
-            raise ScenarioError(f"--end: {end} is not allowed: must be > 0")
-        loaded = with_overrides(loaded, **{"time.end": float(end)})
+    loaded = with_end(loaded, end)
     sim = Simulation(loaded, fluid=fluid)
     ckpt = io.checkpoint_path(final)
     lock = io.OutputLock(final)
@@ -110,6 +105,17 @@ def run(
         return final, _run_locked(sim, final, ckpt, resume, progress), sim
     finally:
         lock.release()
+
+
+def with_end(loaded: LoadedScenario, end: float | None) -> LoadedScenario:
+    """The scenario with time.end replaced by `--end` (None: unchanged)."""
+    if end is None:
+        return loaded
+    from .scenario import with_overrides
+
+    if end <= 0:
+        raise ScenarioError(f"--end: {end} is not allowed: must be > 0")
+    return with_overrides(loaded, **{"time.end": float(end)})
 
 
 def _make_output_dir(final: Path) -> None:
