@@ -13,7 +13,7 @@ structure:
 controller:
   kind: smc
   start: 100.0
-  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_SE: 0.01, k_D: 6}
+  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_D: 6}
 time:
   end: 200.0
   sample_every: 0.05

@@ -1,8 +1,10 @@
-"""A synthetic plant for controller tests: y'' = f + b u + Delta, no CFD.
+"""A synthetic plant for controller tests: vivsim's own `Structure`, no CFD.
 
-The fluid is replaced by a prescribed lift f_L(t) (e.g. A sin(w_n t)); like the real coupling,
-the controller's sensor sample of the lift is taken once per 'fluid step' of length dt and the
-structure and controller states are integrated together by classical RK4 within the step.
+The fluid is replaced by a prescribed force history G(t) (e.g. A sin(w_n t)), linear over
+each 'fluid step' of length dt exactly as the real coupling hands it to the structure
+(`HeldForce`), with an optional added mass m_a (the body then feels G - m_a y'' and the
+controller senses that, through the loop that `Structure.resolve_lift` resolves). The
+controller and the structure are integrated together by the structure's RK4.
 """
 
 from __future__ import annotations
@@ -13,18 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from vivsim.control.base import NominalPlant
+from vivsim.structure import Axis, HeldForce, StageValues, Structure
 
 PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
-OMEGA_N = float(np.sqrt(PAPER_PLANT.stiffness / PAPER_PLANT.mass))  # 1.256 rad/s
-
-#: Delta(t, y, vy, u, u_prev, lift_held): the true uncertainty; u_prev and lift_held are the
-#: values the controller latched for this step (the NN's inputs), so a test can build a Delta
-#: that the network represents exactly
-DeltaFn = Callable[[float, float, float, float, float, float], float]
-
-
-def no_delta(t, y, vy, u, u_prev, lift_held) -> float:
-    return 0.0
+OMEGA_N = PAPER_PLANT.omega_n  # 1.256 rad/s
 
 
 @dataclass
@@ -35,8 +29,9 @@ class Run:
     u: np.ndarray
     delta: np.ndarray
     delta_hat: np.ndarray
+    lift: np.ndarray
     z: np.ndarray  #: (steps + 1, n_states)
-    final: tuple = ()  #: (step, y, vy, z, u_prev) to continue with simulate(state=...)
+    final: tuple = ()  #: (step, q, z, values, active) to continue with simulate(state=...)
 
 
 def simulate(
@@ -47,68 +42,57 @@ def simulate(
     y0: float = 0.6,
     vy0: float = 0.0,
     lift: Callable[[float], float] = lambda t: 0.0,
-    delta: DeltaFn = no_delta,
+    uncertainty=None,
     plant: NominalPlant = PAPER_PLANT,
-    hold_lift: bool = False,
+    added_mass: float = 0.0,
+    substeps: int = 1,
     steps: int | None = None,
     state: tuple | None = None,
 ) -> Run:
-    """Integrate from t = 0 (or from `state` = (step, y, vy, z, u_prev)) over whole fluid steps
-    (t = step * dt, so a continued run lands on the same times as a straight one).
-
-    hold_lift: the plant also feels the held lift sample (then the controller's f is exact).
-    The controller switches on at controller.start with z = initial_state(y, vy).
-    """
-    k0, y, vy, z, u_prev = state if state is not None else (0, y0, vy0, None, 0.0)
-    t = k0 * dt
+    """Integrate from t = 0 (or from `state`) over whole fluid steps (t = step * dt, so a
+    continued run lands on the same times as a straight one). The controller switches on
+    at controller.start with z = initial_state(y, vy, f_L)."""
+    st = Structure(
+        mass=plant.mass,
+        x=Axis(False, 0.0, 0.0),
+        y=Axis(True, plant.stiffness, plant.damping),
+        substeps=substeps,
+        controller=controller,
+        uncertainty=uncertainty,
+    )
     n_z = 0 if controller is None else controller.n_states
-    on = z is not None
-    if z is None:
-        z = np.zeros(n_z)
+    if state is None:
+        k0, q, z, active = 0, np.array([0.0, y0, 0.0, vy0]), np.zeros(n_z), False
+        _, _, values = st._rhs(0.0, q, z, HeldForce.constant(0.0, lift(0.0), added_mass), 0.0)
+    else:
+        k0, q, z, values, active = state
+    st.controller_active = active
     n = steps if steps is not None else int(round(t_end / dt)) - k0
-    rec = {k: np.empty(n + 1) for k in ("t", "y", "vy", "u", "delta", "delta_hat")}
+    rec = {k: np.empty(n + 1) for k in ("t", "y", "vy", "u", "delta", "delta_hat", "lift")}
     zs = np.empty((n + 1, n_z))
 
-    def rhs(tt, x, f_l, u_in):
-        if controller is None:
-            u, d_hat, dz = 0.0, 0.0, np.zeros(0)
-        else:
-            out = controller.evaluate(tt, x[0], x[1], x[2:])
-            u, d_hat, dz = out.u, out.delta_hat, out.dz
-        lift_true = f_l if hold_lift else lift(tt)
-        d = delta(tt, x[0], x[1], u, u_in, f_l)
-        ddy = plant.f(x[0], x[1], lift_true) + plant.b * u + d
-        return np.concatenate(([x[1], ddy], dz)), u, d, d_hat
+    def record(i, t):
+        for key, v in (("t", t), ("y", q[1]), ("vy", q[3]), ("u", values.u),
+                       ("delta", values.delta), ("delta_hat", values.delta_hat),
+                       ("lift", values.lift)):  # fmt: skip
+            rec[key][i] = v
+        zs[i] = z
 
     for k in range(n):
-        if controller is not None and not on and t >= controller.start:
-            z, on = controller.initial_state(y, vy), True
-        f_l, u_in = lift(t), u_prev  # the sensor sample and the NN's u, held through the step
-        if controller is not None:
-            controller.begin_step(t, y, vy, f_l, z)
-        x = np.concatenate(([y, vy], z))
-        k1, u, d, d_hat = rhs(t, x, f_l, u_in)
-        for key, v in zip(rec, (t, y, vy, u, d, d_hat), strict=True):
-            rec[key][k] = v
-        zs[k] = z
-        k2 = rhs(t + dt / 2, x + dt / 2 * k1, f_l, u_in)[0]
-        k3 = rhs(t + dt / 2, x + dt / 2 * k2, f_l, u_in)[0]
-        k4 = rhs(t + dt, x + dt * k3, f_l, u_in)[0]
-        x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        if on:
-            z = x[2:]
-        y, vy, t = x[0], x[1], (k0 + k + 1) * dt
-        # the command at the step's end (still with this step's sample) becomes u_prev
-        _, u_prev, d, d_hat = rhs(t, np.concatenate(([y, vy], z)), f_l, u_in)
-        if controller is not None:
-            controller.end_step(u_prev)
-    # the last point: the end of the last step, without a new sample (no extra noise draw)
-    for key, v in zip(rec, (t, y, vy, u_prev, d, d_hat), strict=True):
-        rec[key][n] = v
-    zs[n] = z
-    return Run(z=zs, final=(k0 + n, y, vy, z.copy(), u_prev), **rec)
+        t = (k0 + k) * dt
+        if controller is not None and not st.controller_active and t >= controller.start:
+            st.controller_active = True
+            z = controller.initial_state(q[1], q[3], values.lift)
+        record(k, t)
+        force = HeldForce(0.0, lift(t), 0.0, lift(t + dt), added_mass)
+        q, z, values = st.advance(t, dt, q, z, force, values.lift)
+    record(n, (k0 + n) * dt)
+    return Run(z=zs, final=(k0 + n, q.copy(), z.copy(), values, st.controller_active), **rec)
 
 
 def suppression(y_ref_max: float, y: np.ndarray) -> float:
     """Percent reduction of the largest |y| against the free-vibration amplitude."""
     return 100.0 * (1.0 - np.max(np.abs(y)) / y_ref_max)
+
+
+__all__ = ["OMEGA_N", "PAPER_PLANT", "Run", "StageValues", "simulate", "suppression"]

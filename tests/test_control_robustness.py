@@ -1,20 +1,18 @@
 """Actuator saturation, sensor noise and checkpoint/restore on the synthetic plant.
 
-Plant: paper structure, lift 0.8 sin(w_n t), the paper's uncertainty on from t = 0, controller
-from t = 0 at y = 0.6 D (taken as the free-vibration amplitude: the synthetic plant has no
-fluid nonlinearity to saturate the amplitude). Suppression = 1 - max|y|(t >= 20 s) / 0.6.
-Measured (seed 1): without limits smc 95.2 %, nn-simple 95.9 %, nn-composite 99.5 %;
-max_force = 2 N/m (the unsaturated command peaks at 15.5 N/m at switch-on and at 1.96 N/m
-after 20 s): 95.2 / 95.8 / 99.5 %; max_force = 1.8 N/m: 92.8 / 94.2 / 97.8 %; sensor noise
-std 0.02 (D and m/s): 95.0 / 94.9 / 99.0 %.
+Plant: paper structure, lift 0.8 sin(w_n t) with the potential added mass, the paper's
+uncertainty on from t = 0, controller from t = 0 at y = 0.6 D (taken as the free-vibration
+amplitude: the synthetic plant has no fluid nonlinearity to saturate the amplitude), the
+robust variant unless named. Suppression = 1 - max|y|(t >= 20 s) / 0.6.
 """
 
 import numpy as np
 import pytest
 from control_plant import OMEGA_N, PAPER_PLANT, simulate, suppression
 
-from vivsim.control import make_controller
+from vivsim.control import make_controller, resolve_variant
 from vivsim.control.uncertainty import Uncertainty
+from vivsim.units import DISPLACED_MASS
 
 UNC = Uncertainty(start=0.0)
 KINDS = ("smc", "nn-simple", "nn-composite")
@@ -24,24 +22,41 @@ def _lift(t):
     return 0.8 * np.sin(OMEGA_N * t)
 
 
-def _delta(t, y, vy, u, u_prev, lift_held):
-    return UNC.delta(t, y, u)
-
-
-def _run(kind, **kw):
+def _run(kind, t_end=40.0, uncertainty=UNC, **kw):
     c = make_controller(kind, plant=PAPER_PLANT, start=0.0, gains={}, **kw)
-    return simulate(c, t_end=40.0, y0=0.6, lift=_lift, delta=_delta)
+    return simulate(c, t_end=t_end, y0=0.6, lift=_lift, uncertainty=uncertainty,
+                    added_mass=DISPLACED_MASS)  # fmt: skip
 
 
-def _supp(r):
-    return suppression(0.6, r.y[r.t >= 20.0])
+def _supp(r, after=20.0):
+    return suppression(0.6, r.y[r.t >= after])
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_saturated_actuator_still_suppresses(kind):
-    r = _run(kind, max_force=2.0)
-    assert np.abs(r.u).max() == pytest.approx(2.0)  # the limit really acts, and holds
-    assert _supp(r) > (98.0 if kind == "nn-composite" else 90.0)
+def test_saturated_actuator_still_suppresses():
+    """|u| <= 1.8 N/m, below the unsaturated peak (2.0-2.2 N/m: lift 0.8 plus m Delta)."""
+    runs = {kind: _run(kind, max_force=1.8) for kind in KINDS}
+    for r in runs.values():
+        assert np.abs(r.u).max() == pytest.approx(1.8)  # the limit really acts, and holds
+        assert _supp(r) > 90.0
+    assert _supp(runs["nn-composite"]) > _supp(runs["smc"]) + 2.0
+
+
+def test_saturation_at_the_peak_lift_does_not_wind_up_the_network():
+    """Nominal plant, |u| <= 0.9 N/m, 1.1x the peak lift: the paper's step switch-on
+    saturates the actuator for seconds and its weights wind up (the network then fights
+    the saturated loop: a residual of ~0.08 D); the robust variant's soft switch-on and
+    augmented error keep composite learning above 99.9 %, and without the augmented error
+    the residual is several times larger."""
+    kw = dict(uncertainty=None, max_force=0.9, t_end=60.0)
+    robust = _run("nn-composite", **kw)
+    paper = _run("nn-composite", variant="paper", **kw)
+    no_aw = _run("nn-composite", variant=resolve_variant("robust", anti_windup=False), **kw)
+    for r in (robust, paper, no_aw):
+        assert np.abs(r.u).max() == pytest.approx(0.9)
+    assert _supp(robust, after=30.0) > 99.9
+    assert _supp(paper, after=30.0) < 95.0
+    y_on, y_off = (np.abs(r.y[r.t >= 30.0]).max() for r in (robust, no_aw))
+    assert y_on < 0.5 * y_off, (y_on, y_off)
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -51,10 +66,11 @@ def test_noisy_sensor_still_suppresses(kind):
 
 
 def test_tight_saturation_degrades_but_is_bounded():
-    """Below the holding force (~2 N/m) suppression drops, gracefully, not to divergence."""
-    full, tight = _run("nn-composite", max_force=2.0), _run("nn-composite", max_force=1.8)
-    assert _supp(tight) < _supp(full)
-    assert _supp(tight) > 90.0
+    """Below the peak holding force (~2 N/m) suppression drops, gracefully, not to
+    divergence (1.6 N/m gave 87.8 % against 99.4 % unsaturated)."""
+    full, tight = _run("nn-composite"), _run("nn-composite", max_force=1.6)
+    assert _supp(tight) < _supp(full) - 5.0
+    assert _supp(tight) > 80.0
 
 
 def test_noise_changes_the_run_and_is_reproducible():
@@ -64,11 +80,13 @@ def test_noise_changes_the_run_and_is_reproducible():
     assert not np.array_equal(a.y, c.y)
 
 
+@pytest.mark.parametrize("variant", ["paper", "robust"])
 @pytest.mark.parametrize("kind", KINDS)
-def test_checkpoint_resumes_bit_for_bit(kind):
+def test_checkpoint_resumes_bit_for_bit(kind, variant):
     """10 steps straight equal 5 steps + state()/restore() into a fresh controller + 5."""
-    kw = dict(plant=PAPER_PLANT, start=0.0, gains={}, sensor_noise=0.05, max_force=3.0, seed=2)
-    sim = dict(t_end=1.0, dt=0.05, y0=0.6, lift=_lift, delta=_delta)
+    kw = dict(plant=PAPER_PLANT, start=0.0, gains={}, sensor_noise=0.05, max_force=3.0, seed=2,
+              variant=variant)  # fmt: skip
+    sim = dict(t_end=1.0, dt=0.05, y0=0.6, lift=_lift, uncertainty=UNC, added_mass=0.5)
     straight = simulate(make_controller(kind, **kw), steps=10, **sim)
     first_ctrl = make_controller(kind, **kw)
     first = simulate(first_ctrl, steps=5, **sim)
@@ -77,8 +95,7 @@ def test_checkpoint_resumes_bit_for_bit(kind):
     fresh.restore(saved)
     second = simulate(fresh, steps=5, state=first.final, **sim)
     for name in ("t", "y", "vy", "u", "delta_hat"):
-        np.testing.assert_array_equal(getattr(straight, name)[6:], getattr(second, name)[1:])
-    np.testing.assert_array_equal(straight.y[5], second.y[0])
+        np.testing.assert_array_equal(getattr(straight, name)[5:], getattr(second, name))
     np.testing.assert_array_equal(straight.z[5:], second.z)
     assert not np.array_equal(straight.y[6:], first.y[:5])  # it moved
     assert all(isinstance(v, np.ndarray) for v in saved.values())

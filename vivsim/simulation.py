@@ -132,7 +132,7 @@ class Simulation:
         if self.controller is not None and not self.structure.controller_active:
             if t >= self.controller.start - 1e-9 * dt:
                 self.structure.controller_active = True
-                self.z = self.controller.initial_state(y=self.q[1], vy=self.q[3])
+                self.z = self.controller.initial_state(self.q[1], self.q[3], measured_lift)
         try:
             raw = self.fluid.advance(t, dt, assumed)
         except DivergenceError as exc:
@@ -200,7 +200,7 @@ class Simulation:
     def record(self, writer=None) -> None:
         row = self._row()
         self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
-        w = self.z[: self.neurons] if self.neurons else None
+        w = self.controller.weights(self.z) if self.neurons else None
         if self.neurons:
             self.sampler.w_hat.append(np.array(w))
         if writer is not None:
@@ -330,6 +330,7 @@ def _control_parts(s, d: Derived):
             seed=c.network.seed,
             max_force=c.max_force,
             sensor_noise=c.sensor_noise,
+            variant=c.resolved_variant(),
         )
     if s.uncertainty is not None:
         from .control.uncertainty import Uncertainty

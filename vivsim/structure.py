@@ -55,13 +55,15 @@ class HeldForce:
 
 @dataclass(frozen=True)
 class StageValues:
-    """Algebraic values at the end of a step: command, uncertainty and accelerations."""
+    """Algebraic values at the end of a step: command, uncertainty, accelerations, lift."""
 
     u: float
     delta: float
     delta_hat: float
     ax: float
     ay: float
+    #: the cross-flow fluid force the body feels, G - m_a a_y (what the controller senses)
+    lift: float = 0.0
 
 
 class Structure:
@@ -90,20 +92,48 @@ class Structure:
         x, y, vx, vy = q
         m_a = force.added_mass
         gx, gy = force.at(s)
-        u = delta_hat = 0.0
-        dz = np.zeros_like(z)
-        if self.controller_active:
-            out = self.controller.evaluate(t, y, vy, z)
-            u, delta_hat, dz = out.u, out.delta_hat, out.dz
-        delta = self.uncertainty.delta(t, y, u) if self.uncertainty is not None else 0.0
         ax = ay = 0.0
         if self.x_axis.free:
             ax = (gx - self.x_axis.damping * vx - self.x_axis.stiffness * x) / (self.mass + m_a)
+        u = delta = delta_hat = 0.0
+        dz = np.zeros_like(z)
         if self.y_axis.free:
-            fy = gy + u + self.mass * delta
-            ay = (fy - self.y_axis.damping * vy - self.y_axis.stiffness * y) / (self.mass + m_a)
+            if self.controller_active:
+                out, ay, delta = self.resolve_lift(t, y, vy, z, gy, m_a)
+                u, delta_hat, dz = out.u, out.delta_hat, out.dz
+            else:
+                ay, delta = self._y_acceleration(t, y, vy, gy, m_a, 0.0)
         dq = np.array([vx if self.x_axis.free else 0.0, vy if self.y_axis.free else 0.0, ax, ay])
-        return dq, dz, StageValues(u, delta, delta_hat, ax, ay)
+        return dq, dz, StageValues(u, delta, delta_hat, ax, ay, gy - m_a * ay)
+
+    def _y_acceleration(self, t, y, vy, gy, m_a, u) -> tuple[float, float]:
+        """(y'', Delta) for the command u: (m + m_a) y'' = G - c y' - K y + u + m Delta."""
+        delta = self.uncertainty.delta(t, y, u) if self.uncertainty is not None else 0.0
+        fy = gy + u + self.mass * delta - self.y_axis.damping * vy - self.y_axis.stiffness * y
+        return fy / (self.mass + m_a), delta
+
+    def resolve_lift(self, t, y, vy, z, gy, m_a):
+        """The controller's output at the lift the body feels, f_L = G - m_a y''.
+
+        The command depends on f_L and y'' on the command: u(f_L) is affine with slope
+        du_dlift, y''(u) is affine (the uncertainty is affine in u), so one evaluation at
+        f_L = G gives both slopes and the consistent f_L in closed form; a second evaluation
+        there returns the command and dz/dt. Exact unless the saturation switches between
+        the two evaluations. Returns (ControlOutput, y'', Delta)."""
+        c = self.controller
+        out = c.evaluate(t, y, vy, gy, z, rates=m_a == 0.0)
+        if m_a == 0.0:
+            ay, delta = self._y_acceleration(t, y, vy, gy, m_a, out.u)
+            return out, ay, delta
+        a0, _ = self._y_acceleration(t, y, vy, gy, m_a, out.u)
+        a1, _ = self._y_acceleration(t, y, vy, gy, m_a, out.u + 1.0)
+        k = m_a * (a1 - a0) * out.du_dlift  # d(m_a y'')/d f_L through the command
+        # f_L = G - m_a (a0 + (a1 - a0) du_dlift (f_L - G)); 1 + k = 0 only when the
+        # actuator's extra gain exactly offsets the added mass (an ill-posed loop): keep G
+        lift = (gy - m_a * a0 + k * gy) / (1.0 + k) if abs(1.0 + k) > 1e-9 else gy - m_a * a0
+        out = c.evaluate(t, y, vy, lift, z)
+        ay, delta = self._y_acceleration(t, y, vy, gy, m_a, out.u)
+        return out, ay, delta
 
     # -- one fluid step --------------------------------------------------------------------
 
@@ -118,7 +148,7 @@ class Structure:
     ) -> tuple[np.ndarray, np.ndarray, StageValues]:
         """Advance state q = [x, y, vx, vy] and controller state z from t to t + dt.
 
-        `lift` is the measured lift at t (held by the controller's sensor through the step).
+        `lift` is the lift the body felt at t (the controller's sample for the step).
         Returns the new q, z and the algebraic values at t + dt.
         """
         if self.controller_active:

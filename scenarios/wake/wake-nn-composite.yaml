@@ -13,7 +13,7 @@ structure:
 controller:
   kind: nn-composite
   start: 100.0
-  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_SE: 0.01, k_D: 6}
+  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_D: 6}
   network: {neurons: 15, seed: 1}
 time:
   end: 200.0

@@ -13,7 +13,7 @@ structure:
 controller:
   kind: smc
   start: 100.0
-  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_SE: 0.01, k_D: 6}
+  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_D: 6}
 uncertainty:
   start: 105.0
   stiffness_fraction: -0.2

@@ -1,18 +1,24 @@
 """The controller interface that the structure integrator drives.
 
 A controller acts on the cross-flow (y) axis. It is part of the structure's right-hand
-side: at every Runge-Kutta stage inside a fluid step the integrator calls `evaluate`
-with the true y, y' at that stage and the lift held at its value measured at the start
-of the fluid step (a sensor sample). The controller's own states z (network weights,
-estimator states) are integrated together with the structure.
+side: at every Runge-Kutta stage inside a fluid step the integrator calls `evaluate` with
+the measured y, y' and lift f_L at that stage. Its own states z (network weights,
+estimator, filters) are integrated together with the structure.
 
-The algebraic loop through the network input u (the NN's inputs are [y, y', u, f_L])
-is broken explicitly: the NN sees `u_prev`, the command of the previous fluid step,
-held through the step (see `begin_step`).
+What the controller senses (time-consistent, so the closed loop converges as dt -> 0):
+- y, y' at the stage (plus optional sensor noise, drawn once per fluid step);
+- f_L at the stage: the fluid force the body feels at that instant, G(t) - m_a y'', with
+  G the step's force history (vivsim.structure). The command depends on f_L (it cancels
+  it) and f_L on the command through the added mass, an algebraic loop that the
+  structure resolves exactly: the command is affine in f_L with slope
+  `ControlOutput.du_dlift` (vivsim.structure.Structure.resolve_lift);
+- the network's own inputs u and f_L either through a low-pass filter (controller states:
+  no algebraic loop) or, in the paper variant, sampled at the start of the fluid step.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -31,6 +37,11 @@ class NominalPlant:
     def b(self) -> float:
         return 1.0 / self.mass
 
+    @property
+    def omega_n(self) -> float:
+        """Natural angular frequency in vacuum sqrt(K/m) (rad/s)."""
+        return math.sqrt(self.stiffness / self.mass)
+
     def f(self, y: float, vy: float, lift: float) -> float:
         return (lift - self.damping * vy - self.stiffness * y) / self.mass
 
@@ -40,6 +51,9 @@ class ControlOutput:
     u: float  #: control force f_C (N/m), after saturation
     delta_hat: float  #: the controller's estimate of the uncertainty (m/s^2); 0 for smc
     dz: np.ndarray  #: time derivative of the controller state z
+    #: du/df_L at fixed z: -1 for the cancelling law (0 while saturated); the structure
+    #: uses it to resolve the added-mass loop through the sensed lift
+    du_dlift: float = 0.0
 
 
 @runtime_checkable
@@ -50,19 +64,24 @@ class Controller(Protocol):
     #: length of the state vector z
     n_states: int
 
-    def initial_state(self, y: float = 0.0, vy: float = 0.0) -> np.ndarray:
-        """z at switch-on, from the y, y' measured then (W_hat = 0, y_hat = y, y_hat' = y')."""
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
+        """z at switch-on, from the y, y' and f_L measured then."""
 
     def begin_step(self, t: float, y: float, vy: float, lift: float, z: np.ndarray) -> None:
-        """Called once per fluid step before the stages: latch the sensor sample (lift,
-        sensor noise) and the previous command that the NN sees as its input u."""
+        """Called once per fluid step before the stages with the state and lift at its
+        start: draws the step's sensor noise and latches sampled inputs."""
 
-    def evaluate(self, t: float, y: float, vy: float, z: np.ndarray) -> ControlOutput:
-        """Control command and dz/dt at one integration stage (pure in its arguments
-        and the latched sample)."""
+    def evaluate(
+        self, t: float, y: float, vy: float, lift: float, z: np.ndarray, rates: bool = True
+    ) -> ControlOutput:
+        """Control command and dz/dt at one integration stage (pure in its arguments and
+        what `begin_step` latched); rates=False may leave dz None (a trial command)."""
 
     def end_step(self, u: float) -> None:
         """Called once per fluid step after it with the command at the step's end."""
+
+    def weights(self, z: np.ndarray) -> np.ndarray | None:
+        """The network weights W_hat inside z (None for a controller without a network)."""
 
     def state(self) -> dict[str, np.ndarray]:
         """Everything besides z that a checkpoint needs (u_prev, latched noise, RNG state)."""

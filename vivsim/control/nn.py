@@ -1,31 +1,52 @@
 """Neural-network sliding-mode controllers: simple and composite learning.
 
 Both add Delta_hat = W_hat^T mu(X) to the `smc` command (paper 'Formulation of Controller
-Design'). The network inputs are X = [y, y', u, f_L] with u = u_prev, the applied command of the
-previous fluid step, latched at `begin_step`: the command depends on Delta_hat, which depends on
-u, and we break that algebraic loop explicitly with a one-step delay instead of iterating.
+Design'), with the network inputs X = [y, y', u, f_L].
 
-- `nn-simple` (paper eq. 'updating rule'): z = W_hat, W_hat' = Gamma mu s.
-- `nn-composite` (paper 'Composite Learning Method'): z = [W_hat, y_hat, y_hat'],
+- `nn-simple` (paper eq. 'updating rule'): W_hat' = Gamma mu eps, eps = s.
+- `nn-composite` (paper 'Composite Learning Method'): an estimator
   y_hat'' = f + b u + Delta_hat - k_SE s_D - lambda_D e_D', e_D = y_hat - y,
-  s_D = e_D' + lambda_D e_D, W_hat' = Gamma mu (s - k_D s_D). The estimator uses the applied
-  (saturated) u, so it predicts what the plant really received.
+  s_D = e_D' + lambda_D e_D, and W_hat' = Gamma mu eps with eps = s - k_D s_D. The
+  estimator uses the applied (saturated) u, so it predicts what the plant really received.
 
 With Delta = W^T mu exactly, the Lyapunov functions V = (s^2 + W~^T W~ / Gamma)/2 and
 V = (s^2 + k_D s_D^2 + W~^T W~ / Gamma)/2 have V' = -k_C s^2 and -k_C s^2 - k_D k_SE s_D^2.
+
+The robust variant (vivsim.control.variants) changes three things, each a controller state
+or a term of the law:
+- e-modification (Narendra & Annaswamy, IEEE TAC 32(2):134-145, 1987):
+  W_hat' = Gamma (mu eps - nu |eps| W_hat). The leak is proportional to the error, so it
+  vanishes when tracking is good, and W_hat stays in a ball of radius ~ |mu| / nu whatever
+  the excitation, which rules out the drift and bursting of the unmodified law over long
+  horizons (Ioannou & Sun, Robust Adaptive Control, 1996, section 8.5);
+- anti-windup by the augmented error (Karason & Annaswamy, IEEE TAC 39(11):2325-2330,
+  1994): with the applied u = u_cmd + du, s' = -k_C s + Delta - Delta_hat + b du; the state
+  chi' = -k_C chi + b du carries the part caused by saturation, and the network learns from
+  s - chi, whose dynamics are those of the unsaturated loop;
+- the network's u input is the command of the nominal law, u_0 = u_cmd + Delta_hat / b
+  (what the command would be without the network), and both it and f_L pass through the
+  low-pass filter tau x_f' = x - x_f (states), instead of the applied u of the previous
+  fluid step and f_L at its start. The applied u depends on Delta_hat, so feeding it back
+  into the network closes a loop u -> Delta_hat -> u whose gain m dDelta_hat/du exceeds 1
+  for steep weights: it oscillates, and a filter's lag makes it worse. u_0 does not depend
+  on Delta_hat, so that loop is absent by construction; Delta2 u = a b (u_0 - Delta_hat/b)
+  stays representable as a function of u_0 (the -a Delta_hat part only rescales the
+  learning gain by 1 + a).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vivsim.control.base import NominalPlant
-from vivsim.control.rbf import RBFNetwork
-from vivsim.control.smc import SlidingModeController, sliding_surface
+from .base import NominalPlant
+from .rbf import RBFNetwork
+from .smc import SlidingModeController, sliding_surface
+from .variants import VARIANTS, Variant
 
 
 class NNSimpleController(SlidingModeController):
-    """`nn-simple`: z = W_hat (n neurons), W_hat' = Gamma mu s."""
+    """`nn-simple`: z = [W_hat (n), filtered (u, f_L), chi, reference] (the last three as
+    the variant asks), W_hat' = Gamma (mu eps - nu |eps| W_hat), eps = s (- chi)."""
 
     kind = "nn-simple"
 
@@ -40,7 +61,13 @@ class NNSimpleController(SlidingModeController):
         max_force: float | None = None,
         sensor_noise: float = 0.0,
         input_scales: dict | None = None,
+        variant: Variant = VARIANTS["paper"],
     ):
+        self.variant = variant
+        if variant.scaling == "plant":
+            self.network = RBFNetwork.for_plant(neurons, seed, plant, input_scales)
+        else:
+            self.network = RBFNetwork.random(neurons, seed, input_scales)
         super().__init__(
             plant,
             start=start,
@@ -48,49 +75,99 @@ class NNSimpleController(SlidingModeController):
             max_force=max_force,
             sensor_noise=sensor_noise,
             seed=seed,
+            soft_start=variant.soft_start,
         )
-        self.network = RBFNetwork.random(neurons, seed, input_scales)
-        self.n_states = self.network.neurons
+
+    def _build_layout(self) -> None:
+        self.layout.add("w", self.network.neurons)
+        self._estimator_states()
+        if self.variant.input_filter > 0:
+            self.layout.add("filter", 2)
+        if self.variant.anti_windup:
+            self.layout.add("chi", 1)
+
+    def _estimator_states(self) -> None:
+        """Composite learning adds (y_hat, y_hat')."""
+
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
+        """W_hat = 0, the filters on the nominal command and the lift at switch-on."""
+        z = super().initial_state(y, vy, lift)
+        if "filter" in self.layout:
+            yd, vd, ad = self.reference(self.start, z)
+            s = sliding_surface(y - yd, vy - vd, self.gains["lambda"])
+            u_nominal = self.command(self.plant.f(y, vy, lift), 0.0, s, vy - vd, ad)
+            z[self.layout["filter"]] = u_nominal, lift
+        return z
 
     def weights(self, z: np.ndarray) -> np.ndarray:
         """W_hat, a view of the first n entries of z."""
-        return z[: self.network.neurons]
+        return z[self.layout["w"]]
 
-    def _estimate(self, y, vy, z):
-        mu = self.network.activations(y, vy, self._u_in, self._lift)
+    def network_inputs(self, y: float, vy: float, z: np.ndarray) -> tuple[float, float]:
+        """The (u, f_L) the network sees: filtered states, or the step's samples."""
+        if "filter" in self.layout:
+            u_f, lift_f = z[self.layout["filter"]]
+            return float(u_f), float(lift_f)
+        return self._u_in, self._lift
+
+    def _estimate(self, y, vy, lift, z):
+        u_in, lift_in = self.network_inputs(y, vy, z)
+        mu = self.network.activations(y, vy, u_in, lift_in)
         return float(self.weights(z) @ mu), mu
 
-    def _dz(self, y, vy, s, f, u, mu, z):
-        return self.gains["Gamma"] * mu * s
+    def learning_error(self, y, vy, s, z) -> float:
+        """eps of W_hat' = Gamma mu eps: s, less the saturation-induced chi."""
+        return s - z[self.layout["chi"]][0] if "chi" in self.layout else s
+
+    def _dz(self, y, vy, lift, s, f, u, u_cmd, delta_hat, mu, z):
+        dz = np.zeros(self.n_states)
+        eps = self.learning_error(y, vy, s, z)
+        leak = self.variant.leakage * abs(eps)  # e-modification
+        dz[self.layout["w"]] = self.gains["Gamma"] * (mu * eps - leak * self.weights(z))
+        if "filter" in self.layout:
+            u_f, lift_f = z[self.layout["filter"]]
+            u_nominal = u_cmd + delta_hat / self.plant.b  # the command without the network
+            dz[self.layout["filter"]] = (
+                (u_nominal - u_f) / self.variant.input_filter,
+                (lift - lift_f) / self.variant.input_filter,
+            )
+        if "chi" in self.layout:
+            chi = z[self.layout["chi"]][0]
+            dz[self.layout["chi"]] = -self.gains["k_C"] * chi + self.plant.b * (u - u_cmd)
+        return dz
 
 
 class NNCompositeController(NNSimpleController):
-    """`nn-composite`: z = [W_hat, y_hat, y_hat'], a state estimator drives the learning."""
+    """`nn-composite`: a state estimator (y_hat, y_hat') drives the learning too."""
 
     kind = "nn-composite"
 
-    def __init__(self, plant: NominalPlant, **kwargs):
-        super().__init__(plant, **kwargs)
-        self.n_states = self.network.neurons + 2
+    def _estimator_states(self) -> None:
+        self.layout.add("estimator", 2)
 
-    def initial_state(self, y: float = 0.0, vy: float = 0.0) -> np.ndarray:
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
         """W_hat = 0; the estimator starts on the measured state, so e_D(start) = 0."""
-        z = np.zeros(self.n_states)
-        z[-2:] = y, vy
+        z = super().initial_state(y, vy, lift)
+        z[self.layout["estimator"]] = y, vy
         return z
 
     def estimator_surface(self, y: float, vy: float, z: np.ndarray) -> tuple[float, float]:
         """(s_D, e_D') for the measured (y, y') and estimator state in z."""
-        e_d, de_d = z[-2] - y, z[-1] - vy
+        y_hat, vy_hat = z[self.layout["estimator"]]
+        e_d, de_d = y_hat - y, vy_hat - vy
         return sliding_surface(e_d, de_d, self.gains["lambda_D"]), de_d
 
-    def _dz(self, y, vy, s, f, u, mu, z):
+    def learning_error(self, y, vy, s, z) -> float:
+        s_d, _ = self.estimator_surface(y, vy, z)
+        return super().learning_error(y, vy, s, z) - self.gains["k_D"] * s_d
+
+    def _dz(self, y, vy, lift, s, f, u, u_cmd, delta_hat, mu, z):
         g = self.gains
+        dz = super()._dz(y, vy, lift, s, f, u, u_cmd, delta_hat, mu, z)
         s_d, de_d = self.estimator_surface(y, vy, z)
-        delta_hat = float(self.weights(z) @ mu)
-        ddy_hat = f + self.plant.b * u + delta_hat - g["k_SE"] * s_d - g["lambda_D"] * de_d
-        dz = np.empty(self.n_states)
-        dz[:-2] = g["Gamma"] * mu * (s - g["k_D"] * s_d)
-        dz[-2] = z[-1]
-        dz[-1] = ddy_hat
+        est = self.layout["estimator"]
+        dz[est] = (
+            z[est][1],
+            f + self.plant.b * u + delta_hat - g["k_SE"] * s_d - g["lambda_D"] * de_d,
+        )
         return dz

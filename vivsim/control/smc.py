@@ -1,25 +1,35 @@
 """Sliding-mode control of the y axis (paper, 'Simple Learning Method', eq. 'control command').
 
 The plant seen by the controller is y'' = f + b u + Delta (paper eq. 'affine form'). With the
-sliding surface s = e' + lambda e, e = y - y_d, the command
+tracking error e = y - y_d and the sliding surface s = e' + lambda e, the command
 
     u = b^-1 ( -f - Delta_hat + y_d'' - k_C s - lambda e' )
 
-gives s' = (Delta - Delta_hat) - k_C s. Here the reference is the rest position,
-y_d = y_d' = y_d'' = 0, so e = y. `SlidingModeController` is the paper's `smc` (Delta_hat = 0);
-the network controllers in `nn.py` subclass it and supply Delta_hat and the state derivative.
+gives s' = (Delta - Delta_hat) - k_C s. The paper's reference is the rest position,
+y_d = 0, from the switch-on instant. With a soft switch-on (`soft_start` > 0, the robust
+variant) the reference instead starts on the state measured at switch-on and decays to
+rest along the critically damped trajectory
 
-Sensor model: the lift is sampled once per fluid step (`begin_step`) and held through its
-Runge-Kutta stages; optional Gaussian sensor noise on y and y' is drawn once per fluid step
-from a seeded generator whose state is part of `state()`, so a checkpoint resumes bit-for-bit.
-Optional saturation |u| <= max_force acts on the command the plant receives.
+    y_d(tau) = (y_0 + (v_0 + w y_0) tau) exp(-w tau),   w = soft_start * omega_n,
+
+so s(start) = 0 and the command starts at the holding force instead of a step of
+-m (k_C + lambda) s ~ -30 N/m (the paper's case); y_d is below 1e-4 y_0 after 12 / w.
+`SlidingModeController` is the paper's `smc` (Delta_hat = 0); the network controllers in
+`nn.py` subclass it and supply Delta_hat and the state derivative.
+
+Sensor model (vivsim.control.base): y, y' and f_L at every stage; optional Gaussian sensor
+noise on y and y' is drawn once per fluid step from a seeded generator whose state is part
+of `state()`, so a checkpoint resumes bit-for-bit. Optional saturation |u| <= max_force acts
+on the command the plant receives.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from vivsim.control.base import ControlOutput, NominalPlant
+from .base import ControlOutput, NominalPlant
 
 #: paper table 'Controller Parameters'
 DEFAULT_GAINS: dict[str, float] = {
@@ -37,6 +47,13 @@ _RNG_WORDS = 6  # PCG64 state and increment (128 bit each, two uint64 words) + u
 def sliding_surface(e: float, de: float, lam: float) -> float:
     """s = e' + lambda e: the tracking error and its rate folded into one first-order signal."""
     return de + lam * e
+
+
+def soft_reference(tau: float, y0: float, v0: float, w: float) -> tuple[float, float, float]:
+    """(y_d, y_d', y_d'') of the critically damped decay from (y0, v0) at rate w, tau >= 0."""
+    a = v0 + w * y0
+    g = math.exp(-w * tau)
+    return (y0 + a * tau) * g, (v0 - w * a * tau) * g, (w * w * a * tau - w * (a + v0)) * g
 
 
 def resolve_gains(gains: dict[str, float] | None) -> dict[str, float]:
@@ -66,8 +83,21 @@ def _unpack_rng(rng: np.random.Generator, words: np.ndarray) -> None:
     }
 
 
+class StateLayout(dict):
+    """Named slices of the controller state z, appended in order (name -> slice)."""
+
+    size = 0
+
+    def add(self, name: str, n: int) -> None:
+        self[name] = slice(self.size, self.size + n)
+        self.size += n
+
+
 class SlidingModeController:
-    """The paper's `smc`: the control command with Delta_hat = 0; no states (n_states = 0)."""
+    """The paper's `smc`: the control command with Delta_hat = 0.
+
+    z holds the soft switch-on's initial state (y_0, v_0) when `soft_start` > 0 (constant).
+    """
 
     kind = "smc"
 
@@ -80,28 +110,45 @@ class SlidingModeController:
         max_force: float | None = None,
         sensor_noise: float = 0.0,
         seed: int = 1,
+        soft_start: float = 0.0,
     ):
         if max_force is not None and max_force <= 0:
             raise ValueError(f"max_force must be positive or None, got {max_force}")
         if sensor_noise < 0:
             raise ValueError(f"sensor_noise must be >= 0, got {sensor_noise}")
+        if soft_start < 0:
+            raise ValueError(f"soft_start must be >= 0, got {soft_start}")
         self.plant = plant
         self.start = float(start)
         self.gains = resolve_gains(gains)
         self.max_force = None if max_force is None else float(max_force)
         self.sensor_noise = float(sensor_noise)
+        self.reference_rate = float(soft_start) * plant.omega_n  # w of the soft switch-on
         # a stream of its own, so noise does not shift with the network's random draws
         self._noise_rng = np.random.default_rng(np.random.SeedSequence([int(seed), 0x5E]))
-        self._lift = 0.0  # lift latched at begin_step (sensor sample held through the step)
+        self._lift = 0.0  # lift at the step's start (the paper variant's network input)
         self._noise = np.zeros(2)  # noise on (y, y') latched at begin_step
         self._u_prev = 0.0  # applied command at the end of the last fluid step
-        self._u_in = 0.0  # u_prev latched at begin_step: the NN's input u
-        self.n_states = 0
+        self._u_in = 0.0  # u_prev latched at begin_step (the paper variant's network input)
+        self.layout = StateLayout()
+        self._build_layout()
+        if self.reference_rate > 0:
+            self.layout.add("reference", 2)
+
+    def _build_layout(self) -> None:
+        """Subclasses add their states first (the network weights lead z)."""
+
+    @property
+    def n_states(self) -> int:
+        return self.layout.size
 
     # -- protocol ------------------------------------------------------------------------
-    def initial_state(self, y: float = 0.0, vy: float = 0.0) -> np.ndarray:
-        """z at switch-on; (y, vy) are the measured state there (used by the estimator)."""
-        return np.zeros(self.n_states)
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
+        """z at switch-on from the measured state there (the reference starts on it)."""
+        z = np.zeros(self.n_states)
+        if "reference" in self.layout:
+            z[self.layout["reference"]] = y, vy
+        return z
 
     def begin_step(self, t: float, y: float, vy: float, lift: float, z: np.ndarray) -> None:
         self._lift = float(lift)
@@ -109,18 +156,29 @@ class SlidingModeController:
             self._noise = self.sensor_noise * self._noise_rng.standard_normal(2)
         self._u_in = self._u_prev
 
-    def evaluate(self, t: float, y: float, vy: float, z: np.ndarray) -> ControlOutput:
+    def evaluate(
+        self, t: float, y: float, vy: float, lift: float, z: np.ndarray, rates: bool = True
+    ) -> ControlOutput:
+        """`rates=False` skips dz/dt (a trial evaluation of the command alone)."""
         if t < self.start:
             return ControlOutput(u=0.0, delta_hat=0.0, dz=np.zeros(self.n_states))
         ym, vym = y + self._noise[0], vy + self._noise[1]
-        s = sliding_surface(ym, vym, self.gains["lambda"])
-        f = self.plant.f(ym, vym, self._lift)
-        delta_hat, mu = self._estimate(ym, vym, z)
-        u = self.saturate(self.command(f, delta_hat, s, vym))
-        return ControlOutput(u=u, delta_hat=delta_hat, dz=self._dz(ym, vym, s, f, u, mu, z))
+        yd, vd, ad = self.reference(t, z)
+        e, de = ym - yd, vym - vd
+        s = sliding_surface(e, de, self.gains["lambda"])
+        f = self.plant.f(ym, vym, lift)
+        delta_hat, mu = self._estimate(ym, vym, lift, z)
+        u_cmd = self.command(f, delta_hat, s, de, ad)
+        u = self.saturate(u_cmd)
+        slope = -1.0 / (self.plant.b * self.plant.mass) if u == u_cmd else 0.0
+        dz = self._dz(ym, vym, lift, s, f, u, u_cmd, delta_hat, mu, z) if rates else None
+        return ControlOutput(u=u, delta_hat=delta_hat, dz=dz, du_dlift=slope)
 
     def end_step(self, u: float) -> None:
         self._u_prev = float(u)
+
+    def weights(self, z: np.ndarray) -> np.ndarray | None:
+        return None
 
     def state(self) -> dict[str, np.ndarray]:
         return {
@@ -139,19 +197,26 @@ class SlidingModeController:
         _unpack_rng(self._noise_rng, state["rng"])
 
     # -- the control law -------------------------------------------------------------------
-    def command(self, f: float, delta_hat: float, s: float, de: float) -> float:
-        """u = b^-1 (-f - Delta_hat + y_d'' - k_C s - lambda e'), with y_d'' = 0."""
+    def reference(self, t: float, z: np.ndarray) -> tuple[float, float, float]:
+        """(y_d, y_d', y_d''): rest, or the soft switch-on decay."""
+        if self.reference_rate <= 0:
+            return 0.0, 0.0, 0.0
+        y0, v0 = z[self.layout["reference"]]
+        return soft_reference(t - self.start, y0, v0, self.reference_rate)
+
+    def command(self, f: float, delta_hat: float, s: float, de: float, ad: float = 0.0) -> float:
+        """u = b^-1 (-f - Delta_hat + y_d'' - k_C s - lambda e')."""
         g = self.gains
-        return (-f - delta_hat - g["k_C"] * s - g["lambda"] * de) / self.plant.b
+        return (-f - delta_hat + ad - g["k_C"] * s - g["lambda"] * de) / self.plant.b
 
     def saturate(self, u: float) -> float:
         if self.max_force is None:
             return u
         return min(max(u, -self.max_force), self.max_force)
 
-    def _estimate(self, y: float, vy: float, z: np.ndarray) -> tuple[float, np.ndarray | None]:
+    def _estimate(self, y, vy, lift, z) -> tuple[float, np.ndarray | None]:
         """Delta_hat and the network activations; smc has no estimate."""
         return 0.0, None
 
-    def _dz(self, y, vy, s, f, u, mu, z) -> np.ndarray:
-        return np.zeros(0)
+    def _dz(self, y, vy, lift, s, f, u, u_cmd, delta_hat, mu, z) -> np.ndarray:
+        return np.zeros(self.n_states)
