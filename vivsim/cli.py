@@ -3,47 +3,113 @@
 The CLI only builds things, attaches progress and maps exceptions to exit codes:
 0 success; 2 bad scenario or arguments (one line, no traceback); 1 a failed run
 (divergence, unwritable output); 130 interrupted (a checkpoint was written).
+Nothing a user typed is read as Rich markup or emoji codes (the consoles have both off),
+usage errors are one line, and Ctrl-C at any moment, imports included, exits 130.
 """
 
 from __future__ import annotations
 
-import math
 import sys
-from contextlib import contextmanager
-from pathlib import Path
-from typing import Optional
 
-import typer
-from rich.console import Console
+try:  # Ctrl-C while the libraries load: no traceback
+    import math
+    from contextlib import contextmanager
+    from pathlib import Path
+    from typing import Optional
 
-from .errors import ScenarioError, VivsimError
+    import typer
+    from rich.console import Console
+    from typer.core import TyperGroup
+
+    from .errors import ScenarioError, VivsimError
+except KeyboardInterrupt:
+    sys.stderr.write("interrupted\n")
+    raise SystemExit(130) from None
+
+
+def _is_usage_error(exc: BaseException) -> bool:
+    """Click's (or Typer's vendored click's) usage errors, without importing either."""
+    return hasattr(exc, "format_message") and isinstance(getattr(exc, "exit_code", None), int)
+
+
+class OneLineErrors(TyperGroup):
+    """Usage errors as one line ('error: ...'), not Rich's multi-line boxes."""
+
+    def main(self, *args, standalone_mode: bool = True, **kwargs):
+        try:
+            rv = super().main(*args, standalone_mode=False, **kwargs)
+        except Exception as exc:  # noqa: BLE001 - re-raised unless a usage error
+            if not standalone_mode:
+                raise
+            if type(exc).__name__ == "Abort":
+                err_console.print("aborted")
+                sys.exit(1)
+            if not _is_usage_error(exc):
+                raise
+            if type(exc).__name__ == "NoArgsIsHelpError":
+                exc.show()
+            else:
+                ctx = getattr(exc, "ctx", None)
+                hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+                err_console.print(f"error: {' '.join(exc.format_message().split())}{hint}",
+                                  soft_wrap=True)  # fmt: skip
+            sys.exit(exc.exit_code)
+        except (KeyboardInterrupt, EOFError) as exc:  # Abort-like: outside our commands
+            if not standalone_mode:
+                raise
+            err_console.print("interrupted" if isinstance(exc, KeyboardInterrupt) else "aborted")
+            sys.exit(130 if isinstance(exc, KeyboardInterrupt) else 1)
+        if standalone_mode:
+            sys.exit(rv if isinstance(rv, int) else 0)
+        return rv
+
 
 app = typer.Typer(
+    cls=OneLineErrors,
     add_completion=False,
     no_args_is_help=True,
     help="vivsim: vortex-induced vibration of a spring-mounted cylinder and its active control.",
     pretty_exceptions_enable=False,
 )
-console = Console()
-err_console = Console(stderr=True)
+# markup and emoji off: paths, names and messages are printed exactly as they are
+console = Console(markup=False, emoji=False, highlight=False)
+err_console = Console(stderr=True, markup=False, emoji=False, highlight=False)
+
+
+def _say(text: str, err: bool = False) -> None:
+    """One line of user-visible text, never wrapped, never interpreted."""
+    (err_console if err else console).print(text, soft_wrap=True)
 
 
 @contextmanager
 def _exit_codes():
-    from .runner import Interrupted
-
     try:
         yield
-    except Interrupted as exc:
-        err_console.print(
-            f"interrupted: checkpoint written to {exc.checkpoint}; "
-            "continue with the same command plus --resume"
-        )
+    except KeyboardInterrupt as exc:  # vivsim.runner.Interrupted carries its checkpoint
+        checkpoint = getattr(exc, "checkpoint", None)
+        if checkpoint is not None:
+            _say(f"interrupted: checkpoint written to {checkpoint}; "
+                 "continue with the same command plus --resume", err=True)  # fmt: skip
+        else:
+            _say("interrupted", err=True)
         raise typer.Exit(130) from None
     except VivsimError as exc:
         kind = "error" if isinstance(exc, ScenarioError) else "run failed"
-        err_console.print(f"{kind}: {exc}", highlight=False, soft_wrap=True)
+        _say(f"{kind}: {' '.join(str(exc).split())}", err=True)
         raise typer.Exit(exc.exit_code) from None
+    except MemoryError:
+        _say("run failed: out of memory", err=True)
+        raise typer.Exit(1) from None
+    except OSError as exc:
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        _say(f"run failed: {exc.strerror or exc}{where}", err=True)
+        raise typer.Exit(1) from None
+    except typer.Exit:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the contract: never a traceback
+        _say(f"run failed: internal error {type(exc).__name__}: "
+             f"{' '.join(str(exc).split())[:200]} (please report it)", err=True)  # fmt: skip
+        raise typer.Exit(1) from None
 
 
 def _load(path: Path):
@@ -102,7 +168,7 @@ def print_summary(summary: dict, path: Path) -> None:
             v = summary[key]
             table.add_row(label, "nan" if isinstance(v, float) and math.isnan(v) else f"{v:.4g}")
     console.print(table)
-    console.print(f"wrote {path}")
+    _say(f"wrote {path}")
 
 
 @app.command()
@@ -111,44 +177,61 @@ def run(
     out: Optional[Path] = typer.Option(None, "--out", help="output .h5 path or directory"),
     end: Optional[float] = typer.Option(None, "--end", help="override time.end (s)"),
     resume: bool = typer.Option(False, "--resume", help="continue from the latest checkpoint"),
+    force: bool = typer.Option(False, "--force", help="overwrite an existing result file"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar"),
 ):
     """Run one scenario; writes one HDF5 file and prints a summary."""
-    from . import runner
-
     with _exit_codes():
+        from . import runner
+
         loaded = _load(scenario)
+        final = runner.default_output(loaded, out)
+        if not force and not resume:
+            previous = runner.completed_summary(final, runner.with_end(loaded, end))
+            if previous is not None:
+                _say(f"{final} is a completed run of this identical scenario: reused it, "
+                     "nothing was run (--force reruns it)")  # fmt: skip
+                print_summary(previous, final)
+                return
         total = end if end is not None else loaded.scenario.time.end
         with progress_bar(total, quiet) as bar:
-            path, summary, _ = runner.run(loaded, out=out, end=end, resume=resume, progress=bar)
+            path, summary, _ = runner.run(
+                loaded, out=out, end=end, resume=resume, progress=bar, force=force
+            )
         print_summary(summary, path)
 
 
 @app.command()
 def validate(scenario: Path = typer.Argument(..., help="scenario YAML file")):
-    """Check a scenario without running it; print it resolved, with derived values."""
-    import yaml
-
-    from .simulation import Simulation
-
+    """Check a scenario without running it; print it resolved, with derived values and
+    what the run will cost (nothing is allocated)."""
     with _exit_codes():
+        import yaml
+
+        from . import resources
+        from .scenario import derive
+
         loaded = _load(scenario)
-        sim = Simulation(loaded)
+        est = resources.check(loaded.scenario)
         resolved = loaded.scenario.model_dump(by_alias=True)
-        console.print(yaml.safe_dump(resolved, sort_keys=False), end="", highlight=False)
-        d = sim.derived
+        console.print(yaml.safe_dump(resolved, sort_keys=False), end="", soft_wrap=True)
+        d = derive(loaded.scenario)
         derived = {
             "nu (m^2/s)": d.nu, "mass m (kg/m)": d.mass, "mass ratio m*": d.mass_ratio,
             "stiffness K_y (N/m^2)": d.stiffness_y, "stiffness K_x (N/m^2)": d.stiffness_x,
             "natural frequency f_n (Hz, in vacuum)": d.natural_frequency,
             "reduced velocity Ur": d.reduced_velocity, "b = 1/m (m/kg)": d.b,
-            "damping c_y (kg/(m s))": d.damping_y, "time step dt (s)": sim.dt,
-            "steps": sim.n_steps,
+            "damping c_y (kg/(m s))": d.damping_y, "time step dt (s)": est.dt,
+            "steps": est.steps,
         }  # fmt: skip
-        console.print("# derived", highlight=False)
+        _say("# derived")
         for k, v in derived.items():
-            console.print(f"#   {k}: {v:.6g}", highlight=False)
-        console.print(f"ok: {scenario}", highlight=False)
+            _say(f"#   {k}: {v:.6g}")
+        _say("# estimated cost")
+        _say(f"#   memory: {resources.human_bytes(est.memory_bytes)}")
+        _say(f"#   disk: {resources.human_bytes(est.disk_bytes)}")
+        _say(f"#   wall time: {resources.human_seconds(est.wall_seconds)}")
+        _say(f"ok: {scenario}")
 
 
 @app.command()
@@ -157,11 +240,11 @@ def plot(
     out: Optional[Path] = typer.Option(None, "--out", help="directory for the PNGs"),
 ):
     """Figures of one run: y(t), x(t), the x-y orbit, Cl/Cd(t), u(t)."""
-    from .plotting import plot_result
-
     with _exit_codes():
+        from .plotting import plot_result
+
         for p in plot_result(_result(result), out):
-            console.print(f"wrote {p}")
+            _say(f"wrote {p}")
 
 
 @app.command()
@@ -171,10 +254,10 @@ def animate(
     fps: int = typer.Option(8, "--fps", min=1, max=60),
 ):
     """A vorticity animation (GIF, or MP4 where ffmpeg exists)."""
-    from .plotting import animate_vorticity
-
     with _exit_codes():
-        console.print(f"wrote {animate_vorticity(_result(result), out, fps)}")
+        from .plotting import animate_vorticity
+
+        _say(f"wrote {animate_vorticity(_result(result), out, fps)}")
 
 
 @app.command()
@@ -193,10 +276,10 @@ def sweep(
     quiet: bool = typer.Option(False, "--quiet", "-q"),
 ):
     """Free-vibration runs over reduced velocity: one HDF5 per point, a CSV and a PNG."""
-    from . import sweep as sw
-    from .runner import with_end
-
     with _exit_codes():
+        from . import sweep as sw
+        from .runner import with_end
+
         urs = sw.parse_range(ur)
         loaded = with_end(_load(base), end)
         axes = None
@@ -205,13 +288,14 @@ def sweep(
             if not axes or any(a not in ("x", "y") for a in axes) or "y" not in axes:
                 raise ScenarioError(f"--dof: '{dof}' is not allowed: use 'x,y' or 'y'")
         points = sw.sweep_points(loaded, urs, axes)
+        out = sw.prepare_out_dir(out)  # before any run: a file in the way is exit 2 now
         with sweep_bar(len(points), quiet) as bar:
             results = sw.run_many(points, out, jobs=jobs, scheduler=scheduler, progress=bar)
         rows = sw.sweep_table(urs, results)
         csv_path = sw.write_csv(rows, out / "sweep.csv")
         png = sw.plot_sweep(rows, out / "sweep.png", f"{loaded.scenario.name}: amplitude response")
         _print_sweep(rows)
-        console.print(f"wrote {csv_path} and {png}")
+        _say(f"wrote {csv_path} and {png}")
         if not any(r.ok for r in results):
             raise typer.Exit(1)
 
@@ -229,9 +313,9 @@ def report(
     quiet: bool = typer.Option(False, "--quiet", "-q"),
 ):
     """Regenerate every table and figure of the report (SPEC section 5), cached."""
-    from .report import build_report
-
     with _exit_codes():
+        from .report import build_report
+
         if model not in (None, "wake"):
             raise ScenarioError(f"--model: '{model}' is not allowed: only 'wake'")
         target = out if out is not None else Path("results/quick" if quick else "results")
@@ -240,7 +324,7 @@ def report(
                 target, quick=quick, jobs=jobs, scheduler=scheduler, scenarios=scenarios,
                 progress=bar, models=model,
             )
-        console.print(f"wrote {path}")
+        _say(f"wrote {path}")
 
 
 @contextmanager
@@ -265,7 +349,7 @@ def _print_sweep(rows: list[dict]) -> None:
         table.add_column(col, justify="right")
     for r in rows:
         table.add_row(
-            f"{r['ur']:.2f}",
+            f"{r['ur']:g}",
             f"{r['y_max_over_D']:.4f}",
             f"{r['x_amplitude_over_D']:.4f}",
             f"{r['f_y_over_f_n']:.3f}",
@@ -284,12 +368,17 @@ def _result(path: Path):
         raise ScenarioError(f"result file '{path}' does not exist")
     try:
         return Result(path)
-    except (OSError, KeyError) as exc:
-        raise ScenarioError(f"'{path}' is not a vivsim result file ({exc})") from None
+    except Exception as exc:  # noqa: BLE001 - any damage to the file: not a result
+        why = " ".join(f"{type(exc).__name__}: {exc}".split())[:120]
+        raise ScenarioError(f"'{path}' is not a vivsim result file ({why})") from None
 
 
 def main() -> None:  # console-script entry point
-    app()
+    try:
+        app()
+    except KeyboardInterrupt:  # between Typer's own steps
+        sys.stderr.write("interrupted\n")
+        raise SystemExit(130) from None
 
 
 if __name__ == "__main__":

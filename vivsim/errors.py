@@ -29,3 +29,9 @@ class OutputError(VivsimError):
     """An output that cannot be written (unwritable directory, full disk, locked file)."""
 
     exit_code = 1
+
+
+class CheckpointError(VivsimError):
+    """A checkpoint that cannot be resumed from (truncated, corrupt, inconsistent)."""
+
+    exit_code = 1

@@ -1,7 +1,13 @@
-"""Figures of one run (`vivsim plot`) and the vorticity animation (`vivsim animate`)."""
+"""Figures of one run (`vivsim plot`) and the vorticity animation (`vivsim animate`).
+
+A result file is untrusted input: its datasets are checked before plotting (a missing or
+misshapen one is a ScenarioError, exit 2), and figure names are made from its `name`
+attribute reduced to [A-Za-z0-9_.-], so that every PNG lands inside the output directory.
+"""
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -11,23 +17,64 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .io import Result  # noqa: E402
+from .errors import OutputError, ScenarioError  # noqa: E402
+from .io import Result, output_directory  # noqa: E402
 
 DPI = 150
+#: time series every plot needs
+REQUIRED_SERIES = ("t", "x", "y", "cl", "cd")
+
+
+def safe_stem(name: object, fallback: str = "result") -> str:
+    """A file-name stem from untrusted text: no separators, no leading dot, <= 100 chars."""
+    stem = re.sub(r"[^A-Za-z0-9_.-]", "_", str(name))[:100].lstrip(".")
+    return stem or fallback
+
+
+def check_plottable(res: Result) -> None:
+    """ScenarioError naming what is missing or misshapen in the result's time series."""
+    ts = res.timeseries
+    missing = [k for k in REQUIRED_SERIES if k not in ts]
+    if missing:
+        raise ScenarioError(
+            f"'{res.path}' is not a plottable vivsim result: dataset timeseries/{missing[0]} "
+            "is missing"
+        )
+    n = np.shape(ts["t"])[0] if np.ndim(ts["t"]) == 1 else -1
+    for k in REQUIRED_SERIES + (("u",) if "u" in ts else ()):
+        a = ts[k]
+        if np.ndim(a) != 1 or len(a) != n or a.dtype.kind not in "fiu":
+            raise ScenarioError(
+                f"'{res.path}' is not a plottable vivsim result: dataset timeseries/{k} has "
+                f"shape {np.shape(a)} and type {a.dtype}, expected ({max(n, 1)},) numbers"
+            )
+    if n < 1:
+        raise ScenarioError(f"'{res.path}' is not a plottable vivsim result: it holds no samples")
 
 
 def _switch_times(res: Result) -> dict[str, float]:
-    """Controller and uncertainty switch-on times, read from the scenario stored in the file."""
-    import yaml
+    """Controller and uncertainty switch-on times, read from the scenario stored in the file
+    (through the bounded scenario parser: the file may be anyone's)."""
+    from .loading import parse_yaml
 
-    data = yaml.safe_load(res.scenario_text) or {}
+    try:
+        data = parse_yaml(res.scenario_text)
+    except ScenarioError:
+        return {}
     marks = {}
-    ctrl = data.get("controller") or {}
-    if ctrl.get("kind", "none") != "none":
-        marks["controller on"] = float(ctrl.get("start", 100.0))
-    if data.get("uncertainty") is not None:
-        marks["uncertainty on"] = float((data.get("uncertainty") or {}).get("start", 105.0))
+    ctrl = data.get("controller") if isinstance(data.get("controller"), dict) else {}
+    unc = data.get("uncertainty")
+    try:
+        if ctrl.get("kind", "none") != "none":
+            marks["controller on"] = float(ctrl.get("start", 100.0))
+        if unc is not None:
+            unc = unc if isinstance(unc, dict) else {}
+            marks["uncertainty on"] = float(unc.get("start", 105.0))
+    except (TypeError, ValueError):
+        return {}
     return marks
+
+
 
 
 def mark_switches(ax, marks: dict[str, float]) -> None:
@@ -36,17 +83,23 @@ def mark_switches(ax, marks: dict[str, float]) -> None:
 
 
 def plot_result(res: Result, out: Path | None = None) -> list[Path]:
-    out = Path(out) if out is not None else res.path.with_suffix("")
-    out.mkdir(parents=True, exist_ok=True)
-    ts, name = res.timeseries, res.attrs.get("name", res.path.stem)
+    check_plottable(res)
+    out = output_directory(Path(out) if out is not None else res.path.with_suffix(""),
+                           "the PNGs need")
+    ts = res.timeseries
+    name = safe_stem(res.attrs.get("name", res.path.stem), safe_stem(res.path.stem))
     marks = _switch_times(res)
     paths = []
 
     def save(fig, stem):
         p = out / f"{name}_{stem}.png"
-        fig.tight_layout()
-        fig.savefig(p, dpi=DPI)
-        plt.close(fig)
+        try:
+            fig.tight_layout()
+            fig.savefig(p, dpi=DPI)
+        except OSError as exc:
+            raise OutputError(f"cannot write {p}: {exc.strerror or exc}") from None
+        finally:
+            plt.close(fig)
         paths.append(p)
 
     for key, label in (("y", "cross-flow y / D"), ("x", "in-line x / D")):
@@ -75,7 +128,7 @@ def plot_result(res: Result, out: Path | None = None) -> list[Path]:
     axes[0].set_title(f"{name}: force coefficients")
     save(fig, "forces")
 
-    if "controller on" in marks:
+    if "controller on" in marks and "u" in ts:
         fig, ax = plt.subplots(figsize=(7, 3))
         ax.plot(ts["t"], ts["u"], lw=0.7)
         mark_switches(ax, marks)
@@ -105,13 +158,12 @@ def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0)
 def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Path:
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
 
-    from .errors import ScenarioError
-
     if not res.has_fields or res.grid is None or len(res.field_times) == 0:
         raise ScenarioError(
             f"'{res.path}' has no field snapshots (run with output.fields_every > 0 and the "
             "navier-stokes model)"
         )
+    _check_fields(res)
     use_mp4 = shutil.which("ffmpeg") is not None
     out = Path(out) if out else res.path.with_suffix(".mp4" if use_mp4 else ".gif")
     fig, ax = plt.subplots(figsize=(7, 3.5))
@@ -124,6 +176,26 @@ def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Pat
 
     anim = FuncAnimation(fig, frame, frames=len(res.field_times))
     writer = FFMpegWriter(fps=fps) if out.suffix == ".mp4" else PillowWriter(fps=fps)
-    anim.save(out, writer=writer, dpi=100)
-    plt.close(fig)
+    try:
+        anim.save(out, writer=writer, dpi=100)
+    except OSError as exc:
+        raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
     return out
+
+
+def _check_fields(res: Result) -> None:
+    import h5py
+
+    r, theta = res.grid.get("r"), res.grid.get("theta")
+    with h5py.File(res.path, "r") as h5:
+        ds = h5["fields"].get("vorticity") if isinstance(h5["fields"], h5py.Group) else None
+        shape = getattr(ds, "shape", None)
+    n_theta = len(theta) if theta is not None else -1
+    want = (len(res.field_times), n_theta, len(r) if r is not None else -1)
+    if shape is None or tuple(shape) != want:
+        raise ScenarioError(
+            f"'{res.path}' is not an animatable vivsim result: fields/vorticity has shape "
+            f"{shape}, expected {want}"
+        )

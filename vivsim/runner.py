@@ -5,7 +5,9 @@ Shared by `vivsim run`, `vivsim sweep` and `vivsim report`. Guarantees (README '
 - a checkpoint every `output.checkpoint_every` s holds all prognostic state; `resume=True`
   continues from it and gives the same result as an uninterrupted run;
 - SIGINT writes a checkpoint and raises KeyboardInterrupt (the CLI exits 130);
-- a divergence keeps the partial file and names the last good checkpoint.
+- a divergence keeps the partial file and names the last good checkpoint;
+- nothing is overwritten unless asked (`force`), and what a run will cost (steps,
+  memory) is checked from the scenario before the solver allocates anything.
 """
 
 from __future__ import annotations
@@ -15,13 +17,15 @@ import math
 import signal
 import sys
 import time
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-from . import io, solver_revision
-from .errors import DivergenceError, ScenarioError
+from . import __version__, io, resources, solver_revision
+from .errors import DivergenceError, OutputError, ScenarioError, VivsimError
+from .loading import one_line
 from .scenario import LoadedScenario
 from .simulation import Simulation
 
@@ -92,19 +96,66 @@ def run(
     resume: bool = False,
     progress=None,
     fluid=None,
+    force: bool = False,
 ) -> tuple[Path, dict, Simulation]:
-    """Run a scenario to its HDF5 file; returns (path, summary, simulation)."""
+    """Run a scenario to its HDF5 file; returns (path, summary, simulation).
+
+    An existing file at the output path is refused (ScenarioError) unless `force`."""
     final = default_output(loaded, out)
     loaded = with_end(loaded, end)
-    sim = Simulation(loaded, fluid=fluid)
     ckpt = io.checkpoint_path(final)
+    check_output(final, ckpt, resume, force)
+    resources.check(loaded.scenario)
+    sim = _build(loaded, fluid)
     lock = io.OutputLock(final)
     _make_output_dir(final)
     lock.acquire()
     try:
+        check_output(final, ckpt, resume, force)  # again, now that no other run can write it
         return final, _run_locked(sim, final, ckpt, resume, progress), sim
     finally:
         lock.release()
+
+
+def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
+    """Refuse, before anything is written, an output path that cannot or must not be used."""
+    shown = one_line(final)
+    if final.is_dir():
+        raise ScenarioError(
+            f"--out: '{shown}' is an existing directory, not allowed as a result file; "
+            "name a .h5 file, or a directory without the .h5 suffix"
+        )
+    if resume and not ckpt.exists():
+        raise ScenarioError(f"--resume: no checkpoint {one_line(ckpt)} to resume from")
+    if final.exists() and not force:
+        raise ScenarioError(
+            f"--out: '{shown}' already exists and holds another run (another scenario, "
+            "end time or vivsim version); not overwritten: give --force to replace it"
+        )
+
+
+def completed_summary(final: Path, loaded: LoadedScenario) -> dict | None:
+    """The summary of `final` if it is a completed run of this very scenario and solver."""
+    if not final.is_file():
+        return None
+    try:
+        res = io.Result(final)
+    except Exception:  # noqa: BLE001 - unreadable: not reusable
+        return None
+    same = res.attrs.get("scenario_hash") == loaded.content_hash
+    same = same and res.attrs.get("solver_revision") == solver_revision()
+    if same and res.attrs.get("vivsim_version") == __version__ and res.summary:
+        return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
+    return None
+
+
+def _build(loaded: LoadedScenario, fluid) -> Simulation:
+    try:
+        return Simulation(loaded, fluid=fluid)
+    except MemoryError:
+        raise VivsimError(
+            "out of memory while setting up the solver; use a coarser fluid.grid"
+        ) from None
 
 
 def with_end(loaded: LoadedScenario, end: float | None) -> LoadedScenario:
@@ -122,19 +173,34 @@ def _make_output_dir(final: Path) -> None:
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        from .errors import OutputError
-
         raise OutputError(
-            f"cannot create output directory {final.parent}: {exc.strerror}"
+            f"cannot create output directory {one_line(final.parent)}: {exc.strerror}"
         ) from None
 
 
+@contextmanager
+def _quiet_numerics():
+    """No numpy RuntimeWarnings (overflow, invalid) before a divergence message: the
+    NaN/Inf check after each step reports them as one line."""
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        yield
+
+
+def _left_on_disk(writer, last_ckpt: dict) -> str:
+    where = f"partial time series kept in {writer.partial} ({writer.n} samples)"
+    if last_ckpt["path"] is None:
+        return f"{where}; no checkpoint was written"
+    return (f"{where}; last checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s): "
+            "free some space and rerun with --resume")  # fmt: skip
+
+
 def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress) -> dict:
+    from . import checkpoint
+
     old_snapshots = []
     if resume:
-        if not ckpt.exists():
-            raise ScenarioError(f"--resume: no checkpoint {ckpt} to resume from")
-        sim.restore(io.load_checkpoint(ckpt))
+        checkpoint.restore(sim, ckpt)
         old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
     writer = io.ResultWriter(
         final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid()
@@ -162,7 +228,15 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
                     raise KeyboardInterrupt
 
             try:
-                sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
+                with _quiet_numerics():
+                    sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
+            except MemoryError:
+                raise VivsimError(
+                    f"out of memory at t = {sim.t:.6g} s; partial time series kept in "
+                    f"{writer.partial}"
+                ) from None
+            except OutputError as exc:
+                raise OutputError(f"{exc}; {_left_on_disk(writer, last_ckpt)}") from None
             except KeyboardInterrupt:
                 write_checkpoint(sim)
                 writer.close()

@@ -8,7 +8,6 @@ naming the key path, the value and what is allowed (`ScenarioError`), before any
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import math
 from dataclasses import dataclass
@@ -289,127 +288,24 @@ def derive(s: Scenario) -> Derived:
 
 # ----------------------------------------------------------------------------- loading
 
-
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses duplicate keys (PyYAML silently keeps the last)."""
-
-
-def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
-    seen = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        try:
-            duplicate = key in seen
-        except TypeError:  # unhashable key: let the mapping constructor report it
-            break
-        if duplicate:
-            raise ScenarioError(f"duplicate key '{key}' (line {key_node.start_mark.line + 1})")
-        seen.add(key)
-    return loader.construct_mapping(node, deep=deep)
-
-
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-
-
-def parse_yaml(text: str) -> dict:
-    try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - SafeLoader subclass
-    except ScenarioError:
-        raise
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(f"malformed YAML{where}: {problem}") from None
-    except (RecursionError, ValueError, TypeError, OverflowError) as exc:
-        raise ScenarioError(f"malformed YAML: {type(exc).__name__}") from None
-    if data is None:
-        raise ScenarioError("the scenario is empty; expected a mapping with name, flow, ...")
-    if not isinstance(data, dict):
-        raise ScenarioError(
-            f"the scenario is a {type(data).__name__}, expected a mapping of keys "
-            "(name, flow, structure, time, ...)"
-        )
-    return data
-
-
-def _model_at(path: tuple) -> type[BaseModel] | None:
-    """The pydantic model that owns the mapping at `path` (for 'did you mean')."""
-    model: Any = Scenario
-    for part in path:
-        if not (isinstance(model, type) and issubclass(model, BaseModel)):
-            return None
-        field = model.model_fields.get(part) or next(
-            (f for f in model.model_fields.values() if f.alias == part), None
-        )
-        if field is None:
-            return None
-        ann = field.annotation
-        candidates = [a for a in getattr(ann, "__args__", (ann,)) if isinstance(a, type)]
-        model = next((c for c in candidates if issubclass(c, BaseModel)), None)
-    return model
-
-
-def _short(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-_UNION_TAGS = {
-    "float",
-    "int",
-    "str",
-    "bool",
-    "none",
-    "list",
-    "dict",
-    "constrained-float",
-    "constrained-int",
-}
-
-
-def _clean_loc(loc: tuple) -> tuple[str, ...]:
-    """Drop pydantic's union-member tags ('literal[...]', 'float', ...) from a location."""
-    return tuple(str(p) for p in loc if "[" not in str(p) and str(p) not in _UNION_TAGS)
-
-
-def _format_error(err: dict, alternatives: list[str] | None = None) -> str:
-    loc = _clean_loc(err["loc"])
-    key = ".".join(loc) or "scenario"
-    kind, msg, value = err["type"], err["msg"], err.get("input")
-    if alternatives and len(alternatives) > 1:
-        msg = " or ".join(dict.fromkeys(a[0].lower() + a[1:] for a in alternatives))
-    if kind == "extra_forbidden":
-        model = _model_at(loc[:-1])
-        names = [f.alias or n for n, f in model.model_fields.items()] if model else []
-        close = difflib.get_close_matches(loc[-1], names, n=1)
-        hint = f" (did you mean '{close[0]}'?)" if close else ""
-        return f"unknown key '{key}'{hint}; allowed here: {', '.join(names)}"
-    if kind == "missing":
-        return f"missing required key '{key}'"
-    if kind == "value_error":
-        return msg.removeprefix("Value error, ")
-    if kind == "finite_number":
-        return f"{key}: {_short(value)} is not allowed: must be a finite number"
-    return f"{key}: {_short(value)} is not allowed: {msg[0].lower() + msg[1:]}"
+# YAML parsing (bounded) and the one-line error messages live in vivsim.loading.
+from .loading import parse_yaml, short  # noqa: E402,F401 - re-exported
 
 
 def scenario_from_dict(data: dict) -> Scenario:
+    from .limits import check_limits
+    from .loading import validation_message
+
     try:
-        return Scenario.model_validate(data)
+        scenario = Scenario.model_validate(data)
     except ValidationError as exc:
-        errors = exc.errors()
-        # Report a missing or unknown key first: it usually explains the rest.
-        errors.sort(key=lambda e: (e["type"] not in ("extra_forbidden", "missing"), len(e["loc"])))
-        first = errors[0]
-        same = [e["msg"] for e in errors if _clean_loc(e["loc"]) == _clean_loc(first["loc"])]
-        # one line, whatever odd characters a key or value holds
-        message = " ".join(_format_error(first, same).split())
-        raise ScenarioError(message) from None
+        raise ScenarioError(validation_message(exc, Scenario)) from None
     except (RecursionError, OverflowError) as exc:
         raise ScenarioError(
             f"scenario too deeply nested or too large: {type(exc).__name__}"
         ) from None
+    check_limits(scenario)
+    return scenario
 
 
 @dataclass(frozen=True)
@@ -430,17 +326,21 @@ def load_text(text: str, path: Path | None = None) -> LoadedScenario:
 
 
 def load(path: str | Path) -> LoadedScenario:
+    from .loading import MAX_SCENARIO_CHARS, one_line
+
     p = Path(path)
+    shown = one_line(p)
     try:
-        text = p.read_text(encoding="utf-8")
+        with open(p, encoding="utf-8") as f:
+            text = f.read(MAX_SCENARIO_CHARS + 1)  # bounded: a huge file fails fast
     except FileNotFoundError:
-        raise ScenarioError(f"scenario file '{p}' does not exist") from None
+        raise ScenarioError(f"scenario file '{shown}' does not exist") from None
     except IsADirectoryError:
-        raise ScenarioError(f"scenario file '{p}' is a directory") from None
+        raise ScenarioError(f"scenario file '{shown}' is a directory") from None
     except UnicodeDecodeError:
-        raise ScenarioError(f"scenario file '{p}' is not UTF-8 text") from None
+        raise ScenarioError(f"scenario file '{shown}' is not UTF-8 text") from None
     except OSError as exc:
-        raise ScenarioError(f"scenario file '{p}' cannot be read: {exc.strerror}") from None
+        raise ScenarioError(f"scenario file '{shown}' cannot be read: {exc.strerror}") from None
     return load_text(text, p)
 
 

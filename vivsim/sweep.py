@@ -22,8 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__, solver_revision
-from .errors import ScenarioError, VivsimError
+from .errors import OutputError, ScenarioError, VivsimError
 from .scenario import LoadedScenario, load_text, with_overrides
 
 
@@ -58,7 +57,27 @@ def parse_range(spec: str, default_step: float = 0.5) -> list[float]:
     n = int(math.floor((end - start) / step + 1e-9)) + 1
     if n > 1000:
         raise ScenarioError(f"--ur: '{spec}' gives {n} points; at most 1000 are allowed")
-    return [round(start + k * step, 10) for k in range(n)]
+    values = [round(start + k * step, 10) for k in range(n)]
+    if len(set(values)) != len(values):
+        raise ScenarioError(
+            f"--ur: '{spec}' is not allowed: STEP {step:g} is below the resolution 1e-10, so "
+            "points coincide"
+        )
+    return values
+
+
+def point_names(base: str, urs: list[float]) -> list[str]:
+    """One distinct name per reduced velocity: 'BASE-ur05.00', with more decimals only
+    when two points would otherwise share a name (and so a file)."""
+    for decimals in range(2, 11):
+        names = [f"{base}-ur{ur:0{decimals + 3}.{decimals}f}" for ur in urs]
+        if len(set(names)) == len(names):
+            return names
+    names = [f"{base}-ur{ur!r}" for ur in urs]
+    if len(set(names)) != len(names):
+        dup = next(u for u in urs if urs.count(u) > 1)
+        raise ScenarioError(f"--ur: Ur = {dup!r} is listed twice; each point must differ")
+    return names
 
 
 def sweep_points(base: LoadedScenario, urs: list[float], dof: list[str] | None = None):
@@ -69,9 +88,9 @@ def sweep_points(base: LoadedScenario, urs: list[float], dof: list[str] | None =
             "sweep: the base scenario has dof: [] (a fixed cylinder); nothing to sweep"
         )
     points = []
-    for ur in urs:
+    for ur, name in zip(urs, point_names(s.name, urs)):
         changes = {
-            "name": f"{s.name}-ur{ur:05.2f}",
+            "name": name,
             "structure.reduced_velocity": ur,
             "structure.stiffness": None,
         }
@@ -81,22 +100,6 @@ def sweep_points(base: LoadedScenario, urs: list[float], dof: list[str] | None =
     return points
 
 
-def _reusable(path: Path, content_hash: str) -> dict | None:
-    if not path.exists():
-        return None
-    try:
-        from .io import Result
-
-        res = Result(path)
-    except (OSError, KeyError):
-        return None
-    same = res.attrs.get("scenario_hash") == content_hash
-    same = same and res.attrs.get("solver_revision") == solver_revision()
-    if same and res.attrs.get("vivsim_version") == __version__ and res.summary:
-        return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
-    return None
-
-
 def run_point(text: str, out: str) -> PointResult:
     """Run one scenario (given as YAML text) to `out`; never raises for a failed run."""
     from . import runner
@@ -104,11 +107,12 @@ def run_point(text: str, out: str) -> PointResult:
     loaded = load_text(text)
     path = Path(out)
     start = time.perf_counter()
-    previous = _reusable(path, loaded.content_hash)
+    previous = runner.completed_summary(path, loaded)
     if previous is not None:
         return PointResult(loaded.scenario.name, out, True, previous, "", 0.0, reused=True)
     try:
-        _, summary, _ = runner.run(loaded, out=path)
+        # a file here is a stale result of this point (other scenario or solver): replace it
+        _, summary, _ = runner.run(loaded, out=path, force=True)
         clean = {k: float(v) for k, v in summary.items()}
         return PointResult(loaded.scenario.name, out, True, clean, "", time.perf_counter() - start)
     except VivsimError as exc:
@@ -140,9 +144,12 @@ def run_many(
     progress=None,
 ) -> list[PointResult]:
     """Run every point; results in the order of `points`. `progress(done, total)` is called."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    out_dir = prepare_out_dir(out_dir)
     tasks = [(p.text, str(out_dir / f"{p.scenario.name}.h5")) for p in points]
+    paths = [t[1] for t in tasks]
+    if len(set(paths)) != len(paths):
+        dup = next(p for p in paths if paths.count(p) > 1)
+        raise ScenarioError(f"two points would write the same file {dup}; give them distinct names")
     warm_numba_cache(points)
     results: list[PointResult | None] = [None] * len(tasks)
     done = 0
@@ -177,6 +184,13 @@ def run_many(
     return results  # type: ignore[return-value]
 
 
+def prepare_out_dir(out_dir: Path) -> Path:
+    """The sweep's output directory, created; ScenarioError if a file is in the way."""
+    from .io import output_directory
+
+    return output_directory(out_dir, "the sweep writes")
+
+
 SWEEP_COLUMNS = ("ur", "y_max_over_D", "x_amplitude_over_D", "f_y_over_f_n", "strouhal",
                  "cd_mean", "wall_time_s", "status", "error")  # fmt: skip
 
@@ -199,14 +213,24 @@ def sweep_table(urs: list[float], results: list[PointResult]) -> list[dict]:
     return rows
 
 
+def _cell(key: str, v):
+    if not isinstance(v, float):
+        return v
+    return f"{v:.10g}" if key == "ur" else f"{v:.6g}"  # Ur: as many digits as the names
+
+
 def write_csv(rows: list[dict], path: Path) -> Path:
     tmp = path.with_name(path.name + f".tmp{os.getpid()}")
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else list(SWEEP_COLUMNS))
-        w.writeheader()
-        for row in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0].keys()) if rows else list(SWEEP_COLUMNS))
+            w.writeheader()
+            for row in rows:
+                w.writerow({k: _cell(k, v) for k, v in row.items()})
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
     return path
 
 
@@ -240,6 +264,10 @@ def plot_sweep(rows: list[dict], path: Path, title: str, reference: bool = True)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    try:
+        fig.savefig(path, dpi=150)
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        plt.close(fig)
     return path
