@@ -61,8 +61,9 @@ def _check_structure(s) -> None:
         finite = False
     if not finite:
         raise ScenarioError(
-            f"structure: {given} give no finite natural frequency and stiffness, which is not "
-            f"allowed: m* must be within {MASS_RATIO[0]:g}..{MASS_RATIO[1]:g} and Ur within "
+            f"structure: {given} give a natural frequency, stiffness or damping that is not a "
+            f"finite positive number, which is not allowed: m* must be within "
+            f"{MASS_RATIO[0]:g}..{MASS_RATIO[1]:g} and Ur within "
             f"{REDUCED_VELOCITY[0]:g}..{REDUCED_VELOCITY[1]:g}"
         )
     for label, value, bounds in (("m*", d.mass_ratio, MASS_RATIO),

@@ -36,9 +36,11 @@ MEMORY_BASE = 200e6
 MEMORY_PER_CELL = 320.0
 #: a sample as Python floats in memory (~540 B), in the checkpoint array and its copy
 MEMORY_PER_SAMPLE = 800.0
-#: wall time: seconds per step (structure, controller, bookkeeping) and per cell-step (CFD)
-SECONDS_PER_STEP = 2.0e-5
-SECONDS_PER_CELL_STEP = 4.7e-8
+#: wall time, measured on the 2-core development machine: seconds per coupled step
+#: (structure RK4, controller, sampling) and per cell-step of the CFD (README: 2.1 ms a step
+#: of the 45,056-cell default grid)
+SECONDS_PER_STEP = 4.0e-4
+SECONDS_PER_CELL_STEP = 5.0e-8
 #: time-series datasets of a result file (vivsim.io.TIMESERIES)
 SERIES = 15
 
