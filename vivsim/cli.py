@@ -59,6 +59,8 @@ class OneLineErrors(TyperGroup):
                 raise
             err_console.print("interrupted" if isinstance(exc, KeyboardInterrupt) else "aborted")
             sys.exit(130 if isinstance(exc, KeyboardInterrupt) else 1)
+        if rv == 130 and not _interrupt_reported:  # Ctrl-C inside Typer (its lazy imports)
+            err_console.print("interrupted")
         if standalone_mode:
             sys.exit(rv if isinstance(rv, int) else 0)
         return rv
@@ -76,6 +78,9 @@ console = Console(markup=False, emoji=False, highlight=False)
 err_console = Console(stderr=True, markup=False, emoji=False, highlight=False)
 
 
+_interrupt_reported = False
+
+
 def _say(text: str, err: bool = False) -> None:
     """One line of user-visible text, never wrapped, never interpreted."""
     (err_console if err else console).print(text, soft_wrap=True)
@@ -86,6 +91,8 @@ def _exit_codes():
     try:
         yield
     except KeyboardInterrupt as exc:  # vivsim.runner.Interrupted carries its checkpoint
+        global _interrupt_reported
+        _interrupt_reported = True
         checkpoint = getattr(exc, "checkpoint", None)
         if checkpoint is not None:
             _say(f"interrupted: checkpoint written to {checkpoint}; "
