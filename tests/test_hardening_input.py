@@ -151,6 +151,8 @@ EXTREME = [
     ("huge mass ratio", "mass: 1.571", "mass_ratio: 1.0e+12", "structure.mass_ratio"),
     ("n_theta 2**62", "model: wake-oscillator", f"grid: {{n_theta: {2**62}}}", "fluid.grid"),
     ("r_outer", "model: wake-oscillator", "grid: {r_outer: 1.0e+308}", "fluid.grid.r_outer"),
+    ("checkpoint interval", "checkpoint_every: 10.0", "checkpoint_every: 1.0e+308",
+     "output.checkpoint_every"),
     ("uncertainty after the end", "time: {end: 40.0}", "time: {end: 40.0}\nuncertainty: "
      "{start: 300}", "uncertainty.start"),
 ]  # fmt: skip

@@ -21,7 +21,7 @@ try:  # Ctrl-C while the libraries load: no traceback
     from rich.console import Console
     from typer.core import TyperGroup
 
-    from .errors import ScenarioError, VivsimError
+    from .errors import ScenarioError, VivsimError, one_line
 except KeyboardInterrupt:
     sys.stderr.write("interrupted\n")
     raise SystemExit(130) from None
@@ -51,7 +51,7 @@ class OneLineErrors(TyperGroup):
             else:
                 ctx = getattr(exc, "ctx", None)
                 hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
-                err_console.print(f"error: {' '.join(exc.format_message().split())}{hint}",
+                err_console.print(f"error: {one_line(exc.format_message())}{hint}",
                                   soft_wrap=True)  # fmt: skip
             sys.exit(exc.exit_code)
         except (KeyboardInterrupt, EOFError) as exc:  # Abort-like: outside our commands
@@ -102,7 +102,7 @@ def _exit_codes():
         raise typer.Exit(130) from None
     except VivsimError as exc:
         kind = "error" if isinstance(exc, ScenarioError) else "run failed"
-        _say(f"{kind}: {' '.join(str(exc).split())}", err=True)
+        _say(f"{kind}: {one_line(exc)}", err=True)
         raise typer.Exit(exc.exit_code) from None
     except MemoryError:
         _say("run failed: out of memory", err=True)
@@ -115,7 +115,7 @@ def _exit_codes():
         raise
     except Exception as exc:  # noqa: BLE001 - the contract: never a traceback
         _say(f"run failed: internal error {type(exc).__name__}: "
-             f"{' '.join(str(exc).split())[:200]} (please report it)", err=True)  # fmt: skip
+             f"{one_line(exc)[:200]} (please report it)", err=True)  # fmt: skip
         raise typer.Exit(1) from None
 
 

@@ -1,5 +1,14 @@
 """vivsim's exceptions. The CLI maps them to exit codes (SPEC section 2)."""
 
+import re
+
+_BREAKS = re.compile(r"[^\S ]+")
+
+
+def one_line(text: object) -> str:
+    """`text` with every line break, tab or other non-space whitespace run made one space."""
+    return _BREAKS.sub(" ", str(text))
+
 
 class VivsimError(Exception):
     """Base class of vivsim's own errors."""

@@ -7,6 +7,8 @@ line naming the key, its value and what is allowed, before anything is allocated
 - structure: m* and Ur (given, or derived from mass and stiffness) within
   [LOW, HIGH] below, f_n,x / f_n,y within FREQUENCY_RATIO, every derived value finite;
 - fluid.grid.r_outer <= MAX_R_OUTER (the log-polar grid's spacing overflows beyond);
+- output.fields_every and output.checkpoint_every <= MAX_INTERVAL (steps between events
+  must be a finite integer);
 - uncertainty.start < time.end (an uncertainty that never acts is a mistake).
 """
 
@@ -24,6 +26,8 @@ REDUCED_VELOCITY = (1e-6, 1e9)
 FREQUENCY_RATIO = (1e-6, 1e6)
 #: outer radius of the Navier-Stokes grid (D)
 MAX_R_OUTER = 1e5
+#: longest snapshot or checkpoint interval (s): ~30,000 years, i.e. never
+MAX_INTERVAL = 1e12
 
 
 def _range_error(key: str, value: float, bounds: tuple[float, float], what: str = "") -> str:
@@ -76,6 +80,13 @@ def _check_structure(s) -> None:
 
 
 def _check_times(s) -> None:
+    for key in ("fields_every", "checkpoint_every"):
+        value = getattr(s.output, key)
+        if not value <= MAX_INTERVAL:
+            raise ScenarioError(
+                f"output.{key}: {value:.6g} is not allowed: must be <= {MAX_INTERVAL:g} s "
+                "(0 = never)"
+            )
     u = s.uncertainty
     if u is not None and u.start >= s.time.end:
         raise ScenarioError(

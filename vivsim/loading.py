@@ -22,7 +22,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from .errors import ScenarioError
+from .errors import ScenarioError, one_line
 
 #: longest scenario text accepted (the paper's scenarios are under 1,000 characters)
 MAX_SCENARIO_CHARS = 1_000_000
@@ -142,10 +142,6 @@ def short(value: Any) -> str:
         text = f"<{type(value).__name__}>"
     text = one_line(text)
     return text if len(text) <= SHOWN_CHARS else text[: SHOWN_CHARS - 3] + "..."
-
-
-def one_line(text: str) -> str:
-    return " ".join(str(text).split())
 
 
 def _unwrap(ann: Any) -> Any:

@@ -151,7 +151,8 @@ def completed_summary(final: Path, loaded: LoadedScenario) -> dict | None:
 
 def _build(loaded: LoadedScenario, fluid) -> Simulation:
     try:
-        return Simulation(loaded, fluid=fluid)
+        with _quiet_numerics():
+            return Simulation(loaded, fluid=fluid)
     except MemoryError:
         raise VivsimError(
             "out of memory while setting up the solver; use a coarser fluid.grid"
