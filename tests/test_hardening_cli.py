@@ -200,3 +200,21 @@ def test_run_refuses_to_overwrite_and_reuses_an_identical_result(runner, write_s
     forced = runner.invoke(app, ["run", str(other), "--out", str(out), "--force", "-q"])
     assert forced.exit_code == 0, forced.output
     assert "mass: 2.0" in Result(out).scenario_text
+
+
+def test_resume_of_a_forced_rerun_needs_no_second_force(runner, write_scenario, tmp_path):
+    from vivsim.io import checkpoint_path, save_checkpoint
+    from vivsim.scenario import load_text
+    from vivsim.simulation import Simulation
+
+    out = tmp_path / "r.h5"
+    assert runner.invoke(app, ["run", str(write_scenario(SHORT)), "--out", str(out), "-q"]
+                         ).exit_code == 0  # fmt: skip
+    other = SHORT.replace("mass: 1.571", "mass: 2.0")
+    sim = Simulation(load_text(other))  # a forced rerun of `other`, interrupted at t = 1
+    sim.run(end=1.0)
+    save_checkpoint(checkpoint_path(out), sim.state())
+    result = runner.invoke(app, ["run", str(write_scenario(other, "o.yaml")), "--out", str(out),
+                                 "--resume", "-q"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "mass: 2.0" in Result(out).scenario_text

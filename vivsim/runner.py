@@ -1,7 +1,7 @@
 """Running one scenario to one HDF5 file: lock, writer, checkpoints, resume, progress.
 
 Shared by `vivsim run`, `vivsim sweep` and `vivsim report`. Guarantees (README 'Reliability'):
-- the final file appears only complete (written as NAME.partial.h5, then renamed);
+- the final file appears only complete (written as NAME.h5.partial, then renamed);
 - a checkpoint every `output.checkpoint_every` s holds all prognostic state; `resume=True`
   continues from it and gives the same result as an uninterrupted run;
 - SIGINT writes a checkpoint and raises KeyboardInterrupt (the CLI exits 130);
@@ -127,7 +127,7 @@ def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
         )
     if resume and not ckpt.exists():
         raise ScenarioError(f"--resume: no checkpoint {one_line(ckpt)} to resume from")
-    if final.exists() and not force:
+    if final.exists() and not force and not resume:  # resuming continues an asked-for run
         raise ScenarioError(
             f"--out: '{shown}' already exists and holds another run (another scenario, "
             "end time or vivsim version); not overwritten: give --force to replace it"
@@ -207,12 +207,7 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
         final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid()
     )
     try:
-        # Replay what the checkpoint holds, so the new partial file is complete up to sim.t.
-        for k, row in enumerate(sim.sampler.rows):
-            w = sim.sampler.w_hat[k] if sim.neurons else None
-            writer.sample(dict(zip(sim.sampler.names, row)), w)
-        for t, fields in old_snapshots:
-            writer.snapshot(t, fields)
+        _replay(sim, writer, old_snapshots)
         last_ckpt = {"path": ckpt if resume else None, "t": sim.t if resume else math.nan}
 
         def write_checkpoint(s: Simulation) -> None:
@@ -255,15 +250,29 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
                     step=exc.step,
                     cfl=exc.cfl,
                 ) from None
-        summary = sim.summary()
-        summary["wall_time_s"] = sim.wall_time
-        summary["steps"] = sim.step_index
-        writer.finalize(
-            {k: (np.nan if v is None else v) for k, v in summary.items()},
-            {"wall_time_s": sim.wall_time, "finished": time.strftime("%Y-%m-%dT%H:%M:%S")},
-        )
+        summary = _finish(sim, writer)
         ckpt.unlink(missing_ok=True)
         return summary
     except BaseException:
         writer.close()
         raise
+
+
+def _replay(sim: Simulation, writer, old_snapshots) -> None:
+    """Write what a restored checkpoint holds, so the new partial file is complete to sim.t."""
+    for k, row in enumerate(sim.sampler.rows):
+        w = sim.sampler.w_hat[k] if sim.neurons else None
+        writer.sample(dict(zip(sim.sampler.names, row)), w)
+    for t, fields in old_snapshots:
+        writer.snapshot(t, fields)
+
+
+def _finish(sim: Simulation, writer) -> dict:
+    summary = sim.summary()
+    summary["wall_time_s"] = sim.wall_time
+    summary["steps"] = sim.step_index
+    writer.finalize(
+        {k: (np.nan if v is None else v) for k, v in summary.items()},
+        {"wall_time_s": sim.wall_time, "finished": time.strftime("%Y-%m-%dT%H:%M:%S")},
+    )
+    return summary
