@@ -1,5 +1,14 @@
 """vivsim's exceptions. The CLI maps them to exit codes (SPEC section 2)."""
 
+import re
+
+_BREAKS = re.compile(r"[^\S ]+")
+
+
+def one_line(text: object) -> str:
+    """`text` with every line break, tab or other non-space whitespace run made one space."""
+    return _BREAKS.sub(" ", str(text))
+
 
 class VivsimError(Exception):
     """Base class of vivsim's own errors."""
@@ -27,5 +36,11 @@ class DivergenceError(VivsimError):
 
 class OutputError(VivsimError):
     """An output that cannot be written (unwritable directory, full disk, locked file)."""
+
+    exit_code = 1
+
+
+class CheckpointError(VivsimError):
+    """A checkpoint that cannot be resumed from (truncated, corrupt, inconsistent)."""
 
     exit_code = 1
