@@ -1,89 +1,303 @@
-"""Robustness of SMC and NN composite learning beyond the paper (issue 5):
-sensor noise 0, 1, 5 % of the free amplitude; actuator saturation at 2x and 1x the peak
-lift; stiffness uncertainty -30 % ... +30 % (Delta1 = fraction K y, nothing else).
+"""Randomised robustness benchmark of the controllers (issue 10), on the process pool.
 
-    python benchmarks/robustness.py [--model wake-oscillator|navier-stokes] [--out FILE]
+    python benchmarks/robustness.py [--draws 24] [--jobs 2] [--model navier-stokes]
+                                    [--out benchmarks/ROBUSTNESS.md]
 
-Every case starts from the same free-vibration state at the controller's switch-on
-(t = 100 s), computed once, so each costs only the controlled 100 s. Suppression is
-against the free run's saturated y_max (vivsim.analysis). Prints a Markdown table.
+Each draw, from a fixed-seed distribution (`draw`): Re in [100, 200], Ur in [4, 7] (the
+paper's cylinder, m = 1.571 kg, 2-DOF), stiffness fraction in [-0.4, 0.4], actuator fraction
+in [-0.5, 0.3], disturbance amplitude in [0, 1.2] m/s^2 and angular frequency in [0.5, 3]
+rad/s, controller on at t_on in [70, 90] s and the uncertainty at t_on - 5 ... t_on + 15 s.
+One free run from rest to t_on per draw; SMC, simple and composite learning (robust variant,
+the paper's gains) are forked from its state (`Simulation.fork`) and run for 50 s more.
+Metrics: the free y_max over its saturated window before the controller or the
+uncertainty acts, whichever is first (vivsim.analysis; the free run carries the uncertainty
+when it starts before t_on, as each controlled run's history does); the
+controlled y_max and RMS of y over [t_on + 20 s, end] (the steady controlled window); the
+suppression 100 (1 - y_max,controlled / y_max,free); the peak |u| over the controlled run.
+
+Fixed cases from the paper's free run at t = 100 s: nominal, sensor noise of 1 and 5 % of
+the free y_max, saturation at 2x and 1x the free run's peak lift, for SMC and composite.
+
+Writes ROBUSTNESS.md, robustness_draws.csv and robustness.png beside it (the report's
+section 9 summarises the CSV). Prints a line per finished task.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
+import math
+import os
+import sys
 import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
 
-from vivsim.analysis import controlled_metrics, free_vibration_metrics
-from vivsim.scenario import load, with_overrides
-from vivsim.simulation import Simulation
-
 ROOT = Path(__file__).resolve().parents[1]
+CONTROLLERS = ("smc", "nn-simple", "nn-composite")
+CONTROLLED_TIME = 50.0
+SEED = 2026
+#: the done-when thresholds of issue 10, checked in the summary
+BEAT_FRACTION = 0.9
+MIN_SUPPRESSION = 98.0
+MAX_AMPLITUDE_FOR_MIN = 1.0
 
 
-def continue_from(free: Simulation, loaded) -> Simulation:
-    """A new Simulation of `loaded` that starts where `free` stopped (same model and dt)."""
-    sim = Simulation(loaded)
-    assert sim.dt == free.dt
-    sim.fluid.restore(free.fluid.state())
-    sim.q, sim.values, sim.forces = free.q.copy(), free.values, free.forces
-    sim.g_prev = None if free.g_prev is None else free.g_prev.copy()
-    sim.step_index = free.step_index
-    sim.sampler.rows = list(free.sampler.rows)
-    sim.sampler.w_hat = [np.zeros(sim.neurons)] * len(free.sampler.rows) if sim.neurons else []
-    return sim
+def draw(rng: np.random.Generator) -> dict:
+    """One set of conditions; the order of the draws is part of the benchmark's definition."""
+    d = {
+        "reynolds": rng.uniform(100, 200),
+        "ur": rng.uniform(4, 7),
+        "stiffness_fraction": rng.uniform(-0.4, 0.4),
+        "actuator_fraction": rng.uniform(-0.5, 0.3),
+        "amplitude": rng.uniform(0, 1.2),
+        "omega": rng.uniform(0.5, 3.0),
+        "t_on": rng.uniform(70, 90),
+    }
+    d["t_uncertainty"] = d["t_on"] + rng.uniform(-5, 15)
+    return d
 
 
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--model", default="navier-stokes",
-                    choices=["navier-stokes", "wake-oscillator"])
-    ap.add_argument("--out", type=Path, default=None)
-    args = ap.parse_args(argv)
-    t0 = time.perf_counter()
-    base = with_overrides(load(ROOT / "scenarios/paper-free.yaml"),
-                          **{"fluid.model": args.model, "output.fields_every": 0.0})
+def _base(model: str, d: dict):
+    from vivsim.scenario import load, with_overrides
+
+    return with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
+        "name": "robustness-free", "fluid.model": model, "flow.reynolds": d["reynolds"],
+        "structure": {"dof": ["x", "y"], "mass": 1.571, "reduced_velocity": d["ur"]},
+        "time.end": d["t_on"] + CONTROLLED_TIME, "output.fields_every": 0.0,
+        "output.checkpoint_every": 0.0})  # fmt: skip
+
+
+def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
+    sim = free_sim.fork(loaded)
+    sim.run()
+    ts = sim.timeseries()
+    w = ts["t"] >= t_on + 20.0 - 1e-9
+    y_max = float(np.max(np.abs(ts["y"][w])))
+    return {
+        "y_max": y_max,
+        "suppression": 100.0 * (1.0 - y_max / y_free),
+        "rms": float(np.sqrt(np.mean(ts["y"][w] ** 2))),
+        "u_peak": float(np.max(np.abs(ts["u"][ts["t"] >= t_on]))),
+    }
+
+
+def run_draw(model: str, index: int, d: dict) -> dict:
+    from vivsim.analysis import free_vibration_metrics
+    from vivsim.scenario import with_overrides
+    from vivsim.simulation import Simulation
+
+    unc = {"start": d["t_uncertainty"], "stiffness_fraction": d["stiffness_fraction"],
+           "actuator_fraction": d["actuator_fraction"],
+           "disturbance": {"amplitude": d["amplitude"], "angular_frequency": d["omega"]}}
+    # the free run carries the uncertainty too, in case it starts before the controller
+    base = with_overrides(_base(model, d), uncertainty=unc)
+    free = Simulation(base)
+    free.run(end=d["t_on"])
+    free_end = min(d["t_on"], d["t_uncertainty"])  # the reference: before either acts
+    ref = free_vibration_metrics(free.timeseries(), free.derived.natural_frequency, free_end)
+    row = {"draw": index, **d, "y_free": ref["y_max"], "saturation_time": ref["saturation_time"]}
+    for kind in CONTROLLERS:
+        loaded = with_overrides(base, name=f"robustness-{kind}", uncertainty=unc,
+                                controller={"kind": kind, "start": d["t_on"]})  # fmt: skip
+        for key, v in _controlled(free, loaded, d["t_on"], ref["y_max"]).items():
+            row[f"{kind}_{key}"] = v
+    return row
+
+
+def run_fixed(model: str, cases: list[str]) -> list[dict]:
+    """The paper's free run to 100 s, then each fixed case for SMC and composite."""
+    from vivsim.analysis import free_vibration_metrics
+    from vivsim.scenario import load, with_overrides
+    from vivsim.simulation import Simulation
+
+    base = with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
+        "fluid.model": model, "output.fields_every": 0.0, "output.checkpoint_every": 0.0})
     free = Simulation(base)
     free.run(end=100.0)
     ts = free.timeseries()
     ref = free_vibration_metrics(ts, free.derived.natural_frequency, 100.0)
-    y_free, lift_peak = ref["y_max"], float(np.max(np.abs(ts["fy"][ts["t"] > 50])))
-    cases = [("nominal", {})]
-    cases += [(f"sensor noise {p} % of y_max", {"controller.sensor_noise": p / 100 * y_free})
-              for p in (1, 5)]
-    cases += [(f"saturation {k}x peak lift ({k * lift_peak:.2f} N/m)",
-               {"controller.max_force": k * lift_peak}) for k in (2, 1)]
-    cases += [(f"stiffness {f:+.0%}", {"uncertainty": {"start": 100.0, "stiffness_fraction": f,
-               "actuator_fraction": 0.0, "disturbance": {"amplitude": 0.0}}})
-              for f in (-0.3, -0.15, 0.15, 0.3)]
-    lines = [f"Model {args.model}; free y_max/D = {y_free:.4f}, peak |f_L| = {lift_peak:.3f} N/m "
-             "(t = 50-100 s). Suppression = 100 (1 - y_max,controlled / y_max,free), "
-             "controlled window 120-200 s.\n",
-             "| case | SMC y_max/D | SMC suppression % | NN composite y_max/D | "
-             "NN composite suppression % | NN composite RMSE |",
-             "| --- | --- | --- | --- | --- | --- |"]
-    for label, changes in cases:
-        row = [label]
+    lift_peak = float(np.max(np.abs(ts["fy"][ts["t"] >= ref["saturation_time"]])))
+    changes = {"nominal": {}, "noise 1 %": {"sensor_noise": 0.01 * ref["y_max"]},
+               "noise 5 %": {"sensor_noise": 0.05 * ref["y_max"]},
+               "saturation 2x peak lift": {"max_force": 2 * lift_peak},
+               "saturation 1x peak lift": {"max_force": lift_peak}}  # fmt: skip
+    rows = []
+    for case in cases:
+        row = {"case": case, "y_free": ref["y_max"], "lift_peak": lift_peak}
         for kind in ("smc", "nn-composite"):
-            loaded = with_overrides(base, **{"controller": {"kind": kind, "start": 100.0}})
-            if changes:
-                loaded = with_overrides(loaded, **changes)
-            sim = continue_from(free, loaded)
-            sim.run()
-            m = controlled_metrics(sim.timeseries(), 100.0, y_free)
-            row += [f"{m['y_max_controlled']:.2e}", f"{m['suppression_percent']:.2f}"]
-            if kind == "nn-composite":
-                row.append(f"{m['rmse']:.2e}")
-        lines.append("| " + " | ".join(row) + " |")
-    lines.append(f"\n(wall time {time.perf_counter() - t0:.0f} s)")
+            c = {"kind": kind, "start": 100.0, **changes[case]}
+            loaded = with_overrides(base, name=f"fixed-{kind}", controller=c)
+            for key, v in _controlled(free, loaded, 100.0, ref["y_max"]).items():
+                row[f"{kind}_{key}"] = v
+        rows.append(row)
+    return rows
+
+
+FIXED_CASES = ("nominal", "noise 1 %", "noise 5 %", "saturation 2x peak lift",
+               "saturation 1x peak lift")  # fmt: skip
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--draws", type=int, default=24)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--model", default="navier-stokes",
+                    choices=["navier-stokes", "wake-oscillator"])
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks/ROBUSTNESS.md")
+    ap.add_argument("--no-fixed", action="store_true", help="skip the fixed cases")
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(SEED)
+    draws = [draw(rng) for _ in range(args.draws)]
+    start = time.perf_counter()
+    _warm(args.model)
+    rows: list = [None] * len(draws)
+    fixed: list = []
+    with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn")) as pool:
+        futures = {}
+        if not args.no_fixed:  # long tasks first, so the pool ends together
+            half = len(FIXED_CASES) // 2 + 1
+            for part in (FIXED_CASES[:half], FIXED_CASES[half:]):
+                futures[pool.submit(run_fixed, args.model, list(part))] = ("fixed", part)
+        for i, d in enumerate(draws):
+            futures[pool.submit(run_draw, args.model, i, d)] = ("draw", i)
+        for n, fut in enumerate(as_completed(futures), start=1):
+            kind, key = futures[fut]
+            if kind == "fixed":
+                fixed += fut.result()
+            else:
+                rows[key] = fut.result()
+            wall = time.perf_counter() - start
+            eta = wall / n * (len(futures) - n)
+            print(f"[{n}/{len(futures)}] {kind} {key} done; {wall:.0f} s, ETA {eta:.0f} s",
+                  flush=True)  # fmt: skip
+    wall = time.perf_counter() - start
+    fixed.sort(key=lambda r: FIXED_CASES.index(r["case"]))
+    write_outputs(args.out, rows, fixed, args, wall)
+    return 0
+
+
+def _warm(model: str) -> None:
+    if model == "navier-stokes":
+        from vivsim.scenario import load
+        from vivsim.sweep import warm_numba_cache
+
+        warm_numba_cache([load(ROOT / "scenarios/paper-free.yaml")])
+
+
+def summary(rows: list[dict]) -> dict:
+    """The figures the issue's done-when asks for, decided by the stated thresholds."""
+    beats = [r["nn-composite_y_max"] < r["smc_y_max"] and r["nn-composite_rms"] < r["smc_rms"]
+             for r in rows]  # fmt: skip
+    mild = [r for r in rows if r["amplitude"] <= MAX_AMPLITUDE_FOR_MIN]
+    low = [r["nn-composite_suppression"] for r in mild]
+    return {
+        "draws": len(rows),
+        "composite_beats_smc": int(sum(beats)),
+        "beat_fraction": sum(beats) / len(rows) if rows else math.nan,
+        "mild_draws": len(mild),
+        "mild_at_least_min": int(sum(s >= MIN_SUPPRESSION for s in low)),
+        "mild_worst": min(low) if low else math.nan,
+        "simple_beats_smc": int(sum(r["nn-simple_y_max"] < r["smc_y_max"]
+                                    and r["nn-simple_rms"] < r["smc_rms"] for r in rows)),
+    }  # fmt: skip
+
+
+def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
+    out.parent.mkdir(parents=True, exist_ok=True)
+    csv_path = out.with_name("robustness_draws.csv")
+    with open(csv_path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()}
+                    for r in rows)  # fmt: skip
+    figure(rows, out.with_name("robustness.png"))
+    s = summary(rows)
+    verdict = "meets" if s["beat_fraction"] >= BEAT_FRACTION else "does not meet"
+    verdict2 = "meets" if s["mild_at_least_min"] == s["mild_draws"] else "does not meet"
+    lines = [
+        "# Robustness of the controllers: randomised draws on the "
+        f"{args.model} model\n",
+        f"`python benchmarks/robustness.py --draws {args.draws} --jobs {args.jobs} --model "
+        f"{args.model}`: {len(rows)} draws (seed {SEED}) and {len(fixed)} fixed cases, "
+        f"{wall:.0f} s wall on {args.jobs} worker processes "
+        f"({time.strftime('%Y-%m-%d')}). Robust variant (the default), the paper's gains, "
+        "network seed 1. Definitions in the script's docstring; y in D.\n",
+        "## Summary\n",
+        f"- Composite learning beats SMC in both controlled y_max and RMS on "
+        f"{s['composite_beats_smc']} of {s['draws']} draws ({100 * s['beat_fraction']:.0f} %); "
+        f"the target is {100 * BEAT_FRACTION:.0f} %, which this {verdict}.",
+        f"- On the {s['mild_draws']} draws with a disturbance amplitude <= "
+        f"{MAX_AMPLITUDE_FOR_MIN:g} m/s^2, composite learning suppresses >= "
+        f"{MIN_SUPPRESSION:g} % on {s['mild_at_least_min']} (worst {s['mild_worst']:.2f} %); "
+        f"the target is all of them, which this {verdict2}.",
+        f"- Simple learning beats SMC in both on {s['simple_beats_smc']} of {s['draws']}.\n",
+        "![suppression and RMS per draw](robustness.png)\n",
+        "## Draws\n",
+        "| draw | Re | Ur | stiff. | act. | A (m/s^2) | w (rad/s) | t_on | t_unc | free y_max | "
+        "SMC % | simple % | composite % | SMC RMS | simple RMS | composite RMS | "
+        "composite peak u (N/m) |",
+        "| --- " * 17 + "|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['draw']} | {r['reynolds']:.0f} | {r['ur']:.2f} | "
+            f"{r['stiffness_fraction']:+.2f} | {r['actuator_fraction']:+.2f} | "
+            f"{r['amplitude']:.2f} | {r['omega']:.2f} | {r['t_on']:.1f} | "
+            f"{r['t_uncertainty']:.1f} | {r['y_free']:.3f} | "
+            + " | ".join(f"{r[f'{k}_suppression']:.2f}" for k in CONTROLLERS) + " | "
+            + " | ".join(f"{r[f'{k}_rms']:.2e}" for k in CONTROLLERS)
+            + f" | {r['nn-composite_u_peak']:.2f} |"
+        )
+    if fixed:
+        lines += [
+            "\n## Fixed cases (paper cylinder, Ur = 5, Re = 150, from the free state at 100 s)\n",
+            f"Free y_max/D = {fixed[0]['y_free']:.4f}, peak lift {fixed[0]['lift_peak']:.3f} N/m."
+            " Controlled window 120-200 s.\n",
+            "| case | SMC y_max | SMC % | composite y_max | composite % | composite RMS | "
+            "composite peak u |",
+            "| --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for r in fixed:
+            lines.append(
+                f"| {r['case']} | {r['smc_y_max']:.2e} | {r['smc_suppression']:.2f} | "
+                f"{r['nn-composite_y_max']:.2e} | {r['nn-composite_suppression']:.2f} | "
+                f"{r['nn-composite_rms']:.2e} | {r['nn-composite_u_peak']:.3f} |"
+            )
     text = "\n".join(lines) + "\n"
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, out)
     print(text)
-    if args.out:
-        args.out.write_text(text)
+
+
+def figure(rows, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    x = np.arange(len(rows))
+    fig, (a, b) = plt.subplots(2, 1, figsize=(7.0, 4.6), sharex=True)
+    labels = {"smc": "SMC", "nn-simple": "simple learning", "nn-composite": "composite"}
+    for k, (kind, label) in enumerate(labels.items()):
+        a.plot(x + (k - 1) * 0.22, [100 - r[f"{kind}_suppression"] for r in rows], "os^"[k],
+               ms=4, label=label)  # fmt: skip
+        b.plot(x + (k - 1) * 0.22, [r[f"{kind}_rms"] for r in rows], "os^"[k], ms=4)
+    a.axhline(100 - MIN_SUPPRESSION, color="0.4", ls="--", lw=0.8)
+    a.set(yscale="log", ylabel="100 - suppression (%)")
+    b.set(yscale="log", ylabel="RMS of y (D)", xlabel="draw")
+    a.legend(fontsize=8, ncol=3, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
+    for ax in (a, b):
+        ax.grid(alpha=0.3, which="both")
+        ax.tick_params(labelsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=200)
+    plt.close(fig)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -97,22 +97,26 @@ def run(
     progress=None,
     fluid=None,
     force: bool = False,
+    start_from: Simulation | None = None,
 ) -> tuple[Path, dict, Simulation]:
     """Run a scenario to its HDF5 file; returns (path, summary, simulation).
 
-    An existing file at the output path is refused (ScenarioError) unless `force`."""
+    An existing file at the output path is refused (ScenarioError) unless `force`.
+    `start_from`: continue from that simulation's state (`Simulation.fork`); the file then
+    holds its samples up to now too, as a straight run's would."""
     final = default_output(loaded, out)
     loaded = with_end(loaded, end)
     ckpt = io.checkpoint_path(final)
     check_output(final, ckpt, resume, force)
     resources.check(loaded.scenario)
-    sim = _build(loaded, fluid)
+    sim = _build(loaded, fluid) if start_from is None else start_from.fork(loaded)
     lock = io.OutputLock(final)
     _make_output_dir(final)
     lock.acquire()
     try:
         check_output(final, ckpt, resume, force)  # again, now that no other run can write it
-        return final, _run_locked(sim, final, ckpt, resume, progress), sim
+        replay = resume or start_from is not None
+        return final, _run_locked(sim, final, ckpt, resume, progress, replay), sim
     finally:
         lock.release()
 
@@ -196,7 +200,9 @@ def _left_on_disk(writer, last_ckpt: dict) -> str:
             "free some space and rerun with --resume")  # fmt: skip
 
 
-def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress) -> dict:
+def _run_locked(
+    sim: Simulation, final: Path, ckpt: Path, resume: bool, progress, replay: bool = False
+) -> dict:
     from . import checkpoint
 
     old_snapshots = []
@@ -207,7 +213,8 @@ def _run_locked(sim: Simulation, final: Path, ckpt: Path, resume: bool, progress
         final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid()
     )
     try:
-        _replay(sim, writer, old_snapshots)
+        if resume or replay:
+            _replay(sim, writer, old_snapshots)
         last_ckpt = {"path": ckpt if resume else None, "t": sim.t if resume else math.nan}
 
         def write_checkpoint(s: Simulation) -> None:

@@ -110,18 +110,18 @@ class Simulation:
             "ax": v.ax, "ay": v.ay, "fx": f.fx, "fy": f.fy,
             "cd": f.fx / FORCE_SCALE, "cl": f.fy / FORCE_SCALE,
             "u": v.u, "delta": v.delta, "delta_hat": v.delta_hat,
-            "controllability_det": self._controllability_det(),
+            "controllability_det": self.controllability_det(self.t),
         }  # fmt: skip
 
-    def _controllability_det(self) -> float:
+    def controllability_det(self, t: float) -> float:
+        """det M = -(b + Delta2)^2 at t, the closed form of vivsim.control.controllability
+        (sympy derives it there; a test checks the two agree); nan without a controller."""
         if self.controller is None:
             return math.nan
-        from .control.controllability import controllability_det
-
         fraction = 0.0
-        if self.uncertainty is not None and self.t >= self.uncertainty.start:
+        if self.uncertainty is not None and t >= self.uncertainty.start:
             fraction = self.uncertainty.actuator_fraction
-        return controllability_det(self.derived.b, fraction)
+        return -((self.derived.b * (1.0 + fraction)) ** 2)
 
     # ------------------------------------------------------------------ the step
 
@@ -279,6 +279,43 @@ class Simulation:
             arrays.update({f"controller/{k}": v for k, v in self.controller.state().items()})
         return arrays
 
+    def fork(self, loaded: LoadedScenario) -> Simulation:
+        """A new Simulation of `loaded` that continues from this one's state at self.t.
+
+        Valid when the two runs are the same up to now: the same fluid model, grid and
+        time step, and `loaded`'s controller and uncertainty switch on at or after self.t
+        (then the fork equals a straight run of `loaded` bit for bit). Used to run several
+        controllers from one saturated free-vibration state (report, benchmarks)."""
+        child = Simulation(loaded)
+        s = loaded.scenario
+        if child.dt != self.dt or child.fluid.settings() != self.fluid.settings():
+            raise ScenarioError(
+                f"cannot fork '{s.name}' from '{self.scenario.name}': another time step or grid"
+            )
+        # the controller switches on at the start of the first step with t >= start, the
+        # uncertainty at any stage time >= start: what would have acted in a step taken
+        dt = self.dt
+        cutoff = {"controller": self.t - dt * (1 - 1e-9), "uncertainty": self.t - 1e-9 * dt}
+        for part in ("controller", "uncertainty"):
+            mine, theirs = (_acting_before(x, part, cutoff[part]) for x in (s, self.scenario))
+            if mine != theirs:
+                raise ScenarioError(
+                    f"cannot fork '{s.name}' at t = {self.t:g} s: its {part} acts earlier than "
+                    f"that or differs from '{self.scenario.name}''s, so its history differs"
+                )
+        child.fluid.restore({k: np.array(v, copy=True) for k, v in self.fluid.state().items()})
+        child.q, child.values, child.forces = self.q.copy(), self.values, self.forces
+        child.g_prev = None if self.g_prev is None else self.g_prev.copy()
+        child.step_index = self.step_index
+        j = child.sampler.names.index("controllability_det")  # a property of the child
+        child.sampler.rows = [(*r[:j], child.controllability_det(r[0]), *r[j + 1 :])
+                              for r in self.sampler.rows]  # fmt: skip
+        child.sampler.w_hat = [np.zeros(child.neurons)] * len(child.sampler.rows)
+        if not child.neurons:
+            child.sampler.w_hat = []
+        child.wall_time = self.wall_time
+        return child
+
     def restore(self, arrays: dict[str, np.ndarray]) -> None:
         if str(arrays["identity"]) != self.identity():
             raise ScenarioError(
@@ -308,6 +345,14 @@ def _sample_names():
     from .io import TIMESERIES
 
     return TIMESERIES.keys()
+
+
+def _acting_before(s, part: str, t: float):
+    """The scenario's controller or uncertainty if it switches on at or before t, else None."""
+    c = getattr(s, part)
+    if c is None or (part == "controller" and c.kind == "none") or c.start > t:
+        return None
+    return c
 
 
 def _is_nn(s) -> bool:

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import OutputError, ScenarioError, VivsimError
+from .errors import OutputError, ScenarioError, VivsimError, one_line
 from .scenario import LoadedScenario, load_text, with_overrides
 
 
@@ -122,6 +122,64 @@ def run_point(text: str, out: str) -> PointResult:
     except Exception as exc:  # noqa: BLE001 - record and go on; the sweep must survive a point
         msg = f"{type(exc).__name__}: {exc} | {traceback.format_exc(limit=3)!r}"
         return PointResult(loaded.scenario.name, out, False, {}, msg, time.perf_counter() - start)
+
+
+def run_group(parent_text: str, t_fork: float, tasks: list[tuple[str, str]]) -> list[PointResult]:
+    """Run `parent` to t_fork once, then each (scenario text, out) of `tasks` from that state
+    (`Simulation.fork`): runs that share their history up to t_fork (a free-vibration phase
+    before different controllers or seeds) pay for it once. Completed files are reused."""
+    from . import runner
+    from .simulation import Simulation
+
+    parent = None
+    out = []
+    for text, path in tasks:
+        loaded = load_text(text)
+        start = time.perf_counter()
+        previous = runner.completed_summary(Path(path), loaded)
+        if previous is not None:
+            out.append(PointResult(loaded.scenario.name, path, True, previous, "", 0.0, True))
+            continue
+        try:
+            if parent is None:
+                parent = Simulation(load_text(parent_text))
+                parent.run(end=t_fork)
+            _, summary, _ = runner.run(loaded, out=Path(path), force=True, start_from=parent)
+            clean = {k: float(v) for k, v in summary.items()}
+            out.append(PointResult(loaded.scenario.name, path, True, clean, "",
+                                   time.perf_counter() - start))  # fmt: skip
+        except Exception as exc:  # noqa: BLE001 - record and go on, as run_point does
+            out.append(PointResult(loaded.scenario.name, path, False, {}, one_line(exc),
+                                   time.perf_counter() - start))  # fmt: skip
+    return out
+
+
+def run_forked(
+    groups: list[tuple[LoadedScenario, float, list[LoadedScenario]]],
+    out_dir: Path,
+    jobs: int | None = None,
+    progress=None,
+) -> list[list[PointResult]]:
+    """`run_group` for each (parent, t_fork, children) on the process pool, in order."""
+    out_dir = prepare_out_dir(out_dir)
+    tasks = [(p.text, t, [(c.text, str(out_dir / f"{c.scenario.name}.h5")) for c in kids])
+             for p, t, kids in groups]  # fmt: skip
+    warm_numba_cache([p for p, _, _ in groups])
+    results: list = [None] * len(tasks)
+    jobs = max(1, min(jobs or os.cpu_count() or 1, len(tasks) or 1))
+    if jobs == 1:
+        for i, t in enumerate(tasks):
+            results[i] = run_group(*t)
+            if progress:
+                progress(i + 1, len(tasks))
+        return results
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
+        futures = {pool.submit(run_group, *t): i for i, t in enumerate(tasks)}
+        for done, fut in enumerate(as_completed(futures), start=1):
+            results[futures[fut]] = fut.result()
+            if progress:
+                progress(done, len(tasks))
+    return results
 
 
 def warm_numba_cache(points: list[LoadedScenario]) -> None:
