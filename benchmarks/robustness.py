@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 import os
 import sys
 import time
@@ -40,10 +39,6 @@ ROOT = Path(__file__).resolve().parents[1]
 CONTROLLERS = ("smc", "nn-simple", "nn-composite")
 CONTROLLED_TIME = 50.0
 SEED = 2026
-#: the done-when thresholds of issue 10, checked in the summary
-BEAT_FRACTION = 0.9
-MIN_SUPPRESSION = 98.0
-MAX_AMPLITUDE_FOR_MIN = 1.0
 
 
 def draw(rng: np.random.Generator) -> dict:
@@ -188,24 +183,6 @@ def _warm(model: str) -> None:
         warm_numba_cache([load(ROOT / "scenarios/paper-free.yaml")])
 
 
-def summary(rows: list[dict]) -> dict:
-    """The figures the issue's done-when asks for, decided by the stated thresholds."""
-    beats = [r["nn-composite_y_max"] < r["smc_y_max"] and r["nn-composite_rms"] < r["smc_rms"]
-             for r in rows]  # fmt: skip
-    mild = [r for r in rows if r["amplitude"] <= MAX_AMPLITUDE_FOR_MIN]
-    low = [r["nn-composite_suppression"] for r in mild]
-    return {
-        "draws": len(rows),
-        "composite_beats_smc": int(sum(beats)),
-        "beat_fraction": sum(beats) / len(rows) if rows else math.nan,
-        "mild_draws": len(mild),
-        "mild_at_least_min": int(sum(s >= MIN_SUPPRESSION for s in low)),
-        "mild_worst": min(low) if low else math.nan,
-        "simple_beats_smc": int(sum(r["nn-simple_y_max"] < r["smc_y_max"]
-                                    and r["nn-simple_rms"] < r["smc_rms"] for r in rows)),
-    }  # fmt: skip
-
-
 def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
     out.parent.mkdir(parents=True, exist_ok=True)
     csv_path = out.with_name("robustness_draws.csv")
@@ -215,9 +192,9 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         w.writerows({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()}
                     for r in rows)  # fmt: skip
     figure(rows, out.with_name("robustness.png"))
-    s = summary(rows)
-    verdict = "meets" if s["beat_fraction"] >= BEAT_FRACTION else "does not meet"
-    verdict2 = "meets" if s["mild_at_least_min"] == s["mild_draws"] else "does not meet"
+    from vivsim.report.sections_study import robustness_sentences, robustness_summary
+
+    s = robustness_summary(rows)
     lines = [
         "# Robustness of the controllers: randomised draws on the "
         f"{args.model} model\n",
@@ -227,14 +204,7 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         f"({time.strftime('%Y-%m-%d')}). Robust variant (the default), the paper's gains, "
         "network seed 1. Definitions in the script's docstring; y in D.\n",
         "## Summary\n",
-        f"- Composite learning beats SMC in both controlled y_max and RMS on "
-        f"{s['composite_beats_smc']} of {s['draws']} draws ({100 * s['beat_fraction']:.0f} %); "
-        f"the target is {100 * BEAT_FRACTION:.0f} %, which this {verdict}.",
-        f"- On the {s['mild_draws']} draws with a disturbance amplitude <= "
-        f"{MAX_AMPLITUDE_FOR_MIN:g} m/s^2, composite learning suppresses >= "
-        f"{MIN_SUPPRESSION:g} % on {s['mild_at_least_min']} (worst {s['mild_worst']:.2f} %); "
-        f"the target is all of them, which this {verdict2}.",
-        f"- Simple learning beats SMC in both on {s['simple_beats_smc']} of {s['draws']}.\n",
+        robustness_sentences(s) + "\n",
         "![suppression and RMS per draw](robustness.png)\n",
         "## Draws\n",
         "| draw | Re | Ur | stiff. | act. | A (m/s^2) | w (rad/s) | t_on | t_unc | free y_max | "
@@ -287,7 +257,7 @@ def figure(rows, path: Path) -> None:
         a.plot(x + (k - 1) * 0.22, [100 - r[f"{kind}_suppression"] for r in rows], "os^"[k],
                ms=4, label=label)  # fmt: skip
         b.plot(x + (k - 1) * 0.22, [r[f"{kind}_rms"] for r in rows], "os^"[k], ms=4)
-    a.axhline(100 - MIN_SUPPRESSION, color="0.4", ls="--", lw=0.8)
+    a.axhline(2.0, color="0.4", ls="--", lw=0.8)  # 98 % suppression
     a.set(yscale="log", ylabel="100 - suppression (%)")
     b.set(yscale="log", ylabel="RMS of y (D)", xlabel="draw")
     a.legend(fontsize=8, ncol=3, loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)

@@ -40,7 +40,7 @@ def test_fork_equals_the_straight_run_bit_for_bit():
 def test_fork_refuses_a_history_that_differs():
     parent = Simulation(_scenario("free"))
     parent.run(end=100.0)
-    with pytest.raises(ScenarioError, match="starts earlier"):
+    with pytest.raises(ScenarioError, match="acts earlier"):
         parent.fork(_scenario("smc", **{"controller.start": 50.0}))
     with pytest.raises(ScenarioError, match="time step"):
         parent.fork(_scenario("smc", **{"fluid.dt": 0.01}))
@@ -59,3 +59,20 @@ def test_run_group_writes_complete_files_and_reuses_them(tmp_path):
     assert res.timeseries["t"][0] == 0.0  # the free phase is in the file
     second = run_group(parent.text, 100.0, tasks)
     assert all(r.ok and r.reused for r in second)
+
+
+def test_fork_allows_an_uncertainty_both_runs_share():
+    """The benchmark's draws start the uncertainty before the controller: the free parent
+    carries it too, and the fork is then exact."""
+    unc = {"uncertainty": {"start": 90.0, "stiffness_fraction": 0.1, "actuator_fraction": 0.0,
+                           "disturbance": {"amplitude": 0.3, "angular_frequency": 1.0}}}
+    parent = Simulation(_scenario("free", **unc))
+    parent.run(end=100.0)
+    child = _scenario("nn-composite", **unc)
+    forked = parent.fork(child)
+    forked.run()
+    straight = Simulation(child)
+    straight.run()
+    np.testing.assert_array_equal(forked.timeseries()["y"], straight.timeseries()["y"])
+    with pytest.raises(ScenarioError, match="uncertainty"):
+        parent.fork(_scenario("nn-composite"))  # no uncertainty: its history differs

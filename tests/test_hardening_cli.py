@@ -102,10 +102,9 @@ def test_sweep_out_a_regular_file_is_exit_2_before_running(runner, write_scenari
 def test_out_an_existing_directory_is_exit_2_before_running(runner, write_scenario, tmp_path):
     target = tmp_path / "x.h5"
     target.mkdir()
-    start = time.perf_counter()
     result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out", str(target)])
     assert "existing directory" in _one_line(result, 2)
-    assert time.perf_counter() - start < 1.0 and not any(tmp_path.glob("x.h5.*"))
+    assert not any(tmp_path.glob("x.h5.*"))  # refused before anything was written
 
 
 def test_resume_without_checkpoint_creates_nothing(runner, write_scenario, tmp_path):

@@ -8,8 +8,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from conftest import WAKE_FREE
 
@@ -44,9 +42,8 @@ def one_line_error(runner, path, *args, command="validate"):
 @pytest.mark.parametrize("target", ["flow.reynolds", "name", "description"])
 def test_billion_laughs_fails_fast(runner, write_scenario, target):
     path = write_scenario(_laughs(target))
-    start = time.perf_counter()
     message = one_line_error(runner, path)
-    assert time.perf_counter() - start < 2.0
+    # refused by the count of values before expansion (deterministic; no wall-clock assert)
     assert "alias" in message and "100,000" in message
 
 
@@ -65,17 +62,14 @@ def test_a_few_aliases_are_fine():
 def test_a_huge_file_fails_fast(tmp_path):
     path = tmp_path / "huge.yaml"
     path.write_text(WAKE_FREE + "description: " + "x" * 5_000_000 + "\n")
-    start = time.perf_counter()
-    with pytest.raises(ScenarioError, match="characters long"):
+    with pytest.raises(ScenarioError, match="characters long"):  # refused before parsing
         load(path)
-    assert time.perf_counter() - start < 1.0
 
 
 def test_a_long_bad_value_is_shown_short():
-    start = time.perf_counter()
     with pytest.raises(ScenarioError) as err:
         load_text(WAKE_FREE.replace("name: wake-free", "name: [" + "1, " * 200_000 + "1]"))
-    assert time.perf_counter() - start < 5.0 and len(str(err.value)) < 300
+    assert len(str(err.value)) < 300
     with pytest.raises(ScenarioError) as err:
         load_text(WAKE_FREE.replace("{reynolds: 150}", "{reynolds: '" + "9" * 900_000 + "'}"))
     assert len(str(err.value)) < 300

@@ -168,7 +168,7 @@ class Network(Strict):
 class Adaptation(Strict):
     leakage: NonNegative | None = Field(
         None,
-        description="e-modification nu in W' = Gamma (mu eps - nu |eps| W) (-); 0 = the "
+        description="e-modification nu in W' = Gamma (mu eps - nu abs(eps) W) (-); 0 = the "
         "paper's law" + _variant_default("leakage"),
     )
     anti_windup: bool | None = Field(

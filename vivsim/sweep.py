@@ -35,6 +35,9 @@ class PointResult:
     error: str = ""
     wall_time: float = 0.0
     reused: bool = False
+    #: continued from a shared parent state (sweep.run_group): its wall time includes the
+    #: parent's, which it shared with the other runs of the group
+    forked: bool = False
 
 
 def parse_range(spec: str, default_step: float = 0.5) -> list[float]:
@@ -147,7 +150,7 @@ def run_group(parent_text: str, t_fork: float, tasks: list[tuple[str, str]]) -> 
             _, summary, _ = runner.run(loaded, out=Path(path), force=True, start_from=parent)
             clean = {k: float(v) for k, v in summary.items()}
             out.append(PointResult(loaded.scenario.name, path, True, clean, "",
-                                   time.perf_counter() - start))  # fmt: skip
+                                   time.perf_counter() - start, forked=True))  # fmt: skip
         except Exception as exc:  # noqa: BLE001 - record and go on, as run_point does
             out.append(PointResult(loaded.scenario.name, path, False, {}, one_line(exc),
                                    time.perf_counter() - start))  # fmt: skip

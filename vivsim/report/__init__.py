@@ -25,6 +25,7 @@ from .runs import execute, plan_runs, resolve_mode
 from .sections_control import section4, section5, section6, section7
 from .sections_flow import section1, section2
 from .sections_free import section3
+from .sections_study import section9, section10
 from .timing import section8
 
 __all__ = ["build_report", "SECTIONS"]
@@ -39,6 +40,8 @@ SECTIONS = (
     "## 6. NN composite learning against sliding-mode control",
     "## 7. Controllability along the controlled runs",
     "## 8. Run times and the machine",
+    "## 9. Time-step study of the paper's cases",
+    "## 10. Randomised robustness benchmark",
 )
 
 
@@ -69,7 +72,9 @@ def build_report(
         section1(ctx), section2(ctx), section3(ctx), section4(ctx),
         section5(ctx), section6(ctx), section7(ctx),
     ]  # fmt: skip
+    benchmarks = Path(scenarios).resolve().parent / "benchmarks"
     body.append(section8(ctx, time.perf_counter() - start))
+    body += [section9(ctx), section10(ctx, benchmarks)]
     text = _header(ctx, Path(scenarios)) + "\n" + "\n".join(body)
     path = target / "REPORT.md"
     tmp = path.with_name(f"REPORT.md.tmp{os.getpid()}")

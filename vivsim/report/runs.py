@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..io import Result
 from ..scenario import LoadedScenario, Scenario, load, with_overrides
-from ..sweep import PointResult, parse_range, run_many, sweep_points
+from ..sweep import PointResult, parse_range, run_forked, run_many, sweep_points
 
 QUICK_END = 60.0
 QUICK_CONTROLLER_START = 30.0
@@ -31,6 +31,13 @@ GRID_FACTORS = {"coarse": 2.0 / 3.0, "default": 1.0, "fine": 1.5}
 #: the paper's runs (file stem after 'paper-'), free vibration first
 PAPER_RUNS = ("free", "smc", "nn-simple", "nn-composite")
 SWEEP_DOFS = {"2dof": ["x", "y"], "1dof": ["y"]}
+#: network seeds of the ensembles (seed 1 is the paper run itself); quick mode: the first two
+SEEDS = (1, 2, 3, 4, 5)
+QUICK_SEEDS = (1, 2)
+#: the time-step study: every paper case again at this CFL target (the scenarios use 0.5)
+CFL_STUDY = 0.25
+#: children per forked group (sweep.run_group): each group recomputes the free phase once
+FORK_GROUP = 4
 MODEL_ALIASES = {"wake": "wake-oscillator", "wake-oscillator": "wake-oscillator",
                  "ns": "navier-stokes", "navier-stokes": "navier-stokes"}  # fmt: skip
 #: environment variable that swaps every scenario to one fluid model (e.g. 'wake')
@@ -116,6 +123,12 @@ class Plan:
     grids: dict[str, str] = field(default_factory=dict)  # convergence level -> run name
     sweep: dict[str, list[str]] = field(default_factory=dict)  # '2dof'/'1dof' -> run names
     paper: dict[str, str] = field(default_factory=dict)  # 'free', 'smc-uncertain', ... -> name
+    #: 'nn-composite-uncertain', ... -> run names over the network seeds (SEEDS order)
+    seeds: dict[str, list[str]] = field(default_factory=dict)
+    #: 'free', 'smc', ... -> the run name of that paper case at CFL_STUDY
+    cfl: dict[str, str] = field(default_factory=dict)
+    #: (parent, t_fork, children): runs forked from a shared free-vibration state
+    forks: list[tuple[LoadedScenario, float, list[LoadedScenario]]] = field(default_factory=list)
 
     def add(self, loaded: LoadedScenario) -> str:
         self.points[loaded.scenario.name] = loaded
@@ -137,12 +150,47 @@ def plan_runs(scenarios: Path, mode: Mode) -> Plan:
         for suffix in ("", "-uncertain"):
             loaded = prepare(load(scenarios / f"paper-{kind}{suffix}.yaml"), mode)
             plan.paper[kind + suffix] = plan.add(loaded)
+    _plan_forks(plan, scenarios, mode)
     base = load(scenarios / "validation-sweep-base.yaml")
     for label, dof in SWEEP_DOFS.items():
         renamed = prepare(base, mode, name=f"{base.scenario.name}-{label}")
         names = [plan.add(p) for p in sweep_points(renamed, list(mode.urs), dof)]
         plan.sweep[label] = names
     return plan
+
+
+def _plan_forks(plan: Plan, scenarios: Path, mode: Mode) -> None:
+    """Seed ensembles of the network runs and the paper cases at CFL_STUDY, each forked
+    from the paper's free run at the controller's switch-on (all eight cases agree up to
+    then), in groups of FORK_GROUP."""
+    free = prepare(load(scenarios / "paper-free.yaml"), mode)
+    t_fork = min(prepare(load(scenarios / f"paper-{k}.yaml"), mode).scenario.controller.start
+                 for k in PAPER_RUNS if k != "free")  # fmt: skip
+    seeds = QUICK_SEEDS if mode.quick else SEEDS
+    kids = []
+    for key, name in plan.paper.items():
+        if key.startswith("nn-"):
+            loaded = plan.points[name]
+            plan.seeds[key] = [name]
+            for seed in seeds[1:]:
+                kid = with_overrides(loaded, name=f"{name}-seed{seed}",
+                                     **{"controller.network.seed": seed})  # fmt: skip
+                plan.seeds[key].append(kid.scenario.name)
+                kids.append(kid)
+    _add_groups(plan, free, t_fork, kids)
+    cfl = {"fluid.cfl": CFL_STUDY}
+    parent = with_overrides(free, name=f"{free.scenario.name}-cfl{CFL_STUDY:g}", **cfl)
+    kids = []
+    for key, name in plan.paper.items():
+        kid = with_overrides(plan.points[name], name=f"{name}-cfl{CFL_STUDY:g}", **cfl)
+        plan.cfl[key] = kid.scenario.name
+        kids.append(kid)
+    _add_groups(plan, parent, t_fork, kids)
+
+
+def _add_groups(plan: Plan, parent: LoadedScenario, t_fork: float, kids: list) -> None:
+    for i in range(0, len(kids), FORK_GROUP):
+        plan.forks.append((parent, t_fork, kids[i : i + FORK_GROUP]))
 
 
 @dataclass
@@ -188,8 +236,27 @@ class Run:
 
 
 def execute(plan: Plan, runs_dir: Path, jobs, scheduler, progress) -> dict[str, Run]:
+    """The plan's runs, then its forked groups (on the process pool; Dask runs the plain
+    runs only, the groups go to local processes)."""
     points = list(plan.points.values())
-    results = run_many(points, runs_dir, jobs=jobs, scheduler=scheduler, progress=progress)
+    n_forked = sum(len(kids) for _, _, kids in plan.forks)
+    total = len(points) + n_forked
+
+    def plain_progress(done, _):
+        if progress:
+            progress(done, total)
+
+    results = run_many(points, runs_dir, jobs=jobs, scheduler=scheduler, progress=plain_progress)
+    sizes = [len(kids) for _, _, kids in plan.forks]
+
+    def fork_progress(done_groups, _):
+        if progress:
+            progress(len(points) + sum(sizes[:done_groups]), total)
+
+    grouped = run_forked(plan.forks, runs_dir, jobs=jobs, progress=fork_progress)
+    for (_, _, kids), group in zip(plan.forks, grouped):
+        points += kids
+        results += group
     runs = {}
     for loaded, point in zip(points, results):
         res = None

@@ -25,6 +25,21 @@ NN = ("nn-simple", "nn-composite")
 METHODS = {"free": "free vibration", "nn-simple": "simple learning",
            "nn-composite": "composite learning", "smc": "sliding-mode control"}  # fmt: skip
 COST = ("sse", "mse", "rmse", "mae")
+#: a comparison between two methods is worded as one being better only when their values
+#: differ by more than this fraction (otherwise: 'about the same')
+DECISIVE = 0.10
+#: weights whose norm moves by less than this (percent, last 20 % of the window) 'settle'
+SETTLED_DRIFT_PERCENT = 10.0
+
+
+def compare(a: float, b: float, name_a: str, name_b: str, lower_is_better: bool = True) -> str:
+    """'A is better', 'B is better' or 'about the same', by the DECISIVE threshold."""
+    if not (math.isfinite(a) and math.isfinite(b)) or max(abs(a), abs(b)) == 0:
+        return "cannot be compared"
+    if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
+        return f"{name_a} and {name_b} are about the same (within {100 * DECISIVE:g} %)"
+    a_better = (a < b) == lower_is_better
+    return f"{name_a if a_better else name_b} is better"
 
 
 def section4(ctx: Context) -> str:
@@ -46,14 +61,14 @@ def section4(ctx: Context) -> str:
               rms_error=err[kind]["rms_error"], relative_percent=err[kind]["relative_percent"],
               w_norm_end=drift[kind]["norm_end"], w_drift_percent=drift[kind]["drift_percent"])
     e_s, e_c = (err[k]["relative_percent"] for k in NN)
-    better = "composite" if e_c < e_s else "simple"
+    verdict = compare(e_c, e_s, "composite learning", "simple learning")
+    agrees = verdict.startswith("composite")
     caption = (
         f"From the uncertainty's switch-on to the end, the estimate's RMS error is "
         f"{fmt(e_s)} % of Delta's RMS for simple and {fmt(e_c)} % for composite learning: "
-        f"{better} learning tracks Delta better"
-        + (", as in the paper (composite: 'closely tracks'; simple: 'a steady-state error')."
-           if better == "composite" else ", unlike the paper, which finds composite learning "
-           "the closer.")
+        f"as a tracker of Delta, {verdict}"
+        + ("; the paper too finds composite learning the closer ('closely tracks')."
+           if agrees else "; the paper finds composite learning the closer.")
     )  # fmt: skip
     out.append(ctx.table(t, caption))
     path = figs.delta(runs, ctx.figure_path("fig4_delta"), ctx.mode.label)
@@ -63,10 +78,15 @@ def section4(ctx: Context) -> str:
         f"{fmt(err['nn-composite']['rms_error'])} m/s^2 (composite).")))
     path = figs.weights(runs, ctx.figure_path("fig4_w_hat"), ctx.mode.label)
     d_s, d_c = (drift[k]["drift_percent"] for k in NN)
+    settled = [k for k, d in zip(("simple", "composite"), (d_s, d_c))
+               if d <= SETTLED_DRIFT_PERCENT]  # fmt: skip
+    how = ({2: "both settle", 1: f"only {settled[0] if settled else ''} learning settles",
+            0: "neither settles"}[len(settled)]
+           + f" (a move of at most {SETTLED_DRIFT_PERCENT:g} % of the final norm counts)")
     out.append(ctx.figure(path, "W_hat convergence", (
-        f"The weights settle into a bounded band rather than a point, as the paper notes, "
-        f"because Delta3 keeps changing: over the last 20 % of the controlled window they move "
-        f"by at most {fmt(d_s)} % (simple) and {fmt(d_c)} % (composite) of their final norm.")))
+        f"Over the last 20 % of the controlled window the weights' norm moves by {fmt(d_s)} % "
+        f"(simple) and {fmt(d_c)} % (composite) of its final value: {how}. A band rather "
+        f"than a point is expected while Delta3 keeps changing (the paper's remark).")))
     return "\n".join(out)
 
 
@@ -87,8 +107,37 @@ def _suppression_rows(ctx: Context):
     return rows
 
 
+def _seed_suppression(ctx: Context, key: str) -> tuple[float, float, int, str]:
+    """Suppression over the network seeds of a paper case: mean, sd, count, 'mean +- sd'."""
+    free = ctx.paper("free-uncertain" if key.endswith("uncertain") else "free")
+    runs = [r for n in ctx.plan.seeds.get(key, []) if (r := ctx.run(n))]
+    if free is None or len(runs) < 2:
+        return math.nan, math.nan, len(runs), "-"
+    v = [suppression_percent(r.value("y_max_controlled"), free.value("y_max")) for r in runs]
+    mean, sd = float(np.mean(v)), float(np.std(v, ddof=1))
+    return mean, sd, len(v), f"{mean:.3f} +- {sd:.3f}"
+
+
+def variant_note(ctx: Context) -> str:
+    """Which controller variant, seeds and time step the controlled tables use."""
+    runs = [ctx.paper(k) for k in ctx.plan.paper if not k.startswith("free")]
+    runs = [r for r in runs if r is not None]
+    if not runs:
+        return ""
+    variants = sorted({r.scenario.controller.variant for r in runs})
+    seeds = ctx.plan.seeds and max(len(v) for v in ctx.plan.seeds.values())
+    dt = sorted({float(r.result.attrs["dt"]) for r in runs})
+    return (
+        f"Controller variant: {', '.join(variants)} (`controller.variant`; "
+        f"vivsim.control.variants), the paper's gains; network seed 1 in the single-run "
+        f"columns, seeds 1-{seeds} in the ensemble columns; dt = "
+        f"{', '.join(f'{d:.6g}' for d in dt)} s (CFL {runs[0].scenario.fluid.cfl:g}); section "
+        f"9 repeats every case at half the time step.\n"
+    )
+
+
 def section5(ctx: Context) -> str:
-    out = ["## 5. Suppression of the vibration\n"]
+    out = ["## 5. Suppression of the vibration\n", variant_note(ctx)]
     paper = ctx.ref["paper"]["suppression"]
     rows = _suppression_rows(ctx)
     t = Table("table5_suppression", "Comparison of suppression results (y_max in m, D = 1 m)",
@@ -97,15 +146,20 @@ def section5(ctx: Context) -> str:
                "run_uncertain": "run (uncertain)", "y_max_uncertain": "y_max, uncertain",
                "suppression_uncertain": "% suppression, uncertain",
                "paper_y_max_uncertain": "paper y_max, uncertain",
-               "paper_suppression_uncertain": "paper %, uncertain"})  # fmt: skip
+               "paper_suppression_uncertain": "paper %, uncertain",
+               "seeds": "seeds", "seed_suppression": "% over seeds (mean +- sd)",
+               "seed_suppression_uncertain": "% over seeds, uncertain (mean +- sd)"})  # fmt: skip
     for kind, method in METHODS.items():
         (r0, y0, s0), (r1, y1, s1) = rows[kind], rows[kind + "-uncertain"]
         p = paper.get(kind, {})
+        ens = {u: _seed_suppression(ctx, kind + u) for u in ("", "-uncertain")}
         t.add(method=method, run=r0.name if r0 else "missing", y_max=y0, suppression=s0,
               paper_y_max=p.get("y_max"), paper_suppression=p.get("suppression"),
               run_uncertain=r1.name if r1 else "missing", y_max_uncertain=y1,
               suppression_uncertain=s1, paper_y_max_uncertain=p.get("y_max_uncertain"),
-              paper_suppression_uncertain=p.get("suppression_uncertain"))  # fmt: skip
+              paper_suppression_uncertain=p.get("suppression_uncertain"),
+              seeds=ens[""][2] or None, seed_suppression=ens[""][3],
+              seed_suppression_uncertain=ens["-uncertain"][3])  # fmt: skip
     ys, yc = rows["nn-simple"][1], rows["nn-composite"][1]
     ratio = ys / yc if yc > 0 else math.nan
     p_ratio = paper["nn-simple"]["y_max"] / paper["nn-composite"]["y_max"]
@@ -121,10 +175,9 @@ def section5(ctx: Context) -> str:
         f"{fmt(rows['nn-simple'][2])} % ({fmt(rows['nn-simple-uncertain'][2])} %) against "
         f"{paper['nn-simple']['suppression']} % "
         f"({paper['nn-simple']['suppression_uncertain']} %). The residual amplitude of simple "
-        f"learning is {fmt(ratio)} times that of composite learning (paper: {p_ratio:.1f})"
-        + (": the estimator term k_D s_D in the composite update damps the weights' transient, "
-           "so less of the lift is left uncompensated." if ratio > 1 else
-           ": here composite learning does not improve on simple learning, unlike the paper.")
+        f"learning is {fmt(ratio)} times that of composite learning (paper: {p_ratio:.1f}): "
+        f"{compare(yc, ys, 'composite learning', 'simple learning')}. The ensemble columns "
+        f"give the spread over the network seeds; section 9 the digits the time step supports."
     )
     out.append(ctx.table(t, caption))
     panels = {}
@@ -176,6 +229,14 @@ def section6(ctx: Context) -> str:
         a, b = values["nn-composite" + suffix], values["smc" + suffix]
         t.add(method=f"vivsim difference (%){tag}",
               **{k: reduction_percent(a[k], b[k]) for k in (*COST, "sse_paper_dt")})
+    for kind in ("nn-composite", "smc"):
+        ens = [r for n in ctx.plan.seeds.get(kind + "-uncertain", []) if (r := ctx.run(n))]
+        if len(ens) >= 2:
+            stats = {k: np.array([r.value(k) for r in ens]) for k in COST}
+            t.add(method=f"vivsim {METHODS[kind]}, with uncertainty, mean +- sd over "
+                  f"{len(ens)} network seeds", samples=samples_in(ens[0].result.timeseries,
+                  ens[0].controller_start),
+                  **{k: f"{v.mean():.4g} +- {v.std(ddof=1):.2g}" for k, v in stats.items()})
     for kind, label in (("nn-composite", "paper NN-VIV suppression"),
                         ("smc", "paper sliding-mode control")):
         t.add(method=f"{label}, with uncertainty", **paper[kind])
@@ -200,9 +261,9 @@ def section6(ctx: Context) -> str:
     nn, smc = pairs["-uncertain"]
     more = reduction_percent(nn.value("y_max_controlled"), smc.value("y_max_controlled"))
     claim = ctx.ref["paper"].get("smc_comparison", {}).get("more_suppression_percent", 80)
-    why = ("; SMC has no estimate of Delta and leaves the disturbance's response, which the "
-           "network's Delta_hat cancels." if more > 0 else
-           "; here the network's estimate does not beat SMC, unlike in the paper.")  # fmt: skip
+    verdict = compare(nn.value("y_max_controlled"), smc.value("y_max_controlled"),
+                      "composite learning", "SMC")  # fmt: skip
+    why = f": {verdict}."
     out.append(ctx.figure(path, "NN composite learning against SMC", (
         f"With uncertainty the controlled y_max is {fmt(nn.value('y_max_controlled'))} under the "
         f"NN and {fmt(smc.value('y_max_controlled'))} under SMC, {fmt(more)} % smaller (paper: "

@@ -42,11 +42,13 @@ def section8(ctx: Context, report_wall_s: float) -> str:
     for name, run in ctx.runs.items():
         s = run.scenario
         status = "reused" if run.point.reused else ("ran" if run.ok else "failed")
+        if status == "ran" and getattr(run.point, "forked", False):
+            status = "forked (wall time includes the shared free phase)"
         if not run.ok:
             failed += 1
             t.add(run=name, model=s.fluid.model, status=f"failed: {run.point.error[:120]}")
             continue
-        ran += status == "ran"
+        ran += status.startswith(("ran", "forked"))
         reused += status == "reused"
         attrs = run.result.attrs
         wall = run.value("wall_time_s")
