@@ -35,3 +35,20 @@ def solver_revision() -> str:
             h.update(str(path.relative_to(root)).encode())
             h.update(ast.dump(ast.parse(path.read_text(encoding="utf-8"))).encode())
     return h.hexdigest()[:16]
+
+
+def run(scenario, out=None, **kwargs):
+    """Run a scenario (path, packaged name, LoadedScenario or dict) and return its
+    `vivsim.io.Result`; overrides as `time__end=50` or `overrides={"time.end": 50}`.
+    See vivsim.api.run."""
+    from .api import run as _run
+
+    return _run(scenario, out, **kwargs)
+
+
+def load(path):
+    """A result file as an xarray DataTree (needs `pip install "vivsim[xarray]"`).
+    See vivsim.api.load."""
+    from .api import load as _load
+
+    return _load(path)

@@ -1,9 +1,11 @@
-"""HDF5 output (SPEC section 4), its one reader, checkpoints and output locks.
+"""HDF5 output (layout and names: vivsim.schema), its one reader, and checkpoints.
 
 A run writes `NAME.h5.partial` and renames it to `NAME.h5` only when complete, so a
 crash or kill never leaves a half-written file under the final name. Time series are
-streamed in chunks (memory stays flat); `t` is an HDF5 dimension scale, so
-`xarray.open_dataset(path, group="timeseries", engine="h5netcdf")` opens the group.
+streamed in chunks (memory stays flat); every dimension (`t`, `neuron`, `theta`, `r`) is
+an HDF5 dimension scale in the group that uses it, so `vivsim.load(path)` (xarray) opens
+every group with named dimensions. Series that are zero throughout (the controller's in a
+free run) are not stored; `Result` gives them as zeros.
 Checkpoints (`NAME.h5.checkpoint`) are written to a temporary name and renamed.
 
 Every auxiliary file is the final path plus a suffix that does not end in `.h5` and is
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import errno
+import json
 import os
 from pathlib import Path
 
@@ -27,25 +30,9 @@ import numpy as np
 
 from . import __version__
 from .errors import OutputError
+from .lock import OutputLock, lock_path  # noqa: F401 - re-exported
+from .schema import RENAMED, SUMMARY, TIMESERIES, safe_name
 
-#: name -> (units, long name) of every time-series dataset
-TIMESERIES = {
-    "t": ("s", "time"),
-    "x": ("m", "in-line displacement"),
-    "y": ("m", "cross-flow displacement"),
-    "vx": ("m/s", "in-line velocity"),
-    "vy": ("m/s", "cross-flow velocity"),
-    "ax": ("m/s^2", "in-line acceleration"),
-    "ay": ("m/s^2", "cross-flow acceleration"),
-    "fx": ("N/m", "drag force per unit span"),
-    "fy": ("N/m", "lift force per unit span"),
-    "cd": ("1", "drag coefficient fx / (rho U^2 D / 2)"),
-    "cl": ("1", "lift coefficient fy / (rho U^2 D / 2)"),
-    "u": ("N/m", "control force f_C"),
-    "delta": ("m/s^2", "plant uncertainty Delta"),
-    "delta_hat": ("m/s^2", "controller's estimate of Delta"),
-    "controllability_det": ("1/kg^2", "det M = -(b + Delta2)^2"),
-}
 CHUNK = 512
 
 
@@ -59,10 +46,6 @@ def partial_path(final: Path) -> Path:
 
 def checkpoint_path(final: Path) -> Path:
     return final.with_name(final.name + ".checkpoint")
-
-
-def lock_path(final: Path) -> Path:
-    return final.with_name(final.name + ".lock")
 
 
 def output_directory(out: Path, needs: str) -> Path:
@@ -98,55 +81,6 @@ def ensure_space(path: Path, needed: float) -> None:
         )
 
 
-class OutputLock:
-    """An exclusive lock file per output (O_EXCL); a stale lock of a dead process is taken over."""
-
-    def __init__(self, final: Path):
-        self.final = Path(final)
-        self.path = lock_path(self.final)
-        self.held = False
-
-    def acquire(self) -> None:
-        for _ in range(2):
-            try:
-                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-            except FileExistsError:
-                if _lock_is_stale(self.path):
-                    self.path.unlink(missing_ok=True)
-                    continue
-                raise OutputError(
-                    f"{self.final.name} is being written by another run "
-                    f"(lock {self.path}); wait for it or remove the lock if that run is gone"
-                ) from None
-            except OSError as exc:
-                raise OutputError(f"cannot write in {self.path.parent}: {exc.strerror}") from None
-            with os.fdopen(fd, "w") as f:
-                f.write(str(os.getpid()))
-            self.held = True
-            return
-
-    def release(self) -> None:
-        if self.held:
-            self.path.unlink(missing_ok=True)
-            self.held = False
-
-
-def _lock_is_stale(path: Path) -> bool:
-    try:
-        pid = int(path.read_text().strip() or "0")
-    except (OSError, ValueError):
-        return False
-    if pid <= 0:
-        return True
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return True
-    except PermissionError:
-        return False
-    return False
-
-
 def _os_error(exc: Exception, path: Path) -> OutputError:
     """One line for an OS or HDF5 write error (HDF5 reports ENOSPC inside RuntimeError)."""
     text = " ".join(str(exc).split())
@@ -165,10 +99,14 @@ class ResultWriter:
     cache where errors are only printed); after a failed write nothing more is written.
     """
 
-    def __init__(self, final: Path, root_attrs: dict, neurons: int = 0, grid: dict | None = None):
+    def __init__(self, final: Path, root_attrs: dict, neurons: int = 0, grid: dict | None = None,
+                 omit: tuple[str, ...] = ()):  # fmt: skip
         self.final = Path(final)
         self.partial = partial_path(self.final)
         self.neurons = neurons
+        #: the series written (those in `omit` are zero throughout and left out)
+        self.names = [n for n in TIMESERIES if n == "t" or n not in omit]
+        self._grid = grid
         self._buffer: list[tuple] = []
         self._w_buffer: list[np.ndarray] = []
         self.n = 0
@@ -191,17 +129,13 @@ class ResultWriter:
             self.h5.attrs[k] = v
         self.h5.attrs["vivsim_version"] = __version__
         self.h5.attrs["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
+        self.h5.attrs["omitted_series"] = ",".join(n for n in TIMESERIES if n not in self.names)
         g = self.h5.create_group("timeseries")
         self._series = {}
-        for name, (units, long_name) in TIMESERIES.items():
-            ds = g.create_dataset(name, (0,), maxshape=(None,), dtype="f8", chunks=(CHUNK,))
-            ds.attrs["units"] = units
-            ds.attrs["long_name"] = long_name
-            self._series[name] = ds
-        self._series["t"].make_scale("t")
-        for name, ds in self._series.items():
-            if name != "t":
-                ds.dims[0].attach_scale(self._series["t"])
+        for name in self.names:
+            units, long_name = TIMESERIES[name]
+            self._series[name] = _growing(g, name, units, long_name)
+        _scale(self._series["t"], "t", list(self._series.values())[1:], 0)
         self._w = None
         if self.neurons:
             c = self.h5.create_group("controller")
@@ -210,10 +144,17 @@ class ResultWriter:
                                        chunks=(CHUNK, n))  # fmt: skip
             self._w.attrs["units"] = "N/m per unit activation"
             self._w.attrs["long_name"] = "RBF output weights W_hat"
+            self._w_t = _growing(c, "t", "s", "time")
+            neuron = c.create_dataset("neuron", data=np.arange(n))
+            neuron.attrs["long_name"] = "RBF neuron index"
+            _scale(self._w_t, "t", [self._w], 0)
+            _scale(neuron, "neuron", [self._w], 1)
         if grid is not None:
             gg = self.h5.create_group("grid")
             for name, values in grid.items():
-                gg.create_dataset(name, data=values).attrs["units"] = "m" if name == "r" else "rad"
+                ds = gg.create_dataset(name, data=values)
+                ds.attrs["units"] = "m" if name == "r" else "rad"
+                ds.make_scale(name)
         self._fields: dict[str, h5py.Dataset] = {}
 
     def _guarded(self, needed: float, write) -> None:
@@ -232,7 +173,7 @@ class ResultWriter:
             raise _os_error(exc, self.partial) from None
 
     def sample(self, row: dict, w_hat: np.ndarray | None = None) -> None:
-        self._buffer.append(tuple(row[name] for name in TIMESERIES))
+        self._buffer.append(tuple(row[name] for name in self.names))
         if self.neurons:
             self._w_buffer.append(np.asarray(w_hat, dtype=float))
         if len(self._buffer) >= CHUNK:
@@ -251,18 +192,21 @@ class ResultWriter:
             if self._w is not None:
                 self._w.resize((m, self.neurons))
                 self._w[self.n : m] = np.array(self._w_buffer)
+                self._w_t.resize((m,))
+                self._w_t[self.n : m] = block[:, 0]
 
         # whole chunks are allocated: at most one new chunk per dataset, plus metadata
         chunk_rows = max(len(block), CHUNK)
-        self._guarded(16e3 + 8.0 * chunk_rows * (len(TIMESERIES) + self.neurons), write)
+        self._guarded(16e3 + 8.0 * chunk_rows * (len(TIMESERIES) + 1 + self.neurons), write)
         self.n = m
         self._buffer.clear()
         self._w_buffer.clear()
 
     def _field_datasets(self, fields: dict[str, np.ndarray]) -> None:
         g = self.h5.create_group("fields")
-        self._fields["t"] = g.create_dataset("t", (0,), maxshape=(None,), dtype="f8")
-        self._fields["t"].attrs["units"] = "s"
+        t = g.create_dataset("t", (0,), maxshape=(None,), dtype="f8")
+        t.attrs["units"], t.attrs["long_name"] = "s", "time of the snapshot"
+        self._fields["t"] = t
         for name, units in (("vorticity", "1/s"), ("pressure", "Pa")):
             shape = fields[name].shape
             ds = g.create_dataset(
@@ -270,7 +214,18 @@ class ResultWriter:
                 compression="gzip", compression_opts=1,
             )  # fmt: skip
             ds.attrs["units"] = units
+            ds.attrs["long_name"] = f"{name} on the polar grid, body-fixed frame"
             self._fields[name] = ds
+        maps = [self._fields["vorticity"], self._fields["pressure"]]
+        _scale(t, "t", maps, 0)
+        grid = self._grid or {}
+        for axis, name in ((1, "theta"), (2, "r")):
+            values = grid.get(name)
+            if values is None or len(values) != shape[axis - 1]:
+                values = np.arange(shape[axis - 1], dtype=float)  # no grid: an index
+            ds = g.create_dataset(name, data=values)
+            ds.attrs["units"] = "m" if name == "r" else "rad"
+            _scale(ds, name, maps, axis)
 
     def snapshot(self, t: float, fields: dict[str, np.ndarray]) -> None:
         k = self.n_fields
@@ -278,7 +233,8 @@ class ResultWriter:
         def write() -> None:
             if not self._fields:
                 self._field_datasets(fields)
-            for ds in self._fields.values():
+            for key in ("t", "vorticity", "pressure"):
+                ds = self._fields[key]
                 ds.resize((k + 1, *ds.shape[1:]))
             self._fields["t"][k] = t
             self._fields["vorticity"][k] = fields["vorticity"]
@@ -305,8 +261,16 @@ class ResultWriter:
 
         def write() -> None:
             s = self.h5.require_group("summary")
+            units, names = {}, {}
             for k, v in summary.items():
-                s.attrs[k] = v
+                key = safe_name(k)
+                s.attrs[key] = v
+                if key != k:  # the old name too, deprecated (vivsim.schema)
+                    s.attrs[k] = v
+                if key in SUMMARY:
+                    units[key], names[key] = SUMMARY[key]
+            s.attrs["units"] = json.dumps(units)
+            s.attrs["long_names"] = json.dumps(names)
             for k, v in (extra_attrs or {}).items():
                 self.h5.attrs[k] = v
 
@@ -336,19 +300,54 @@ def read_snapshots(path: Path, until: float) -> list[tuple[float, dict]]:
         return []
 
 
+def _growing(group, name: str, units: str, long_name: str):
+    ds = group.create_dataset(name, (0,), maxshape=(None,), dtype="f8", chunks=(CHUNK,))
+    ds.attrs["units"] = units
+    ds.attrs["long_name"] = long_name
+    return ds
+
+
+def _scale(scale, name: str, datasets, axis: int) -> None:
+    """Make `scale` the dimension scale `name` of axis `axis` of each dataset."""
+    if not scale.is_scale:
+        scale.make_scale(name)
+    for ds in datasets:
+        ds.dims[axis].attach_scale(scale)
+        ds.dims[axis].label = name
+
+
+#: /summary attributes that describe the others
+_SUMMARY_META = ("units", "long_names")
+
+
 class Result:
-    """The one reader of a result file, shared by plot, report and tests."""
+    """The one reader of a result file, shared by plot, report and tests. Reads files of
+    every vivsim version: series a run did not store (zero throughout) are given as zeros,
+    and the summary has both the safe and the old names (`f_y_over_f_n` and `f_y/f_n`)."""
 
     def __init__(self, path: str | Path):
         self.path = Path(path)
         with h5py.File(self.path, "r") as h5:
             self.attrs = dict(h5.attrs)
             self.timeseries = {k: h5["timeseries"][k][:] for k in h5["timeseries"]}
-            self.summary = dict(h5["summary"].attrs) if "summary" in h5 else {}
+            raw = dict(h5["summary"].attrs) if "summary" in h5 else {}
             self.w_hat = h5["controller/w_hat"][:] if "controller/w_hat" in h5 else None
             self.has_fields = "fields" in h5
-            self.grid = {k: h5["grid"][k][:] for k in h5["grid"]} if "grid" in h5 else None
+            grid = h5["grid"] if "grid" in h5 else None
+            self.grid = {k: grid[k][:] for k in grid} if grid is not None else None
             self.field_times = h5["fields/t"][:] if self.has_fields else np.array([])
+        omitted = str(self.attrs.get("omitted_series", ""))
+        t = self.timeseries.get("t")
+        for name in filter(None, omitted.split(",")):
+            if name in TIMESERIES and name not in self.timeseries and t is not None:
+                self.timeseries[name] = np.zeros_like(t)
+        self.summary_units = json.loads(str(raw.get("units", "{}"))) if "units" in raw else {}
+        self.summary = {k: v for k, v in raw.items() if k not in _SUMMARY_META}
+        for old, new in RENAMED.items():
+            if new in self.summary and old not in self.summary:
+                self.summary[old] = self.summary[new]
+            elif old in self.summary and new not in self.summary:
+                self.summary[new] = self.summary[old]
 
     @property
     def scenario_text(self) -> str:

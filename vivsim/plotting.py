@@ -2,7 +2,8 @@
 
 A result file is untrusted input: its datasets are checked before plotting (a missing or
 misshapen one is a ScenarioError, exit 2), and figure names are made from its `name`
-attribute reduced to [A-Za-z0-9_.-], so that every PNG lands inside the output directory.
+attribute reduced to [A-Za-z0-9_.-], so that every figure lands inside the output directory.
+Figures follow vivsim.style (single column, 8 pt, legends below the axes, PNG + PDF).
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from .errors import OutputError, ScenarioError  # noqa: E402
 from .io import Result, output_directory  # noqa: E402
+from .style import figure, legend_below, mark_switches, save, styled  # noqa: E402
 
-DPI = 150
 #: time series every plot needs
 REQUIRED_SERIES = ("t", "x", "y", "cl", "cd")
 
@@ -75,70 +77,65 @@ def _switch_times(res: Result) -> dict[str, float]:
     return marks
 
 
-
-
-def mark_switches(ax, marks: dict[str, float]) -> None:
-    for (label, t), style in zip(marks.items(), ("--", ":")):
-        ax.axvline(t, color="k", lw=0.8, ls=style, label=label)
-
-
 def plot_result(res: Result, out: Path | None = None) -> list[Path]:
+    """The run's figures in `out` (default: beside the file, in a folder named after it),
+    each as PNG (300 dpi) and PDF; returns the PNG paths."""
     check_plottable(res)
     out = output_directory(Path(out) if out is not None else res.path.with_suffix(""),
-                           "the PNGs need")
+                           "the figures need")
     ts = res.timeseries
     name = safe_stem(res.attrs.get("name", res.path.stem), safe_stem(res.path.stem))
     marks = _switch_times(res)
-    paths = []
+    paths: list[Path] = []
 
-    def save(fig, stem):
-        p = out / f"{name}_{stem}.png"
-        try:
-            fig.tight_layout()
-            fig.savefig(p, dpi=DPI)
-        except OSError as exc:
-            raise OutputError(f"cannot write {p}: {exc.strerror or exc}") from None
-        finally:
-            plt.close(fig)
-        paths.append(p)
+    def done(fig, stem, legend=True):
+        if legend and marks:
+            legend_below(fig)
+        paths.append(save(fig, out / f"{name}_{stem}.png"))
 
-    for key, label in (("y", "cross-flow y / D"), ("x", "in-line x / D")):
-        fig, ax = plt.subplots(figsize=(7, 3))
-        ax.plot(ts["t"], ts[key], lw=0.8)
-        mark_switches(ax, marks)
-        ax.set(xlabel="t (s)", ylabel=label, title=f"{name}: {label}")
-        if marks:
-            ax.legend(loc="upper right", fontsize=8)
-        save(fig, key)
-
-    fig, ax = plt.subplots(figsize=(4, 5))
-    free_end = marks.get("controller on", ts["t"][-1])
-    w = (ts["t"] >= 0.5 * free_end) & (ts["t"] <= free_end)
-    ax.plot(ts["x"][w] - ts["x"][w].mean(), ts["y"][w], lw=0.6)
-    ax.set(xlabel="x - mean(x) (m)", ylabel="y (m)", title="x-y orbit (free vibration)")
-    save(fig, "orbit")
-
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    axes[0].plot(ts["t"], ts["cl"], lw=0.7)
-    axes[0].set(ylabel="Cl")
-    axes[1].plot(ts["t"], ts["cd"], lw=0.7, color="C1")
-    axes[1].set(xlabel="t (s)", ylabel="Cd")
-    for ax in axes:
-        mark_switches(ax, marks)
-    axes[0].set_title(f"{name}: force coefficients")
-    save(fig, "forces")
-
-    if "controller on" in marks and "u" in ts:
-        fig, ax = plt.subplots(figsize=(7, 3))
-        ax.plot(ts["t"], ts["u"], lw=0.7)
-        mark_switches(ax, marks)
-        ax.set(xlabel="t (s)", ylabel="u = f_C (N/m)", title=f"{name}: control command")
-        save(fig, "u")
+    with styled():
+        for key, label in (("y", "cross-flow y / D"), ("x", "in-line x / D")):
+            fig, ax = figure(2.2)
+            ax.plot(ts["t"], ts[key])
+            mark_switches(ax, marks)
+            ax.set(xlabel="t (s)", ylabel=label, title=name)
+            done(fig, key)
+        paths.append(_orbit(res, marks, out / f"{name}_orbit.png"))
+        fig, axes = figure(3.2, 2, 1, sharex=True)
+        axes[0].plot(ts["t"], ts["cl"])
+        axes[0].set(ylabel="$C_L$", title=f"{name}: force coefficients")
+        axes[1].plot(ts["t"], ts["cd"], color="C1")
+        axes[1].set(xlabel="t (s)", ylabel="$C_D$")
+        for ax in axes:
+            mark_switches(ax, marks)
+        done(fig, "forces")
+        if "controller on" in marks and "u" in ts:
+            fig, ax = figure(2.2)
+            ax.plot(ts["t"], ts["u"])
+            mark_switches(ax, marks)
+            ax.set(xlabel="t (s)", ylabel="$u = f_C$ (N/m)", title=f"{name}: control command")
+            done(fig, "u")
     return paths
 
 
+def _orbit(res: Result, marks: dict, path: Path) -> Path:
+    """x-y orbit over the second half of the free vibration, both axes in D, equal scale."""
+    ts = res.timeseries
+    free_end = marks.get("controller on", ts["t"][-1])
+    w = (ts["t"] >= 0.5 * free_end) & (ts["t"] <= free_end)
+    fig, ax = figure(3.2)
+    ax.plot(ts["x"][w] - ts["x"][w].mean(), ts["y"][w])
+    ax.set(xlabel="x - mean(x) (D)", ylabel="y (D)", title="x-y orbit (free vibration)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.xaxis.set_major_locator(MaxNLocator(4))
+    ax.yaxis.set_major_locator(MaxNLocator(5))
+    ax.grid(True)
+    return save(fig, path)
+
+
 def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0):
-    """Vorticity on the polar grid, diverging colormap, the cylinder drawn."""
+    """Vorticity on the polar grid, diverging colormap, the cylinder drawn at the origin:
+    the grid moves with the body, so the axes are the body-fixed frame (x - x_c, y - y_c)."""
     rr, tt = np.meshgrid(r, theta)
     x, y = rr * np.cos(tt), rr * np.sin(tt)
     keep = r <= extent * 1.5
@@ -151,7 +148,7 @@ def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0)
     ax.set_aspect("equal")
     ax.set_xlim(-2, extent)
     ax.set_ylim(-3, 3)
-    ax.set(xlabel="x / D", ylabel="y / D")
+    ax.set(xlabel="$(x - x_c)$ / D, body-fixed", ylabel="$(y - y_c)$ / D")
     return cs
 
 

@@ -16,14 +16,14 @@ import json
 import math
 import signal
 import sys
-import time
 import warnings
 from contextlib import contextmanager
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 
-from . import __version__, io, resources, solver_revision
+from . import __version__, io, resources, schema, solver_revision
 from .errors import DivergenceError, OutputError, ScenarioError, VivsimError
 from .loading import one_line
 from .scenario import LoadedScenario
@@ -36,6 +36,12 @@ def default_output(loaded: LoadedScenario, out: str | Path | None) -> Path:
     p = Path(out)
     # Anything not named *.h5 is a directory to write NAME.h5 into.
     return p if p.suffix == ".h5" else p / f"{loaded.scenario.name}.h5"
+
+
+def omitted(sim: Simulation) -> tuple[str, ...]:
+    """The series this run leaves out of its file: zero throughout (vivsim.schema)."""
+    s = sim.scenario
+    return schema.omitted_series(sim.controller is not None, s.uncertainty is not None)
 
 
 def root_attributes(sim: Simulation) -> dict:
@@ -51,9 +57,11 @@ def root_attributes(sim: Simulation) -> dict:
         "reynolds": s.flow.reynolds,
         "controller": s.controller_kind,
         "derived": json.dumps({k: v for k, v in vars(d).items()}, default=str),
+        **schema.provenance(),
     }
     for k, v in sim.fluid.settings().items():
-        attrs[f"fluid_{k}"] = v
+        key = k if k.startswith("fluid_") else f"fluid_{k}"  # no 'fluid_fluid_model'
+        attrs.setdefault(key, v)
     if sim.controller is not None and hasattr(sim.controller, "describe"):
         attrs["controller_settings"] = json.dumps(sim.controller.describe(), default=float)
     return attrs
@@ -209,9 +217,8 @@ def _run_locked(
     if resume:
         checkpoint.restore(sim, ckpt)
         old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
-    writer = io.ResultWriter(
-        final, root_attributes(sim), neurons=sim.neurons, grid=sim.fluid.grid()
-    )
+    writer = io.ResultWriter(final, root_attributes(sim), neurons=sim.neurons,
+                             grid=sim.fluid.grid(), omit=omitted(sim))  # fmt: skip
     try:
         if resume or replay:
             _replay(sim, writer, old_snapshots)
@@ -280,6 +287,7 @@ def _finish(sim: Simulation, writer) -> dict:
     summary["steps"] = sim.step_index
     writer.finalize(
         {k: (np.nan if v is None else v) for k, v in summary.items()},
-        {"wall_time_s": sim.wall_time, "finished": time.strftime("%Y-%m-%dT%H:%M:%S")},
+        {"wall_time_s": sim.wall_time,
+         "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
     )
     return summary

@@ -295,40 +295,21 @@ def write_csv(rows: list[dict], path: Path) -> Path:
     return path
 
 
-def plot_sweep(rows: list[dict], path: Path, title: str, reference: bool = True) -> Path:
-    """Amplitude response y_max/D against Ur, with the literature's points."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def plot_sweep(rows: list[dict], path: Path, base) -> Path:
+    """Amplitude response y_max/D against Ur (PNG and PDF, vivsim.style), titled with the
+    base scenario's m*, dof and Re; the literature's points only where their m* matches."""
     from .reference import load_reference
+    from .scenario import derive
+    from .style import amplitude_response, figure, legend_below, save, styled
 
-    fig, ax = plt.subplots(figsize=(6, 4))
-    ur = np.array([r["ur"] for r in rows])
-    amp = np.array([r["y_max_over_D"] for r in rows], dtype=float)
-    ax.plot(ur, amp, "o-", color="k", label="vivsim")
-    if reference:
-        d = load_reference()["sweep"]["one_dof_m2"]
-        lo, hi = np.array(d["y_max_low"]), np.array(d["y_max_high"])
-        ax.errorbar(
-            d["ur"],
-            (lo + hi) / 2,
-            yerr=(hi - lo) / 2,
-            fmt="s",
-            mfc="none",
-            capsize=3,
-            color="C3",
-            label=d["label"],
-        )
-    ax.set(xlabel="reduced velocity Ur = U / (f_n D)", ylabel="y_max / D", title=title)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=150)
-    except OSError as exc:
-        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
-    finally:
-        plt.close(fig)
-    return path
+    m_star = derive(base).mass_ratio
+    dof = "2-DOF" if len(base.structure.dof) == 2 else "1-DOF"
+    with styled():
+        fig, ax = figure(3.2)
+        ur = np.array([r["ur"] for r in rows])
+        amp = np.array([r["y_max_over_D"] for r in rows], dtype=float)
+        amplitude_response(ax, {f"vivsim, {dof}": (ur, amp, "ko-")}, load_reference(), m_star)
+        ax.set_title(f"{base.name}: {base.fluid.model}, Re {base.flow.reynolds:g}, "
+                     f"m* = {m_star:.3g}, {dof}")  # fmt: skip
+        legend_below(fig, ncols=1)
+        return save(fig, path)

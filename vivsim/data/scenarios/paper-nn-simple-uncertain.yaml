@@ -1,0 +1,28 @@
+# Ilbeigi et al. (2025): RBF-NN, simple learning, uncertainty on at t = 105 s.
+# Paper table 'Parameters of the Cylinder Model': Re 150, m 1.571 kg, K 2.48 N/m (Ur = 5), 2-DOF, no damping.
+name: paper-nn-simple-uncertain
+description: RBF-NN, simple learning with the paper uncertainty (navier-stokes)
+flow:
+  reynolds: 150
+fluid:
+  model: navier-stokes
+structure:
+  dof: [x, y]
+  mass: 1.571
+  stiffness: 2.48
+controller:
+  kind: nn-simple
+  start: 100.0
+  gains: {Gamma: 1.5, lambda: 12, k_C: 1.5, lambda_D: 0.01, k_D: 6}
+  network: {neurons: 15, seed: 1}
+uncertainty:
+  start: 105.0
+  stiffness_fraction: -0.2
+  actuator_fraction: -0.2
+  disturbance: {amplitude: 0.5, angular_frequency: 1.5707963267948966}
+time:
+  end: 200.0
+  sample_every: 0.05
+output:
+  fields_every: 0
+  checkpoint_every: 20.0

@@ -1,0 +1,121 @@
+"""The result file's names and units (one place), and the provenance written into it.
+
+Layout (README 'Output file'): `/timeseries` (dimension `t`), `/controller/w_hat`
+(dimensions `t`, `neuron`), `/fields/{vorticity,pressure}` (dimensions `t`, `theta`, `r`),
+`/grid/{r,theta}`, `/summary` attributes. Every dimension is an HDF5 dimension scale in
+the group that uses it, so xarray (h5netcdf) opens every group with named dimensions.
+
+Names are HDF5/netCDF-safe ([A-Za-z0-9_]): the summary's frequency ratio is
+`f_y_over_f_n`; older files called it `f_y/f_n`, and
+vivsim.io.Result gives both names for files of either age (`f_y/f_n` is deprecated).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import subprocess
+import sys
+from pathlib import Path
+
+#: name -> (units, long name) of every time-series dataset
+TIMESERIES = {
+    "t": ("s", "time"),
+    "x": ("m", "in-line displacement"),
+    "y": ("m", "cross-flow displacement"),
+    "vx": ("m/s", "in-line velocity"),
+    "vy": ("m/s", "cross-flow velocity"),
+    "ax": ("m/s^2", "in-line acceleration"),
+    "ay": ("m/s^2", "cross-flow acceleration"),
+    "fx": ("N/m", "drag force per unit span"),
+    "fy": ("N/m", "lift force per unit span"),
+    "cd": ("1", "drag coefficient fx / (rho U^2 D / 2)"),
+    "cl": ("1", "lift coefficient fy / (rho U^2 D / 2)"),
+    "u": ("N/m", "control force f_C"),
+    "delta": ("m/s^2", "plant uncertainty Delta"),
+    "delta_hat": ("m/s^2", "controller's estimate of Delta"),
+    "controllability_det": ("1/kg^2", "det M = -(b + Delta2)^2"),
+}
+#: series that are identically zero without a controller (not stored in such runs)
+CONTROLLER_SERIES = ("u", "delta_hat", "controllability_det")
+#: series that are identically zero without an uncertainty (not stored in such runs)
+UNCERTAINTY_SERIES = ("delta",)
+
+#: /summary attribute -> (units, long name); lengths in m = D (D = 1 m)
+SUMMARY = {
+    "y_max": ("m", "free-vibration max |y| after saturation (= y_max / D)"),
+    "x_amplitude": ("m", "in-line half peak-to-peak (= x' / D)"),
+    "f_y_over_f_n": ("1", "FFT peak frequency of y over f_n in vacuum"),
+    "cd_mean": ("1", "mean drag coefficient"),
+    "cl_amplitude": ("1", "lift coefficient amplitude (mean magnitude of extrema)"),
+    "strouhal": ("1", "Strouhal number f_L D / U of the lift"),
+    "saturation_time": ("s", "time the free amplitude saturates"),
+    "y_max_controlled": ("m", "max |y| from 20 s after the controller starts"),
+    "suppression_percent": ("%", "100 (1 - y_max_controlled / y_max)"),
+    "settling_time": ("s", "time after switch-on until |y| < 2 % of y_max"),
+    "sse": ("m^2", "sum of y^2 over [controller start, end]"),
+    "mse": ("m^2", "mean of y^2 over [controller start, end]"),
+    "rmse": ("m", "root mean square of y over [controller start, end]"),
+    "mae": ("m", "mean |y| over [controller start, end]"),
+    "delta_error_rms": ("m/s^2", "r.m.s. of Delta_hat - Delta"),
+    "wall_time_s": ("s", "wall time of the run"),
+    "steps": ("1", "time steps taken"),
+}
+#: old summary names -> their safe names (Result gives both)
+RENAMED = {"f_y/f_n": "f_y_over_f_n"}
+
+
+def safe_name(key: str) -> str:
+    """A summary key as an HDF5/netCDF-safe attribute name."""
+    return RENAMED.get(key, key.replace("/", "_over_"))
+
+
+def omitted_series(has_controller: bool, has_uncertainty: bool) -> tuple[str, ...]:
+    """The time series a run does not store because they are zero throughout."""
+    out = () if has_controller else CONTROLLER_SERIES
+    return out + (() if has_uncertainty else UNCERTAINTY_SERIES)
+
+
+def _git_revision() -> str:
+    """The package's git commit (with '-dirty' for local changes), '' outside a checkout."""
+    root = Path(__file__).resolve().parent.parent
+    if not (root / ".git").exists():
+        return ""
+    try:
+        def git(*args):
+            return subprocess.run(["git", "-C", str(root), *args], capture_output=True,
+                                  text=True, timeout=5).stdout.strip()  # fmt: skip
+
+        rev = git("rev-parse", "HEAD")
+        dirty = git("status", "--porcelain", "--untracked-files=no", "--", "vivsim")
+        return f"{rev}-dirty" if rev and dirty else rev
+    except (OSError, subprocess.SubprocessError):
+        return ""
+
+
+_CACHE: dict[str, dict] = {}
+
+
+def provenance() -> dict[str, str]:
+    """Where a result came from: versions, git revision, the command line, the host."""
+    if "p" not in _CACHE:
+        import h5py
+        import numpy
+
+        try:
+            import numba
+
+            numba_version = numba.__version__
+        except ImportError:  # pragma: no cover - numba is a dependency
+            numba_version = ""
+        _CACHE["p"] = {
+            "git_revision": _git_revision(),
+            "python_version": platform.python_version(),
+            "numpy_version": numpy.__version__,
+            "numba_version": numba_version,
+            "h5py_version": h5py.__version__,
+            "hdf5_version": h5py.version.hdf5_version,
+            "platform": platform.platform(),
+        }
+    return {**_CACHE["p"], "command_line": " ".join([os.path.basename(sys.argv[0]),
+                                                     *sys.argv[1:]])}  # fmt: skip
