@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: run test lint bench robustness report report-quick clean
+.PHONY: run demo scenarios test lint bench robustness report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -13,9 +13,20 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e ".[dev,cluster]"
 	touch $(STAMP)
 
+# the Navier-Stokes FSI solver with NN control on a coarse grid: a few minutes on 2 cores
 run: $(STAMP)
+	$(BIN)/vivsim run scenarios/ns-demo.yaml --out results/ns-demo.h5
+	$(BIN)/vivsim plot results/ns-demo.h5 --out results/ns-demo --pdf
+
+# the same cylinder and controller on the wake-oscillator model: seconds
+demo: $(STAMP)
 	$(BIN)/vivsim run scenarios/demo.yaml --out results/demo.h5
-	$(BIN)/vivsim plot results/demo.h5 --out results/demo
+	$(BIN)/vivsim plot results/demo.h5 --out results/demo --pdf
+
+# refresh the packaged copy of scenarios/ (a test requires the two to be identical)
+scenarios:
+	rm -rf vivsim/data/scenarios && mkdir -p vivsim/data/scenarios/wake
+	cp scenarios/*.yaml vivsim/data/scenarios/ && cp scenarios/wake/*.yaml vivsim/data/scenarios/wake/
 
 lint: $(STAMP)
 	$(BIN)/ruff check vivsim tests benchmarks
@@ -36,4 +47,4 @@ report-quick: $(STAMP)
 	$(BIN)/vivsim report --quick --out results/quick
 
 clean:
-	rm -rf $(VENV) .numba_cache .pytest_cache results/*.h5 results/demo
+	rm -rf $(VENV) .numba_cache .pytest_cache results/*.h5 results/demo results/ns-demo

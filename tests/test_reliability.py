@@ -133,10 +133,21 @@ def test_divergence_exits_1_naming_time_step_cfl_and_keeps_partial(runner, write
 def test_second_writer_is_refused_while_a_run_holds_the_lock(runner, write_scenario, tmp_path):
     final = tmp_path / "locked" / "wake-free.h5"
     final.parent.mkdir()
-    lock_path(final).write_text(str(os.getpid()))  # a live process holds it
-    result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out", str(final), "-q"])
-    assert result.exit_code == 1 and "being written by another run" in result.output
-    lock_path(final).write_text("999999999")  # a dead process: a stale lock is taken over
+    # another live process holds the lock (an OS lock, as a run takes it)
+    holder = subprocess.Popen([sys.executable, "-c", (
+        "import sys; from filelock import FileLock; lock = FileLock(sys.argv[1]); "
+        "lock.acquire(); print('held', flush=True); sys.stdin.read()"), str(lock_path(final))],
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out", str(final),
+                                     "-q"])  # fmt: skip
+        assert result.exit_code == 1 and "being written by another run" in result.output
+    finally:
+        holder.kill()
+        holder.wait()
+    # the lock file a dead process left behind (whatever it holds) does not block a run
+    lock_path(final).write_text("999999999")
     result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out", str(final), "-q"])
     assert result.exit_code == 0, result.output
 

@@ -176,3 +176,12 @@ def test_sse_resampled_at_the_papers_time_step():
     assert cost["samples"] == 501  # t = 100, 100.2, ..., 200
     assert cost["sse"] == pytest.approx(501 * 0.01)
     assert cost["mse"] == pytest.approx(0.01) and cost["mae"] == pytest.approx(0.1)
+
+
+def test_every_figure_is_a_300_dpi_png_with_a_pdf_beside_it(report):
+    from PIL import Image
+
+    out = report[0]
+    for stem in FIGURES:
+        assert (out / f"{stem}.pdf").read_bytes()[:4] == b"%PDF", stem
+        assert round(Image.open(out / f"{stem}.png").info["dpi"][0]) == 300, stem

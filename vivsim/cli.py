@@ -166,12 +166,13 @@ def plot(
     out: Optional[Path] = typer.Option(
         None, "--out", help="directory for the figures (default: beside the file, NAME/)"
     ),
+    pdf: bool = typer.Option(False, "--pdf", help="a vector PDF beside each PNG"),
 ):
-    """Figures of one run (PNG 300 dpi and PDF): y(t), x(t), the x-y orbit, Cl/Cd(t), u(t)."""
+    """Figures of one run (PNG, 300 dpi): y(t), x(t), the x-y orbit, Cl/Cd(t), u(t)."""
     with exit_codes():
         from .plotting import plot_result
 
-        for p in plot_result(_result(result), out):
+        for p in plot_result(_result(result), out, pdf=pdf):
             say(f"wrote {p}")
 
 

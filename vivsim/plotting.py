@@ -77,9 +77,9 @@ def _switch_times(res: Result) -> dict[str, float]:
     return marks
 
 
-def plot_result(res: Result, out: Path | None = None) -> list[Path]:
+def plot_result(res: Result, out: Path | None = None, pdf: bool = False) -> list[Path]:
     """The run's figures in `out` (default: beside the file, in a folder named after it),
-    each as PNG (300 dpi) and PDF; returns the PNG paths."""
+    each as PNG (300 dpi), and PDF beside it if `pdf`; returns the paths written."""
     check_plottable(res)
     out = output_directory(Path(out) if out is not None else res.path.with_suffix(""),
                            "the figures need")
@@ -91,7 +91,7 @@ def plot_result(res: Result, out: Path | None = None) -> list[Path]:
     def done(fig, stem, legend=True):
         if legend and marks:
             legend_below(fig)
-        paths.append(save(fig, out / f"{name}_{stem}.png"))
+        paths.extend(_saved(save(fig, out / f"{name}_{stem}.png", pdf=pdf), pdf))
 
     with styled():
         for key, label in (("y", "cross-flow y / D"), ("x", "in-line x / D")):
@@ -100,7 +100,7 @@ def plot_result(res: Result, out: Path | None = None) -> list[Path]:
             mark_switches(ax, marks)
             ax.set(xlabel="t (s)", ylabel=label, title=name)
             done(fig, key)
-        paths.append(_orbit(res, marks, out / f"{name}_orbit.png"))
+        paths.extend(_saved(_orbit(res, marks, out / f"{name}_orbit.png", pdf), pdf))
         fig, axes = figure(3.2, 2, 1, sharex=True)
         axes[0].plot(ts["t"], ts["cl"])
         axes[0].set(ylabel="$C_L$", title=f"{name}: force coefficients")
@@ -118,7 +118,11 @@ def plot_result(res: Result, out: Path | None = None) -> list[Path]:
     return paths
 
 
-def _orbit(res: Result, marks: dict, path: Path) -> Path:
+def _saved(png: Path, pdf: bool) -> list[Path]:
+    return [png, png.with_suffix(".pdf")] if pdf else [png]
+
+
+def _orbit(res: Result, marks: dict, path: Path, pdf: bool) -> Path:
     """x-y orbit over the second half of the free vibration, both axes in D, equal scale."""
     ts = res.timeseries
     free_end = marks.get("controller on", ts["t"][-1])
@@ -130,7 +134,7 @@ def _orbit(res: Result, marks: dict, path: Path) -> Path:
     ax.xaxis.set_major_locator(MaxNLocator(4))
     ax.yaxis.set_major_locator(MaxNLocator(5))
     ax.grid(True)
-    return save(fig, path)
+    return save(fig, path, pdf=pdf)
 
 
 def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0):

@@ -76,13 +76,15 @@ def label_figure(fig, label: str) -> None:
     fig.suptitle(f"{old}\n{text}" if old else text, color="C3")
 
 
-def save(fig, path: Path, label: str = "") -> Path:
-    """`path` (PNG, 300 dpi) and the same name with .pdf (vector); closes the figure."""
+def save(fig, path: Path, label: str = "", pdf: bool = True) -> Path:
+    """`path` (PNG, 300 dpi) and, if `pdf`, the same name with .pdf (vector); closes the
+    figure."""
     path = Path(path)
     label_figure(fig, label)
     try:
         fig.savefig(path.with_suffix(".png"), dpi=DPI)
-        fig.savefig(path.with_suffix(".pdf"))
+        if pdf:
+            fig.savefig(path.with_suffix(".pdf"))
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
     finally:

@@ -1,0 +1,94 @@
+"""Journal-ready figures (vivsim.style): single-column width, text >= 8 pt, legends off the
+data, PNG at 300 dpi with a PDF beside it, for `vivsim plot`, the sweep and the report."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import matplotlib.figure
+import pytest
+from conftest import WAKE_NN
+from PIL import Image
+
+from vivsim import runner, style
+from vivsim.io import Result
+from vivsim.plotting import plot_result
+from vivsim.reference import load_reference
+from vivsim.report import figures, figures_control
+from vivsim.scenario import load_text
+from vivsim.sweep import plot_sweep
+
+
+@pytest.fixture(scope="module")
+def nn(tmp_path_factory):
+    path, _, _ = runner.run(load_text(WAKE_NN), out=tmp_path_factory.mktemp("fig") / "nn.h5")
+    return Result(path)
+
+
+@pytest.fixture
+def checked(monkeypatch):
+    """Check every figure as it is saved; yields the list of checked figure sizes."""
+    seen = []
+    real = matplotlib.figure.Figure.savefig
+
+    def savefig(fig, fname, *args, **kwargs):
+        fig.canvas.draw()
+        assert fig.get_figwidth() <= style.WIDTH + 1e-9
+        for text in fig.findobj(matplotlib.text.Text):
+            if text.get_text().strip() and text.get_visible():
+                assert text.get_fontsize() >= style.FONT, (fname, text.get_text())
+        renderer = fig.canvas.get_renderer()
+        for legend in fig.legends + [ax.get_legend() for ax in fig.axes if ax.get_legend()]:
+            box = legend.get_window_extent(renderer)
+            for ax in fig.axes:
+                if ax.get_label() != "<colorbar>":
+                    assert not box.overlaps(ax.get_window_extent(renderer)), fname
+        seen.append(fig.get_size_inches())
+        return real(fig, fname, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    return seen
+
+
+def _run(res, kind):
+    return SimpleNamespace(result=res, switches={"controller on": 30.0, "uncertainty on": 35.0},
+                           controller_start=30.0, uncertainty_start=35.0, kind=kind)  # fmt: skip
+
+
+def test_plot_writes_styled_png_and_pdf(nn, tmp_path, checked):
+    paths = plot_result(nn, tmp_path, pdf=True)
+    pngs = [p for p in paths if p.suffix == ".png"]
+    assert {p.with_suffix(".pdf") for p in pngs} <= set(paths) and len(pngs) == 5
+    dpi = Image.open(pngs[0]).info["dpi"]
+    assert round(dpi[0]) == style.DPI
+    assert pngs[0].with_suffix(".pdf").read_bytes()[:4] == b"%PDF"
+    assert len(checked) == 10  # PNG and PDF of each
+
+
+def test_report_figures_are_styled(nn, tmp_path, checked):
+    runs = {"nn-composite": _run(nn, "nn-composite"), "smc": _run(nn, "smc")}
+    panels = {"without uncertainty": runs, "with uncertainty": runs}
+    figures_control.nn_vs_smc(panels, tmp_path / "fig6.png", "QUICK MODE: a long label " * 4)
+    figures_control.controlled({"with uncertainty": {"nn-composite": runs["nn-composite"]}},
+                               {"with uncertainty": {"nn-composite": 1e-3}},
+                               tmp_path / "fig5.png")  # fmt: skip
+    figures_control.delta({"nn-composite": runs["nn-composite"]}, tmp_path / "fig4.png")
+    figures.free_response({"free": _run(nn, "free")}, {"free": 0.6}, tmp_path / "fig3.png")
+    for stem in ("fig6", "fig5", "fig4", "fig3"):
+        assert (tmp_path / f"{stem}.pdf").exists() and (tmp_path / f"{stem}.png").exists()
+    assert len(checked) == 8  # PNG and PDF of each
+
+
+def test_sweep_figure_shows_literature_only_at_its_mass_ratio(tmp_path, checked):
+    rows = [{"ur": u, "y_max_over_D": 0.5} for u in (4.0, 5.0, 6.0)]
+    ref = load_reference()
+    for m_star, expect in ((2.0, False), (2.56, True)):
+        base = load_text(WAKE_NN.replace("mass: 1.571, stiffness: 2.48",
+                                         f"mass_ratio: {m_star}, reduced_velocity: 5")).scenario
+        path = plot_sweep(rows, tmp_path / f"s{m_star}.png", base)
+        assert path.with_suffix(".pdf").exists()
+        fig, ax = style.figure(3.0)
+        style.amplitude_response(ax, {"v": ([5.0], [0.5], "ko")}, ref, m_star)
+        labels = ax.get_legend_handles_labels()[1]
+        assert any("literature" in x for x in labels) == expect, m_star
+        style.plt.close(fig)
