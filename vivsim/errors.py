@@ -1,4 +1,4 @@
-"""vivsim's exceptions. The CLI maps them to exit codes (SPEC section 2)."""
+"""vivsim's exceptions. The CLI maps them to exit codes (README 'Failure behaviour')."""
 
 import re
 

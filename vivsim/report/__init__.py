@@ -1,13 +1,14 @@
-"""`vivsim report`: every table and figure of SPEC section 5, from the scenarios, cached.
+"""`vivsim report`: every table and figure of the report, from the scenarios, cached.
 
     build_report(target, quick, jobs, scheduler, scenarios, progress) -> target/REPORT.md
 
 Runs go to `target/runs/` through vivsim.sweep.run_many (worker processes or Dask), which
 reuses a file whose scenario hash and solver version match: a second report with nothing
 changed reruns nothing. Tables are written as Markdown into REPORT.md and as CSV beside it,
-figures as PNG (150 dpi). `quick=True` runs coarse, short versions of the same scenarios
-(vivsim.report.runs); `models='wake'` (or VIVSIM_REPORT_MODEL=wake) swaps every scenario to
-the wake-oscillator model, for tests and for a look at the control part in seconds.
+figures as PNG (300 dpi) with a vector PDF beside each (vivsim.style). `quick=True` runs
+coarse, short versions of the same scenarios (vivsim.report.runs); `models='wake'` (or
+VIVSIM_REPORT_MODEL=wake) swaps every scenario to the wake-oscillator model, for tests and
+for a look at the control part in seconds.
 """
 
 from __future__ import annotations

@@ -119,8 +119,8 @@ def _vorticity(ctx: Context, fixed, free) -> str:
     late = late if len(late) else np.arange(len(times))
     hi, lo = late[np.argmax(y_at[late])], late[np.argmin(y_at[late])]
     panels = [("fixed cylinder", fixed.result, len(fixed.result.field_times) - 1),
-              (f"free cylinder, highest snapshot (y = {y_at[hi]:.2f} D)", res, int(hi)),
-              (f"free cylinder, lowest snapshot (y = {y_at[lo]:.2f} D)", res, int(lo))]
+              (f"free, highest snapshot: cylinder at y = {y_at[hi]:.2f} D", res, int(hi)),
+              (f"free, lowest snapshot: cylinder at y = {y_at[lo]:.2f} D", res, int(lo))]
     path = figures.vorticity(panels, ctx.figure_path("fig3_vorticity"), ctx.mode.label)
     peak = [_wake_peak(r, k) for _, r, k in panels]
     return ctx.figure(path, "Vorticity, fixed against free cylinder", (
