@@ -35,8 +35,7 @@ TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "t
           "table8_timing", "table8_machine", "table9_timestep")  # fmt: skip
 TABLES += ("table10_robustness",) if HAS_BENCHMARK else ()
 FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
-           "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
-           "fig7_controllability")  # fmt: skip
+           "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc")  # fmt: skip
 
 
 def _build(out: Path, progress=None) -> Path:
@@ -123,10 +122,22 @@ def test_table_numbers_are_the_run_files_summaries(report):
                 free = _summary(out, "paper-free" + ("-uncertain" if "unc" in y_key else ""))
                 expected = 100 * (1 - s[key] / free["y_max"])
                 assert float(row[s_key]) == pytest.approx(expected, rel=1e-4)
-    for row in _csv(out, "table3_free"):
+    rows3 = _csv(out, "table3_free")
+    assert [r["run"] for r in rows3].count("paper-free-uncertain") == 2  # before and after
+    for row in rows3:
+        if row["run"] == "paper-free-uncertain":
+            continue  # its two windows are not the summary's window (checked below)
         s = _summary(out, row["run"])
         for key in ("y_max", "x_amplitude", "cd_mean", "cl_amplitude", "strouhal"):
             assert float(row[key]) == pytest.approx(s[key], **close), (row["run"], key)
+    before, after = (r for r in rows3 if r["run"] == "paper-free-uncertain")
+    res = Result(out / "runs" / "paper-free-uncertain.h5")
+    t_unc = load(SCENARIOS / "paper-free-uncertain.yaml").scenario.uncertainty.start
+    t_unc = 35.0 if "QUICK" in (out / "REPORT.md").read_text() else t_unc  # quick mode's time
+    ts = res.timeseries
+    for row, w in ((before, ts["t"] <= t_unc), (after, ts["t"] >= t_unc + 20.0)):
+        assert float(row["y_max"]) <= np.abs(ts["y"][w]).max() * (1 + 1e-5)  # CSV: 6 digits
+        assert float(row["y_max"]) >= 0.5 * np.abs(ts["y"][w]).max()
     for row in _csv(out, "table6_cost"):
         if row["run"]:
             s = _summary(out, row["run"])

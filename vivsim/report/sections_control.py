@@ -307,12 +307,9 @@ def section7(ctx: Context) -> str:
         f"det M recorded along each run matches the analytic -(b + Delta2)^2 to "
         f"{fmt(worst)} 1/kg^2 and never reaches zero, so the y axis stays controllable; the "
         f"paper's 20 % actuator loss (Delta2 = -0.2 b) shrinks |det M| by 36 %, and only "
-        f"Delta2 = -b (no actuator) would make M singular."
+        f"Delta2 = -b (no actuator) would make M singular. det M steps from -b^2 to "
+        f"-(b + Delta2)^2 when the uncertainty switches on and is constant otherwise: the "
+        f"Lie-bracket condition depends on neither the state nor the lift."
     )
     out.append(ctx.table(t, caption))
-    path = figs.controllability(runs, theory, ctx.figure_path("fig7_controllability"),
-                                ctx.mode.label)
-    out.append(ctx.figure(path, "det M along the controlled runs", (
-        "det M steps from -b^2 to -(0.8 b)^2 when the uncertainty switches on and is constant "
-        "otherwise: the Lie-bracket condition does not depend on the state or the lift.")))
     return "\n".join(out)

@@ -7,10 +7,32 @@ import math
 
 import numpy as np
 
+from ..analysis import free_vibration_metrics
 from . import figures
 from .context import Context
 from .metrics import frequency_ratio_xy, percent_difference
+from .sections_control import DECISIVE
 from .tables import Table, fmt, pct
+
+#: a metric window shorter than this many periods of y (or C_L) is flagged as too short
+MIN_PERIODS = 10
+#: the uncertain free run's 'after' window starts this long after the uncertainty
+SETTLE = 20.0
+
+
+def window_metrics(run, start: float, end: float) -> dict:
+    """Free-vibration metrics of `run` over [start, end] (vivsim.analysis definitions, the
+    saturation test applied inside the window) and a flag if it holds < MIN_PERIODS."""
+    ts = {k: v[(run.result.timeseries["t"] >= start - 1e-9)
+               & (run.result.timeseries["t"] <= end + 1e-9)]
+          for k, v in run.result.timeseries.items()}  # fmt: skip
+    derived = json.loads(run.result.attrs.get("derived", "{}"))
+    m = free_vibration_metrics(ts, float(derived.get("natural_frequency", 0.0)), end)
+    f = m["strouhal"]  # the dominant C_L frequency (Hz, = f D / U)
+    span = end - m["saturation_time"]
+    m["short"] = not (math.isfinite(f) and f * span >= MIN_PERIODS)
+    m["window"] = (m["saturation_time"], end)
+    return m
 
 
 def section3(ctx: Context) -> str:
@@ -22,20 +44,28 @@ def section3(ctx: Context) -> str:
                                             ctx.plan.paper["free-uncertain"])])
     paper = ctx.ref["paper"]["suppression"]["free"]
     t = Table("table3_free", "Free vibration of the paper's cylinder (Ur = 5, m* = 2.0)",
-              {"run": "run", "y_max": "y_max/D", "paper_y_max": "paper y_max/D",
-               "x_amplitude": "x'/D", "f_ratio": "f_y/f_n", "cd_mean": "mean C_D",
-               "cl_amplitude": "C_L amplitude", "strouhal": "St (of C_L)",
-               "saturation_time": "saturated from (s)"})  # fmt: skip
-    rows = [(fixed, math.nan), (free, paper["y_max"]), (unc, paper["y_max_uncertain"])]
-    for run, ref_y in rows:
-        if run is None:
-            continue
-        t.add(run=run.name, y_max=run.value("y_max"), paper_y_max=ref_y,
-              x_amplitude=run.value("x_amplitude"), f_ratio=run.value("f_y/f_n"),
-              cd_mean=run.value("cd_mean"),
-              cl_amplitude=run.value("cl_amplitude"), strouhal=run.value("strouhal"),
-              saturation_time=run.value("saturation_time"))  # fmt: skip
-    y0, y1 = free.value("y_max"), unc.value("y_max")
+              {"run": "run", "window": "window (s)", "y_max": "y_max/D",
+               "paper_y_max": "paper y_max/D", "x_amplitude": "x'/D", "f_ratio": "f_y/f_n",
+               "cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude",
+               "strouhal": "St (fixed) or dominant C_L frequency f D/U (moving)",
+               "note": "note"})  # fmt: skip
+    t_unc, u_end = unc.uncertainty_start, unc.result.timeseries["t"][-1]
+    rows = []
+    if fixed is not None:
+        rows.append((fixed, math.nan, 0.0, fixed.result.timeseries["t"][-1]))
+    rows += [(free, paper["y_max"], 0.0, free.result.timeseries["t"][-1]),
+             (unc, math.nan, 0.0, t_unc), (unc, paper["y_max_uncertain"], t_unc + SETTLE, u_end)]
+    after = None
+    for run, ref_y, start, end in rows:
+        m = window_metrics(run, start, end)
+        if run is unc and start > 0:
+            after = m
+        note = f"window < {MIN_PERIODS} periods: indicative only" if m["short"] else ""
+        t.add(run=run.name, window=f"{m['window'][0]:.0f}-{m['window'][1]:.0f}", y_max=m["y_max"],
+              paper_y_max=ref_y, x_amplitude=m["x_amplitude"], f_ratio=m["f_y/f_n"],
+              cd_mean=m["cd_mean"], cl_amplitude=m["cl_amplitude"], strouhal=m["strouhal"],
+              note=note)  # fmt: skip
+    y0, y1 = free.value("y_max"), (after or {}).get("y_max", unc.value("y_max"))
     ours_up = percent_difference(y1, y0)
     paper_up = percent_difference(paper["y_max_uncertain"], paper["y_max"])
     drag = ""
@@ -47,7 +77,9 @@ def section3(ctx: Context) -> str:
     caption = (
         f"Free vibration gives y_max/D = {fmt(y0)} ({pct(percent_difference(y0, paper['y_max']))}"
         f" from the paper's {paper['y_max']}); with the uncertainty on at "
-        f"{unc.uncertainty_start:g} s, {fmt(y1)} "
+        f"{unc.uncertainty_start:g} s, {fmt(y1)} over its own window from "
+        f"{unc.uncertainty_start + SETTLE:g} s (the rows split the uncertain run before and after "
+        f"the uncertainty, so no metric mixes the two regimes) "
         f"({pct(percent_difference(y1, paper['y_max_uncertain']))} from the paper's "
         f"{paper['y_max_uncertain']}). The uncertainty changes y_max by {pct(ours_up)} in vivsim "
         f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{drag}"
@@ -73,8 +105,9 @@ def section3(ctx: Context) -> str:
     eight = "a figure-eight" if math.isfinite(ratio) and abs(ratio - 2) < 0.2 else "no clean eight"
     out.append(ctx.figure(path, "x-y orbit", (
         f"f_x / f_y = {fmt(ratio)} over the saturated window gives {eight} (the paper's orbit is "
-        f"a figure-eight: the drag fluctuates at twice the lift frequency); with uncertainty the "
-        f"disturbance at 0.25 Hz smears the orbit.")))
+        f"a figure-eight: the drag fluctuates at twice the lift frequency); the uncertain run "
+        f"also carries the disturbance at "
+        f"{unc.scenario.uncertainty.disturbance.angular_frequency / (2 * math.pi):.3g} Hz.")))
     path = figures.forces({k: r for k, r in (("fixed", fixed), ("free", free),
                                              ("free-uncertain", unc)) if r is not None},
                           ctx.figure_path("fig3_forces"), ctx.mode.label)  # fmt: skip
@@ -82,9 +115,13 @@ def section3(ctx: Context) -> str:
     if fixed is not None:
         cl_text = (f"The C_L amplitude goes from {fmt(fixed.value('cl_amplitude'))} (fixed) to "
                    f"{fmt(free.value('cl_amplitude'))} (free): ")
-        cl_text += ("the moving cylinder sheds stronger vortices, as in the paper's figure "
-                    "'fixvsfree'." if free.value("cl_amplitude") > fixed.value("cl_amplitude")
-                    else "unlike the paper, where the free case has the larger lift.")
+        a, b = free.value("cl_amplitude"), fixed.value("cl_amplitude")
+        if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
+            cl_text += (f"about the same (within {100 * DECISIVE:g} %; the paper's figure "
+                        "'fixvsfree' shows a larger lift on the free cylinder).")
+        else:
+            cl_text += ("larger on the free cylinder, as in the paper's figure 'fixvsfree'."
+                        if a > b else "larger on the fixed cylinder, unlike the paper.")
     out.append(ctx.figure(path, "Lift and drag coefficients, fixed and free", cl_text))
     out.append(_vorticity(ctx, fixed, free))
     return "\n".join(out)
