@@ -112,24 +112,4 @@ def nn_vs_smc(panels: dict[str, dict], path: Path, label: str = "") -> Path:
 
 
 @styled()
-def controllability(runs: dict[str, object], theory: dict[str, float], path: Path,
-                    label: str = "") -> Path:
-    """det M along each controlled run with the analytic -(b + Delta2)^2 levels."""
-    fig, ax = figure(3.4)
-    marks = {}
-    for k, (name, run) in enumerate(runs.items()):
-        ts = run.result.timeseries
-        ls = "--" if run.uncertainty_start is not None else "-"
-        # widths shrink run by run so that coinciding curves all stay visible
-        ax.plot(ts["t"], ts["controllability_det"], lw=2.4 - 0.3 * k, ls=ls, color=f"C{k}",
-                label=name)  # fmt: skip
-        marks.update(run.switches)
-    for text, level in theory.items():
-        ax.axhline(level, color="0.5", lw=0.6, ls=":")
-        ax.annotate(text, (0.01, level), xycoords=("axes fraction", "data"),
-                    xytext=(0, 3), textcoords="offset points")  # fmt: skip
-    mark_switches(ax, marks)
-    ax.set(xlabel="t (s)", ylabel="det M (1/kg$^2$)", title="det M = -(b + $\\Delta_2$)$^2$")
-    ax.grid(True)
-    legend_below(fig, ncols=2)
-    return save(fig, path, label)
+
