@@ -109,7 +109,3 @@ def nn_vs_smc(panels: dict[str, dict], path: Path, label: str = "") -> Path:
     axes[-1].set(xlabel="t (s)")
     legend_below(fig, axes, ncols=2)
     return save(fig, path, label)
-
-
-@styled()
-
