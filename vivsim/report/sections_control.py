@@ -8,7 +8,6 @@ import math
 import numpy as np
 
 from ..analysis import window
-from ..control.controllability import controllability_det
 from . import figures_control as figs
 from .context import Context
 from .metrics import (
@@ -25,6 +24,13 @@ NN = ("nn-simple", "nn-composite")
 METHODS = {"free": "free vibration", "nn-simple": "simple learning",
            "nn-composite": "composite learning", "smc": "sliding-mode control"}  # fmt: skip
 COST = ("sse", "mse", "rmse", "mae")
+
+
+def controllability_det(b: float, actuator_fraction: float = 0.0) -> float:
+    """det M = -(b (1 + actuator_fraction))^2, the closed form that
+    vivsim.control.controllability derives with sympy (tests/test_control_units.py checks
+    the two agree), so the report does not need sympy."""
+    return -((b * (1.0 + actuator_fraction)) ** 2)
 #: a comparison between two methods is worded as one being better only when their values
 #: differ by more than this fraction (otherwise: 'about the same')
 DECISIVE = 0.10
