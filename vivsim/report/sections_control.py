@@ -8,7 +8,6 @@ import math
 import numpy as np
 
 from ..analysis import window
-from ..control.controllability import controllability_det
 from . import figures_control as figs
 from .context import Context
 from .metrics import (
@@ -25,6 +24,13 @@ NN = ("nn-simple", "nn-composite")
 METHODS = {"free": "free vibration", "nn-simple": "simple learning",
            "nn-composite": "composite learning", "smc": "sliding-mode control"}  # fmt: skip
 COST = ("sse", "mse", "rmse", "mae")
+
+
+def controllability_det(b: float, actuator_fraction: float = 0.0) -> float:
+    """det M = -(b (1 + actuator_fraction))^2, the closed form that
+    vivsim.control.controllability derives with sympy (tests/test_control_units.py checks
+    the two agree), so the report does not need sympy."""
+    return -((b * (1.0 + actuator_fraction)) ** 2)
 #: a comparison between two methods is worded as one being better only when their values
 #: differ by more than this fraction (otherwise: 'about the same')
 DECISIVE = 0.10
@@ -307,12 +313,9 @@ def section7(ctx: Context) -> str:
         f"det M recorded along each run matches the analytic -(b + Delta2)^2 to "
         f"{fmt(worst)} 1/kg^2 and never reaches zero, so the y axis stays controllable; the "
         f"paper's 20 % actuator loss (Delta2 = -0.2 b) shrinks |det M| by 36 %, and only "
-        f"Delta2 = -b (no actuator) would make M singular."
+        f"Delta2 = -b (no actuator) would make M singular. det M steps from -b^2 to "
+        f"-(b + Delta2)^2 when the uncertainty switches on and is constant otherwise: the "
+        f"Lie-bracket condition depends on neither the state nor the lift."
     )
     out.append(ctx.table(t, caption))
-    path = figs.controllability(runs, theory, ctx.figure_path("fig7_controllability"),
-                                ctx.mode.label)
-    out.append(ctx.figure(path, "det M along the controlled runs", (
-        "det M steps from -b^2 to -(0.8 b)^2 when the uncertainty switches on and is constant "
-        "otherwise: the Lie-bracket condition does not depend on the state or the lift.")))
     return "\n".join(out)
