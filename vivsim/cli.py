@@ -249,6 +249,9 @@ def report(
     model: Optional[str] = typer.Option(
         None, "--model", help="'wake': swap every scenario to the wake-oscillator model"
     ),
+    ur: Optional[str] = typer.Option(
+        None, "--ur", help="the validation sweep's Ur, START:STOP[:STEP] (default 3:9:0.5)"
+    ),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar or lines"),
 ):
     """Regenerate REPORT.md with every table and figure (PNG and PDF), rerunning only the
@@ -260,10 +263,13 @@ def report(
         if model not in (None, "wake"):
             raise ScenarioError(f"--model: '{model}' is not allowed: only 'wake'")
         target = out if out is not None else Path("results/quick" if quick else "results")
+        from .sweep import parse_range
+
+        urs = parse_range(ur, default_step=1.0) if ur is not None else None
         with count_progress("report", "run batches", 1, quiet) as bar:
             path = build_report(
                 target, quick=quick, jobs=jobs, scheduler=scheduler, scenarios=scenarios,
-                progress=bar, models=model,
+                progress=bar, models=model, urs=urs,
             )  # fmt: skip
         say(f"wrote {path}")
 
