@@ -66,7 +66,7 @@ def run_vivsim(end: float, n_theta: int, n_r: int) -> dict:
         model.advance(n * dt, dt, BodyMotion())
     wall = (time.perf_counter() - t1) * steps / max(steps - 1, 1)
     return {"startup_s": startup, "wall_s": wall, "wall_per_sim_s": wall / end,
-            "cells": model.g.cells, "dt": dt}
+            "cells": model.mesh.cells, "dt": dt}
 
 
 def main(argv=None) -> int:

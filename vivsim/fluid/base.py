@@ -53,7 +53,9 @@ class FluidForces:
 
 @runtime_checkable
 class FluidModel(Protocol):
-    """What the time loop needs from a fluid model."""
+    """What the time loop needs from a fluid model: every phase it calls, in the order of
+    a step (vivsim.simulation.Simulation.step). `FluidModelBase` gives the optional
+    phases (set_time_step, initial_force, correct, fields, grid) no-op defaults."""
 
     #: short name written to the output file ("wake-oscillator", "navier-stokes")
     name: str
@@ -82,3 +84,34 @@ class FluidModel(Protocol):
 
     def settings(self) -> dict[str, float | int | str]:
         """Resolved model settings written to the output file's root attributes."""
+
+    def set_time_step(self, dt: float) -> None:
+        """Fix the run's dt before the first step (factor operators that depend on it)."""
+
+    def initial_force(self, body: BodyMotion) -> FluidForces | None:
+        """The force at t = 0 for the initial body state, where the model knows it (a
+        reduced model does; a CFD impulsive start does not: None)."""
+
+    def correct(self, body: BodyMotion) -> None:
+        """Take the body's true end-of-step motion in place of the one `advance` assumed."""
+
+
+class FluidModelBase:
+    """No-op defaults of the optional phases of `FluidModel`; models inherit them."""
+
+    name = "fluid"
+
+    def set_time_step(self, dt: float) -> None:
+        return None
+
+    def initial_force(self, body: BodyMotion) -> FluidForces | None:
+        return None
+
+    def correct(self, body: BodyMotion) -> None:
+        return None
+
+    def fields(self) -> dict[str, np.ndarray] | None:
+        return None
+
+    def grid(self) -> dict[str, np.ndarray] | None:
+        return None

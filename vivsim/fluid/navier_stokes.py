@@ -29,12 +29,13 @@ computed once per dt with the same direct solvers.
 
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
 
 from vivsim.errors import DivergenceError
-from vivsim.fluid.base import BodyMotion, FluidForces
+from vivsim.fluid.base import BodyMotion, FluidForces, FluidModelBase
 from vivsim.fluid.forces import wall_force
 from vivsim.fluid.grid import PolarGrid
 from vivsim.fluid.ns_convection import (
@@ -44,29 +45,28 @@ from vivsim.fluid.ns_convection import (
     project,
     vorticity_centres,
 )
+from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID re-exported
+    CFL_LIMIT,
+    CONVECTION_SCHEMES,
+    DEFAULT_CFL,
+    DEFAULT_GRID,
+    DEVELOPED_WALL_SPEED,
+    MIN_GRID,
+    developed_time_step,
+    smallest_cell,
+)
 from vivsim.fluid.ns_predictor import predictor_rhs_ur, predictor_rhs_ut
 from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
 
-#: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
-DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
-#: coarsest grid the solver runs on at all (QUICK stencils, FFT); not accurate
-MIN_GRID = dict(n_theta=16, n_r=8, r_outer=1.0)
-#: a run is stopped above this CFL (AB2 + QUICK: ~1.1 survives the start, 1.4 does not)
-CFL_LIMIT = 1.2
-#: peak wall-adjacent speed of developed shedding / U, sets the default dt
-DEVELOPED_WALL_SPEED = 1.25
-DEFAULT_CFL = 0.5
-CONVECTION_SCHEMES = ("quick", "central")
 
-
-class NavierStokes:
+class NavierStokes(FluidModelBase):
     """Polar-grid Navier-Stokes model of the fixed or moving cylinder (D = U = rho = 1)."""
 
     name = "navier-stokes"
 
     def __init__(self, reynolds: float, n_theta: int = DEFAULT_GRID["n_theta"],
                  n_r: int = DEFAULT_GRID["n_r"], r_outer: float = DEFAULT_GRID["r_outer"],
-                 cfl: float = DEFAULT_CFL, convection: str = "quick",
+                 cfl: float = DEFAULT_CFL, convection: str = CONVECTION_SCHEMES[0],
                  wall_spacing: float | None = None, perturbation: float = 0.05,
                  freestream: float = 1.0):
         if not reynolds > 0:
@@ -83,12 +83,13 @@ class NavierStokes:
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
         self.cfl_target, self.convection = float(cfl), convection
         self.perturbation, self.freestream = float(perturbation), float(freestream)
-        self.g = g = PolarGrid(n_theta, n_r, r_outer, wall_spacing)
-        self._cos_c, self._sin_c = np.cos(g.theta_c), np.sin(g.theta_c)
-        self._cos_f, self._sin_f = np.cos(g.theta_f), np.sin(g.theta_f)
-        self._poisson = FourierTridiagonalSolver(*poisson_coefficients(g), n_theta, singular=True)
-        self._lap_r = _laplacian_ur(g)
-        self._lap_t = _laplacian_ut(g)
+        self.mesh = mesh = PolarGrid(n_theta, n_r, r_outer, wall_spacing)
+        self._cos_c, self._sin_c = np.cos(mesh.theta_c), np.sin(mesh.theta_c)
+        self._cos_f, self._sin_f = np.cos(mesh.theta_f), np.sin(mesh.theta_f)
+        self._poisson = FourierTridiagonalSolver(*poisson_coefficients(mesh), n_theta,
+                                                 singular=True)
+        self._lap_r = _laplacian_ur(mesh)
+        self._lap_t = _laplacian_ut(mesh)
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
         self._init_fields()
@@ -100,15 +101,16 @@ class NavierStokes:
         The circulation u_th = -eps U R / r is discretely divergence-free; its lift pushes
         the wake off the symmetric state, and the no-slip wall removes it within a few D/U.
         """
-        g, u, rr = self.g, self.freestream, 0.5**2
-        r_f, r_c = g.r_f[:, None], g.r_c[:, None]
+        mesh, u, rr = self.mesh, self.freestream, 0.5**2
+        r_f, r_c = mesh.r_f[:, None], mesh.r_c[:, None]
         self.ur = u * (1.0 - rr / r_f**2) * self._cos_c[None, :]
         self.ut = -u * (1.0 + rr / r_c**2) * self._sin_f[None, :]
         self.ut -= self.perturbation * u * 0.5 / r_c
-        self.p = 0.5 * u * u * (2.0 * rr / r_c**2 * np.cos(2 * g.theta_c)[None, :] - rr**2 / r_c**4)
-        self.ut_wall = np.zeros(g.n_theta)
-        self.ut_outer = -u * (1.0 + rr / g.r_outer**2) * self._sin_f
-        self.ut_outer -= self.perturbation * u * 0.5 / g.r_outer
+        cos2 = np.cos(2 * mesh.theta_c)[None, :]
+        self.p = 0.5 * u * u * (2.0 * rr / r_c**2 * cos2 - rr**2 / r_c**4)
+        self.ut_wall = np.zeros(mesh.n_theta)
+        self.ut_outer = -u * (1.0 + rr / mesh.r_outer**2) * self._sin_f
+        self.ut_outer -= self.perturbation * u * 0.5 / mesh.r_outer
         self.hr_prev = np.zeros_like(self.ur)
         self.ht_prev = np.zeros_like(self.ut)
         self.dt_prev = 0.0  # 0: no previous step, the first step uses forward Euler
@@ -122,7 +124,7 @@ class NavierStokes:
         """Crank-Nicolson viscous operators I - dt nu/2 L, factored once per dt."""
         if dt not in self._implicit:
             a = 0.5 * dt * self.nu
-            n = self.g.n_theta
+            n = self.mesh.n_theta
             self._implicit[dt] = tuple(
                 FourierTridiagonalSolver(-a * lo, 1.0 - a * mid, -a * hi, -a * eth, n)
                 for lo, mid, hi, eth in (self._lap_r, self._lap_t))
@@ -142,14 +144,13 @@ class NavierStokes:
         developed flow (1.1 at the start) and blew up at 0.9; a body oscillating at 0.7 U
         raises the developed CFL of target 0.5 to ~0.7. CFL_LIMIT stops a run at 1.2.
         """
-        g = self.g
-        cell = np.minimum(g.dr, g.r_c * g.dtheta).min()  # r dtheta at the wall by default
-        developed = DEVELOPED_WALL_SPEED * abs(self.freestream) / cell
-        rate = 0.0
-        if self.step_count > 0:  # the initial field is the artificial impulsive start
-            zero = np.zeros(g.n_theta)
-            rate = max_cfl_rate(self.ur, self.ut, zero, zero, g.dr, g.r_c, g.dtheta)
-        return self.cfl_target / max(rate, developed, 1e-12)
+        mesh = self.mesh
+        developed = developed_time_step(smallest_cell(mesh), self.cfl_target, self.freestream)
+        if self.step_count == 0:  # the initial field is the artificial impulsive start
+            return developed
+        zero = np.zeros(mesh.n_theta)
+        rate = max_cfl_rate(self.ur, self.ut, zero, zero, mesh.dr, mesh.r_c, mesh.dtheta)
+        return min(developed, self.cfl_target / max(rate, 1e-12))
 
     def set_time_step(self, dt: float) -> None:
         """Fix the run's dt: factors the viscous operators and the added-mass response, and
@@ -218,21 +219,22 @@ class NavierStokes:
 
     def fields(self) -> dict[str, np.ndarray]:
         """Vorticity and pressure (reference: the upstream far field) at cell centres."""
-        g = self.g
-        w = vorticity_centres(self.ur, self.ut, self.ut_wall, self.ut_outer, g.r_f, g.r_c,
-                              g.delta, g.dtheta, np.empty_like(self.p))
+        mesh = self.mesh
+        w = vorticity_centres(self.ur, self.ut, self.ut_wall, self.ut_outer, mesh.r_f, mesh.r_c,
+                              mesh.delta, mesh.dtheta, np.empty_like(self.p))
         p_ref = self.p[-1, self._cos_c < 0].mean()
         return {"vorticity": w.T.copy(), "pressure": (self.p - p_ref).T.copy()}
 
     def grid(self) -> dict[str, np.ndarray]:
-        return {"r": self.g.r_c.copy(), "theta": self.g.theta_c.copy()}
+        return {"r": self.mesh.r_c.copy(), "theta": self.mesh.theta_c.copy()}
 
     def settings(self) -> dict[str, float | int | str]:
-        g = self.g
+        mesh = self.mesh
         return {"fluid_model": self.name, "formulation": "absolute velocity, body-fixed mesh",
-                "reynolds": self.reynolds, "n_theta": g.n_theta, "n_r": g.n_r,
-                "r_outer": g.r_outer, "cells": g.cells, "wall_spacing": g.wall_spacing,
-                "wall_aspect_ratio": g.aspect_ratio_wall(), "dt": self.last_dt or self.stable_dt(),
+                "reynolds": self.reynolds, "n_theta": mesh.n_theta, "n_r": mesh.n_r,
+                "r_outer": mesh.r_outer, "cells": mesh.cells, "wall_spacing": mesh.wall_spacing,
+                "wall_aspect_ratio": mesh.aspect_ratio_wall(),
+                "dt": self.last_dt or self.stable_dt(),
                 "cfl_target": self.cfl_target, "cfl_limit": CFL_LIMIT,
                 "convection": self.convection, "time_scheme": "AB2 / Crank-Nicolson projection",
                 "perturbation": self.perturbation}
@@ -240,11 +242,11 @@ class NavierStokes:
     # ------------------------------------------------------------------ the step
     def _outer_boundary(self, dt: float):
         """Free stream upstream; convective outflow downstream, flux-corrected."""
-        g, u = self.g, self.freestream
+        mesh, u = self.mesh, self.freestream
         uc_c = np.maximum(u * self._cos_c, 0.0)
         uc_f = np.maximum(u * self._cos_f, 0.0)
-        ur_b = self.ur[-1] - dt * uc_c * (self.ur[-1] - self.ur[-2]) / g.dr[-1]
-        ut_b = self.ut_outer - dt * uc_f * (self.ut_outer - self.ut[-1]) / g.delta[-1]
+        ur_b = self.ur[-1] - dt * uc_c * (self.ur[-1] - self.ur[-2]) / mesh.dr[-1]
+        ut_b = self.ut_outer - dt * uc_f * (self.ut_outer - self.ut[-1]) / mesh.delta[-1]
         inflow_c, inflow_f = self._cos_c <= 0.0, self._cos_f <= 0.0
         ur_b[inflow_c] = u * self._cos_c[inflow_c]
         ut_b[inflow_f] = -u * self._sin_f[inflow_f]
@@ -256,36 +258,39 @@ class NavierStokes:
         (vx, vy): mesh (body) velocity at t_n, which advects; wall_ur/outer_ur at theta_c,
         wall_ut/outer_ut at theta_f. Flexible boundaries serve the annulus tests.
         """
-        g, nu = self.g, self.nu
+        mesh, nu = self.mesh, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
         vt_c = -vx * self._sin_c + vy * self._cos_c
         vt_f = -vx * self._sin_f + vy * self._cos_f
-        cfl = dt * max_cfl_rate(self.ur, self.ut, vr_c, vt_c, g.dr, g.r_c, g.dtheta)
+        cfl = dt * max_cfl_rate(self.ur, self.ut, vr_c, vt_c, mesh.dr, mesh.r_c, mesh.dtheta)
         hr, ht = np.zeros_like(self.ur), np.empty_like(self.ut)  # rows 0, n_r of hr stay 0
-        explicit_terms(self.ur, self.ut, self.ut_wall, self.ut_outer, vr_c, vt_c, vt_f,
-                       g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta, nu,
-                       self.convection == "quick", hr, ht)
+        geometry = (mesh.r_f, mesh.r_c, mesh.r_m, mesh.dr, mesh.delta, mesh.dtheta)
+        explicit_terms(self.ur, self.ut, (self.ut_wall, self.ut_outer), (vr_c, vt_c, vt_f),
+                       geometry, nu, self.convection == "quick", hr, ht)
         c1, c2 = 1.0, 0.0  # first step: forward Euler
         if self.dt_prev > 0.0:  # variable-step Adams-Bashforth 2
             c2 = 0.5 * dt / self.dt_prev
             c1 = 1.0 + c2
         solve_r, solve_t = self._implicit_solvers(dt)
         a = 0.5 * dt * nu
-        outer_ur = _flux_balanced(outer_ur, wall_ur, g)
+        outer_ur = _flux_balanced(outer_ur, wall_ur, mesh)
         wall_ut, outer_ut = np.asarray(wall_ut, dtype=float), np.asarray(outer_ut, dtype=float)
         rhs = predictor_rhs_ur(self.ur, hr, self.hr_prev, self.p, c1, c2, dt, a, *self._lap_r,
-                               g.delta, wall_ur, outer_ur, np.empty((g.n_r - 1, g.n_theta)))
+                               mesh.delta, wall_ur, outer_ur,
+                               np.empty((mesh.n_r - 1, mesh.n_theta)))
         ur_new = np.empty_like(self.ur)
         ur_new[1:-1] = solve_r.solve(rhs)
         ur_new[0], ur_new[-1] = wall_ur, outer_ur
         rhs = predictor_rhs_ut(self.ut, ht, self.ht_prev, self.p, c1, c2, dt, a, *self._lap_t,
-                               g.r_c, g.dtheta, self.ut_wall, self.ut_outer, wall_ut, outer_ut,
+                               mesh.r_c, mesh.dtheta, self.ut_wall, self.ut_outer, wall_ut,
+                               outer_ut,
                                np.empty_like(self.ut))
         ut_new = solve_t.solve(rhs)
         # projection
-        div = divergence(ur_new, ut_new, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(self.p))
+        div = divergence(ur_new, ut_new, mesh.r_f, mesh.r_c, mesh.dr, mesh.dtheta,
+                         np.empty_like(self.p))
         phi = self._poisson.solve(div / dt)
-        project(ur_new, ut_new, phi, g.delta, g.r_c, g.dtheta, dt)
+        project(ur_new, ut_new, phi, mesh.delta, mesh.r_c, mesh.dtheta, dt)
         self.ur, self.ut, self.p = ur_new, ut_new, self.p + phi
         self.ut_wall, self.ut_outer = wall_ut.copy(), outer_ut.copy()
         self.hr_prev, self.ht_prev, self.dt_prev = hr, ht, dt
@@ -302,17 +307,12 @@ class NavierStokes:
                                   t=t, step=self.step_count, cfl=cfl)
 
     # ------------------------------------------------------------------ forces
-    def force(self, vx: float, vy: float) -> tuple[float, float]:
-        """Inertial-frame force (fx drag, fy lift) of the current field, wall velocity (vx, vy)."""
-        fx, fy, _, _ = self.force_parts(vx, vy)
-        return fx, fy
-
     def force_parts(self, vx: float, vy: float):
         """(fx, fy, fx_viscous, fy_viscous): total force and its viscous part."""
-        g = self.g
+        mesh = self.mesh
         vt_f = -vx * self._sin_f + vy * self._cos_f
-        px, py, sx, sy = wall_force(self.p, self.ut, vt_f, g.r_c, g.r_f[0], g.theta_c,
-                                    g.theta_f, g.dtheta, self.nu)
+        px, py, sx, sy = wall_force(self.p, self.ut, vt_f, mesh.r_c, mesh.r_f[0], mesh.theta_c,
+                                    mesh.theta_f, mesh.dtheta, self.nu)
         return px + sx, py + sy, sx, sy
 
     def _unit_responses(self, dt: float) -> tuple[dict, dict]:
@@ -337,62 +337,62 @@ class NavierStokes:
         return self._added_mass[dt]
 
 
-def _flux_balanced(outer_ur, wall_ur, g):
+def _flux_balanced(outer_ur, wall_ur, mesh):
     """Shift the outflow normal velocities so that the net volume flux is zero."""
     outer_ur = np.array(outer_ur, dtype=float)
-    out = np.cos(g.theta_c) > 0.0
-    net = g.r_f[-1] * outer_ur.sum() - g.r_f[0] * np.sum(wall_ur)
+    out = np.cos(mesh.theta_c) > 0.0
+    net = mesh.r_f[-1] * outer_ur.sum() - mesh.r_f[0] * np.sum(wall_ur)
     if out.any() and abs(net) > 0.0:
-        outer_ur[out] -= net / (g.r_f[-1] * out.sum())
+        outer_ur[out] -= net / (mesh.r_f[-1] * out.sum())
     return outer_ur
 
 
-def _laplacian_ur(g: PolarGrid):
+def _laplacian_ur(mesh: PolarGrid):
     """Separable part of (lap u)_r = lap u_r - u_r/r^2 on the interior radial faces."""
-    j = np.arange(1, g.n_r)
-    lo = g.r_c[j - 1] / (g.r_m[j] * g.delta[j] * g.dr[j - 1])
-    hi = g.r_c[j] / (g.r_m[j] * g.delta[j] * g.dr[j])
-    mid = -(lo + hi) - 1.0 / g.r_f[j] ** 2
-    return lo, mid, hi, 1.0 / (g.r_f[j] * g.dtheta) ** 2
+    j = np.arange(1, mesh.n_r)
+    lo = mesh.r_c[j - 1] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j - 1])
+    hi = mesh.r_c[j] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j])
+    mid = -(lo + hi) - 1.0 / mesh.r_f[j] ** 2
+    return lo, mid, hi, 1.0 / (mesh.r_f[j] * mesh.dtheta) ** 2
 
 
-def _laplacian_ut(g: PolarGrid):
+def _laplacian_ut(mesh: PolarGrid):
     """Separable part of (lap u)_th = lap u_th - u_th/r^2; the end rows reach the boundary."""
-    lo = g.r_f[:-1] / (g.r_c * g.dr * g.delta[:-1])
-    hi = g.r_f[1:] / (g.r_c * g.dr * g.delta[1:])
-    mid = -(lo + hi) - 1.0 / g.r_c**2
-    return lo, mid, hi, 1.0 / (g.r_c * g.dtheta) ** 2
+    lo = mesh.r_f[:-1] / (mesh.r_c * mesh.dr * mesh.delta[:-1])
+    hi = mesh.r_f[1:] / (mesh.r_c * mesh.dr * mesh.delta[1:])
+    mid = -(lo + hi) - 1.0 / mesh.r_c**2
+    return lo, mid, hi, 1.0 / (mesh.r_c * mesh.dtheta) ** 2
+
+
+def _unit_wall_step(model: NavierStokes, dt: float, vx: float, vy: float) -> NavierStokes:
+    """A copy of `model` after one step from rest (all fields zero) to the wall velocity
+    (vx, vy) at t + dt, all else zero: the step's linear part in V^(n+1)."""
+    probe = copy.copy(model)  # shares the grid and operators, read-only
+    probe._implicit = dict(model._implicit)  # its own caches: a probe never writes the model's
+    probe._responses, probe._added_mass = {}, {}
+    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
+        setattr(probe, key, np.zeros_like(getattr(model, key)))
+    probe.dt_prev = 0.0
+    mesh = model.mesh
+    zero = np.zeros(mesh.n_theta)
+    wall_ur = vx * np.cos(mesh.theta_c) + vy * np.sin(mesh.theta_c)
+    wall_ut = -vx * np.sin(mesh.theta_f) + vy * np.cos(mesh.theta_f)
+    probe.step_with_boundary(dt, 0.0, 0.0, wall_ur, wall_ut, zero, zero)
+    return probe
 
 
 def _unit_wall_response(model: NavierStokes, dt: float) -> float:
     """-F_x dt of a step from rest to wall velocity (1, 0) at t + dt, i.e. a_x = 1/dt."""
-    g = model.g
-    probe = object.__new__(NavierStokes)
-    probe.__dict__.update(model.__dict__)
-    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
-        setattr(probe, key, np.zeros_like(getattr(model, key)))
-    probe.dt_prev = 0.0
-    zero = np.zeros(g.n_theta)
-    probe.step_with_boundary(dt, 0.0, 0.0, np.cos(g.theta_c), -np.sin(g.theta_f), zero, zero)
-    fx, _, sx, _ = probe.force_parts(1.0, 0.0)
+    fx, _, sx, _ = _unit_wall_step(model, dt, 1.0, 0.0).force_parts(1.0, 0.0)
     # advance() reports the viscous force averaged over the step's ends: half its response
     return -(fx - 0.5 * sx) * dt
 
 
 def _unit_wall_fields(model: NavierStokes, dt: float, axis: int) -> dict[str, np.ndarray]:
     """ur, ut, p, ut_wall and the viscous force of a step from rest to a unit wall velocity
-    along x (axis 0) or y (axis 1), all else zero: the step's linear part in V^(n+1)."""
-    g = model.g
-    probe = object.__new__(NavierStokes)
-    probe.__dict__.update(model.__dict__)
-    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
-        setattr(probe, key, np.zeros_like(getattr(model, key)))
-    probe.dt_prev = 0.0
+    along x (axis 0) or y (axis 1)."""
     vx, vy = (1.0, 0.0) if axis == 0 else (0.0, 1.0)
-    zero = np.zeros(g.n_theta)
-    wall_ur = vx * np.cos(g.theta_c) + vy * np.sin(g.theta_c)
-    wall_ut = -vx * np.sin(g.theta_f) + vy * np.cos(g.theta_f)
-    probe.step_with_boundary(dt, 0.0, 0.0, wall_ur, wall_ut, zero, zero)
+    probe = _unit_wall_step(model, dt, vx, vy)
     _, _, sx, sy = probe.force_parts(vx, vy)
     return {"ur": probe.ur, "ut": probe.ut, "p": probe.p, "ut_wall": probe.ut_wall,
             "viscous": np.array([sx, sy])}

@@ -58,44 +58,60 @@ def pad_theta_1d(a):
     return out
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
-def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vt_f,
-                   r_f, r_c, r_m, dr, delta, dth, nu, quick, hr, ht):
+def explicit_terms(ur, ut, boundary, mesh_velocity, geometry, nu, quick, hr, ht):
     """hr, ht <- (w.grad)u - nu * (vector-Laplacian coupling) for u_r (interior faces) and u_th.
 
-    ur (n_r+1, n), ut (n_r, n); ut_wall/ut_outer: u_th on the wall / outer boundary;
-    vr_c, vt_c: mesh velocity components at theta_c, vt_f at theta_f.
-    hr has the shape of ur (rows 0 and n_r unused), ht that of ut.
+    ur (n_r+1, n), ut (n_r, n); boundary = (ut_wall, ut_outer), u_th on the wall and the
+    outer boundary; mesh_velocity = (vr_c, vt_c, vt_f), the mesh velocity's components
+    at theta_c (r, theta) and at theta_f (theta); geometry = (r_f, r_c, r_m, dr, delta,
+    dtheta) of the grid. hr has the shape of ur (rows 0 and n_r unused), ht that of ut.
     """
-    nr, n = ut.shape
     # periodic copies with two ghost columns each side: no index wrapping in the loops
-    U, T = pad_theta(ur), pad_theta(ut)
-    VRC, VTC, VTF = pad_theta_1d(vr_c), pad_theta_1d(vt_c), pad_theta_1d(vt_f)
-    # ---- u_r control volumes: faces j = 1..nr-1, spanning r_c[j-1]..r_c[j], theta_f[i]..[i+1]
+    padded = (pad_theta(ur), pad_theta(ut))
+    velocity = tuple(pad_theta_1d(v) for v in mesh_velocity)
+    radial_momentum_terms(padded, velocity, geometry, nu, quick, hr)
+    angular_momentum_terms(padded, boundary, velocity, geometry, nu, quick, ht)
+
+
+@njit(cache=True, inline="always")
+def _radial_flux_ur(U, VRC, r_f, j, c, quick):
+    """Radial convective flux difference (fa qa - fb qb) of the u_r control volume at face j:
+    fluxes r w_r at the cell centres above (j) and below (j - 1), QUICK where it fits."""
+    nr = U.shape[0] - 1
+    fa = 0.5 * (r_f[j] * (U[j, c] - VRC[c]) + r_f[j + 1] * (U[j + 1, c] - VRC[c]))
+    fb = 0.5 * (r_f[j - 1] * (U[j - 1, c] - VRC[c]) + r_f[j] * (U[j, c] - VRC[c]))
+    # value at centre j (between faces j, j+1): need j-1 and j+2 for QUICK
+    if quick and j + 2 <= nr:
+        qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], U[j + 2, c], True)
+    elif quick and fa >= 0.0:
+        qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], 0.0, True)
+    else:
+        qa = 0.5 * (U[j, c] + U[j + 1, c])
+    if quick and j >= 2:
+        qb = face_value(fb, U[j - 2, c], U[j - 1, c], U[j, c], U[j + 1, c], True)
+    elif quick and fb < 0.0:
+        qb = face_value(fb, 0.0, U[j - 1, c], U[j, c], U[j + 1, c], True)
+    else:
+        qb = 0.5 * (U[j - 1, c] + U[j, c])
+    return fa * qa - fb * qb
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def radial_momentum_terms(padded, velocity, geometry, nu, quick, hr):
+    """hr <- (w.grad u)_r + (2 nu / r^2) du_th/dth on the interior radial faces j = 1..n_r-1;
+    each u_r control volume spans r_c[j-1]..r_c[j], theta_f[i]..theta_f[i+1]."""
+    U, T = padded
+    VRC, VTC, VTF = velocity
+    r_f, r_c, r_m, dr, delta, dth = geometry
+    nr, n = T.shape[0], T.shape[1] - 4
     for j in range(1, nr):
-        g = (r_f[j] - r_c[j - 1]) / delta[j]
+        weight = (r_f[j] - r_c[j - 1]) / delta[j]  # linear interpolation of u_th to r_f[j]
         for i in range(n):
             c = i + 2  # column in the padded copies
-            # radial fluxes r w_r at the cell centres above (j) and below (j - 1)
-            fa = 0.5 * (r_f[j] * (U[j, c] - VRC[c]) + r_f[j + 1] * (U[j + 1, c] - VRC[c]))
-            fb = 0.5 * (r_f[j - 1] * (U[j - 1, c] - VRC[c]) + r_f[j] * (U[j, c] - VRC[c]))
-            # value at centre j (between faces j, j+1): need j-1 and j+2 for QUICK
-            if quick and j + 2 <= nr:
-                qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], U[j + 2, c], True)
-            elif quick and fa >= 0.0:
-                qa = face_value(fa, U[j - 1, c], U[j, c], U[j + 1, c], 0.0, True)
-            else:
-                qa = 0.5 * (U[j, c] + U[j + 1, c])
-            if quick and j >= 2:
-                qb = face_value(fb, U[j - 2, c], U[j - 1, c], U[j, c], U[j + 1, c], True)
-            elif quick and fb < 0.0:
-                qb = face_value(fb, 0.0, U[j - 1, c], U[j, c], U[j + 1, c], True)
-            else:
-                qb = 0.5 * (U[j - 1, c] + U[j, c])
-            conv = (fa * qa - fb * qb) / (r_m[j] * delta[j])
+            conv = _radial_flux_ur(U, VRC, r_f, j, c, quick) / (r_m[j] * delta[j])
             # angular faces theta_f[i] (left) and theta_f[i+1] (right), u_th interpolated to r_f[j]
-            utl = T[j - 1, c] + g * (T[j, c] - T[j - 1, c])
-            utr = T[j - 1, c + 1] + g * (T[j, c + 1] - T[j - 1, c + 1])
+            utl = T[j - 1, c] + weight * (T[j, c] - T[j - 1, c])
+            utr = T[j - 1, c + 1] + weight * (T[j, c + 1] - T[j - 1, c + 1])
             wl = utl - VTF[c]
             wr = utr - VTF[c + 1]
             ql = face_value(wl, U[j, c - 2], U[j, c - 1], U[j, c], U[j, c + 1], quick)
@@ -107,26 +123,45 @@ def explicit_terms(ur, ut, ut_wall, ut_outer, vr_c, vt_c, vt_f,
             # viscous coupling -(2/r^2) du_th/dth, moved to the explicit side
             coupling = -2.0 * (utr - utl) / (dth * r_f[j] ** 2)
             hr[j, i] = conv - nu * coupling
-    # ---- u_th control volumes: r_f[j]..r_f[j+1], theta_c[i-1]..theta_c[i]
+
+
+@njit(cache=True, inline="always")
+def _radial_flux_ut(U, T, VRC, ut_wall, ut_outer, r_f, r_c, delta, j, c, quick):
+    """Radial convective flux difference (fa qa - fb qb) of the u_th control volume of row
+    j: fluxes r w_r at faces j (below) and j+1 (above), averaged in theta."""
+    nr = T.shape[0]
+    i = c - 2
+    fb = 0.5 * r_f[j] * (U[j, c - 1] - VRC[c - 1] + U[j, c] - VRC[c])
+    fa = 0.5 * r_f[j + 1] * (U[j + 1, c - 1] - VRC[c - 1] + U[j + 1, c] - VRC[c])
+    if j == 0:
+        qb = ut_wall[i]
+    elif quick and j >= 2 and j + 1 < nr:
+        qb = face_value(fb, T[j - 2, c], T[j - 1, c], T[j, c], T[j + 1, c], True)
+    else:
+        qb = T[j - 1, c] + (r_f[j] - r_c[j - 1]) / delta[j] * (T[j, c] - T[j - 1, c])
+    if j == nr - 1:
+        qa = ut_outer[i]
+    elif quick and j >= 1 and j + 2 < nr:
+        qa = face_value(fa, T[j - 1, c], T[j, c], T[j + 1, c], T[j + 2, c], True)
+    else:
+        qa = T[j, c] + (r_f[j + 1] - r_c[j]) / delta[j + 1] * (T[j + 1, c] - T[j, c])
+    return fa * qa - fb * qb
+
+
+@njit(cache=True, fastmath=True, error_model="numpy")
+def angular_momentum_terms(padded, boundary, velocity, geometry, nu, quick, ht):
+    """ht <- (w.grad u)_th - (2 nu / r^2) du_r/dth; each u_th control volume spans
+    r_f[j]..r_f[j+1], theta_c[i-1]..theta_c[i]."""
+    U, T = padded
+    ut_wall, ut_outer = boundary
+    VRC, VTC, VTF = velocity
+    r_f, r_c, r_m, dr, delta, dth = geometry
+    nr, n = T.shape[0], T.shape[1] - 4
     for j in range(nr):
         for i in range(n):
             c = i + 2
-            # radial fluxes r w_r at faces j (below) and j+1 (above), averaged in theta
-            fb = 0.5 * r_f[j] * (U[j, c - 1] - VRC[c - 1] + U[j, c] - VRC[c])
-            fa = 0.5 * r_f[j + 1] * (U[j + 1, c - 1] - VRC[c - 1] + U[j + 1, c] - VRC[c])
-            if j == 0:
-                qb = ut_wall[i]
-            elif quick and j >= 2 and j + 1 < nr:
-                qb = face_value(fb, T[j - 2, c], T[j - 1, c], T[j, c], T[j + 1, c], True)
-            else:
-                qb = T[j - 1, c] + (r_f[j] - r_c[j - 1]) / delta[j] * (T[j, c] - T[j - 1, c])
-            if j == nr - 1:
-                qa = ut_outer[i]
-            elif quick and j >= 1 and j + 2 < nr:
-                qa = face_value(fa, T[j - 1, c], T[j, c], T[j + 1, c], T[j + 2, c], True)
-            else:
-                qa = T[j, c] + (r_f[j + 1] - r_c[j]) / delta[j + 1] * (T[j + 1, c] - T[j, c])
-            conv = (fa * qa - fb * qb) / (r_c[j] * dr[j])
+            radial = _radial_flux_ut(U, T, VRC, ut_wall, ut_outer, r_f, r_c, delta, j, c, quick)
+            conv = radial / (r_c[j] * dr[j])
             # angular fluxes at the cell centres theta_c[i-1] (left) and theta_c[i] (right)
             wl = 0.5 * (T[j, c - 1] + T[j, c]) - VTC[c - 1]
             wr = 0.5 * (T[j, c] + T[j, c + 1]) - VTC[c]

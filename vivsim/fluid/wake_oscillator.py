@@ -34,37 +34,59 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pydantic import Field
 
+from ..parameters import NonNegative, Positive, Strict
 from ..units import DENSITY, DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY
-from .base import BodyMotion, FluidForces
+from .base import BodyMotion, FluidForces, FluidModelBase
 
 #: fluid steps per shedding period for dt: auto
 STEPS_PER_PERIOD = 250
 
 
-class WakeOscillator:
+class WakeOscillatorParameters(Strict):
+    """`fluid.wake`: Facchinetti, de Langre & Biolley (2004) coefficients (section 4)."""
+
+    epsilon: Positive = Field(0.3, description="van der Pol parameter (-)")
+    A: Positive = Field(12.0, description="acceleration-coupling coefficient (-)")
+    cl0: Positive = Field(0.3, description="lift amplitude of the fixed cylinder (-)")
+    strouhal: Positive = Field(0.2, description="Strouhal number f_s D / U (-)")
+    cd0: Positive = Field(1.32, description="mean drag coefficient of the fixed cylinder (-)")
+    added_mass_coefficient: NonNegative = Field(1.0, description="potential-flow C_M (-)")
+    stall: NonNegative = Field(0.8, description="fluid-damping stall parameter gamma (-)")
+
+
+def shedding_angular_frequency(strouhal: float) -> float:
+    """Omega_f = 2 pi St U / D (rad/s)."""
+    return 2 * math.pi * strouhal * FREESTREAM_VELOCITY / DIAMETER
+
+
+def resolution_time_step(strouhal: float) -> float:
+    """dt: auto, a shedding period over STEPS_PER_PERIOD (s)."""
+    return 2 * math.pi / shedding_angular_frequency(strouhal) / STEPS_PER_PERIOD
+
+
+class WakeOscillator(FluidModelBase):
+    """The wake oscillator; keyword arguments override `WakeOscillatorParameters`."""
+
     name = "wake-oscillator"
 
-    def __init__(
-        self,
-        epsilon: float = 0.3,
-        A: float = 12.0,
-        cl0: float = 0.3,
-        strouhal: float = 0.2,
-        cd0: float = 1.32,
-        added_mass_coefficient: float = 1.0,
-        stall: float = 0.8,
-        q0: float = 2.0,
-    ):
-        self.epsilon, self.A, self.cl0, self.strouhal = epsilon, A, cl0, strouhal
-        self.cd0, self.cm, self.stall = cd0, added_mass_coefficient, stall
-        self.omega_f = 2 * math.pi * strouhal * FREESTREAM_VELOCITY / DIAMETER
+    def __init__(self, parameters: WakeOscillatorParameters | None = None, *, q0: float = 2.0,
+                 **coefficients: float):  # fmt: skip
+        if parameters is None:
+            parameters = WakeOscillatorParameters(**coefficients)
+        elif coefficients:
+            parameters = WakeOscillatorParameters(**{**parameters.model_dump(), **coefficients})
+        p = parameters
+        self.epsilon, self.A, self.cl0, self.strouhal = p.epsilon, p.A, p.cl0, p.strouhal
+        self.cd0, self.cm, self.stall = p.cd0, p.added_mass_coefficient, p.stall
+        self.omega_f = shedding_angular_frequency(p.strouhal)
         # q0 = 2 is the limit cycle of the uncoupled oscillator: the fixed cylinder's C_L0.
         self.q = np.array([q0, 0.0])
         self.previous_ay = math.nan  # body acceleration at the last step's start (extrapolation)
 
     def stable_dt(self) -> float:
-        return 2 * math.pi / self.omega_f / STEPS_PER_PERIOD
+        return resolution_time_step(self.strouhal)
 
     def _wake_rhs(self, q: np.ndarray, ay: float) -> np.ndarray:
         """(q', q'') of the van der Pol wake forced by the body's acceleration ay."""
@@ -116,12 +138,6 @@ class WakeOscillator:
     def restore(self, state: dict[str, np.ndarray]) -> None:
         self.q = np.array(state["q"], dtype=float)
         self.previous_ay = float(state["previous_ay"])
-
-    def fields(self):
-        return None
-
-    def grid(self):
-        return None
 
     def settings(self) -> dict:
         return {
