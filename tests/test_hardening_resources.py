@@ -21,16 +21,6 @@ NS = WAKE_FREE.replace("model: wake-oscillator",
 GRID = WAKE_FREE.replace("model: wake-oscillator", "grid: {n_theta: NT, n_r: NR}")
 
 
-def test_the_estimate_uses_the_solvers_constants():
-    from vivsim.fluid import grid, navier_stokes, wake_oscillator
-    from vivsim.io import TIMESERIES
-
-    assert resources.DEVELOPED_WALL_SPEED == navier_stokes.DEVELOPED_WALL_SPEED
-    assert resources.STEPS_PER_PERIOD == wake_oscillator.STEPS_PER_PERIOD
-    assert resources.CYLINDER_RADIUS == grid.CYLINDER_RADIUS
-    assert resources.SERIES == len(TIMESERIES)
-
-
 @pytest.mark.parametrize("text", [
     WAKE_FREE, WAKE_NN, NS, NS.replace("r_outer: 10}", "r_outer: 10}, cfl: 0.3"),
     WAKE_FREE.replace("model: wake-oscillator", "model: wake-oscillator, dt: 0.013"),

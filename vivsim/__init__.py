@@ -12,7 +12,8 @@ NUMERICS = (
     "control",
     "structure.py",
     "simulation.py",
-    "scenario.py",
+    "scenario",
+    "parameters.py",
     "analysis.py",
     "units.py",
 )

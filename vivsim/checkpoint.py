@@ -17,9 +17,12 @@ import numpy as np
 from . import io
 from .errors import CheckpointError, ScenarioError
 from .loading import one_line
+from .schema import CONTROLLER_STATES
 
 #: keys whose first dimension grows with the run (samples so far)
-_GROWING = ("samples", "w_hat")
+_GROWING = ("samples", *CONTROLLER_STATES)
+#: keys that 0.1 wrote for every run (an empty w_hat without a network): ignored
+_LEGACY = ("w_hat",)
 
 
 def _unreadable(path: Path, why: str) -> CheckpointError:
@@ -58,7 +61,7 @@ def check_layout(arrays: dict[str, np.ndarray], template: dict[str, np.ndarray])
     missing = sorted(set(template) - set(arrays))
     if missing:
         return f"key {missing[0]!r} is missing"
-    extra = sorted(set(arrays) - set(template))
+    extra = sorted(set(arrays) - set(template) - set(_LEGACY))
     if extra:
         return f"key {extra[0]!r} is not one this scenario writes"
     for key, want in template.items():

@@ -131,20 +131,13 @@ def validate(
         import yaml
 
         from . import resources
-        from .scenario import derive
+        from .scenario import derive, derived_table
 
         loaded = _load(scenario, parse_sets(sets))
         est = resources.check(loaded.scenario)
         resolved = loaded.scenario.model_dump(by_alias=True)
-        d = derive(loaded.scenario)
-        derived = {
-            "nu (m^2/s)": d.nu, "mass m (kg/m)": d.mass, "mass ratio m*": d.mass_ratio,
-            "stiffness K_y (N/m^2)": d.stiffness_y, "stiffness K_x (N/m^2)": d.stiffness_x,
-            "natural frequency f_n (Hz, in vacuum)": d.natural_frequency,
-            "reduced velocity Ur": d.reduced_velocity, "b = 1/m (m/kg)": d.b,
-            "damping c_y (kg/(m s))": d.damping_y, "time step dt (s)": est.dt,
-            "steps": est.steps,
-        }  # fmt: skip
+        derived = {**derived_table(derive(loaded.scenario)), "time step dt (s)": est.dt,
+                   "steps (-)": est.steps}  # fmt: skip
         if as_json:
             dump_json({"ok": True, "path": str(scenario), "scenario": resolved,
                        "derived": derived, "estimate": vars(est)})  # fmt: skip

@@ -31,7 +31,7 @@ import numpy as np
 from . import __version__
 from .errors import OutputError
 from .lock import OutputLock, lock_path  # noqa: F401 - re-exported
-from .schema import RENAMED, SUMMARY, TIMESERIES, safe_name
+from .schema import CONTROLLER_STATES, RENAMED, SUMMARY, TIMESERIES, safe_name
 
 CHUNK = 512
 
@@ -99,16 +99,17 @@ class ResultWriter:
     cache where errors are only printed); after a failed write nothing more is written.
     """
 
-    def __init__(self, final: Path, root_attrs: dict, neurons: int = 0, grid: dict | None = None,
-                 omit: tuple[str, ...] = ()):  # fmt: skip
+    def __init__(self, final: Path, root_attrs: dict, states: dict[str, int] | None = None,
+                 grid: dict | None = None, omit: tuple[str, ...] = ()):  # fmt: skip
         self.final = Path(final)
         self.partial = partial_path(self.final)
-        self.neurons = neurons
+        #: recorded controller states, name -> width (vivsim.schema.CONTROLLER_STATES)
+        self.states = dict(states or {})
         #: the series written (those in `omit` are zero throughout and left out)
         self.names = [n for n in TIMESERIES if n == "t" or n not in omit]
         self._grid = grid
         self._buffer: list[tuple] = []
-        self._w_buffer: list[np.ndarray] = []
+        self._state_buffer: dict[str, list] = {name: [] for name in self.states}
         self.n = 0
         self.n_fields = 0
         self.failed = False
@@ -136,19 +137,20 @@ class ResultWriter:
             units, long_name = TIMESERIES[name]
             self._series[name] = _growing(g, name, units, long_name)
         _scale(self._series["t"], "t", list(self._series.values())[1:], 0)
-        self._w = None
-        if self.neurons:
+        self._states: dict[str, h5py.Dataset] = {}
+        if self.states:
             c = self.h5.create_group("controller")
-            n = self.neurons
-            self._w = c.create_dataset("w_hat", (0, n), maxshape=(None, n), dtype="f8",
-                                       chunks=(CHUNK, n))  # fmt: skip
-            self._w.attrs["units"] = "N/m per unit activation"
-            self._w.attrs["long_name"] = "RBF output weights W_hat"
-            self._w_t = _growing(c, "t", "s", "time")
-            neuron = c.create_dataset("neuron", data=np.arange(n))
-            neuron.attrs["long_name"] = "RBF neuron index"
-            _scale(self._w_t, "t", [self._w], 0)
-            _scale(neuron, "neuron", [self._w], 1)
+            self._state_t = _growing(c, "t", "s", "time")
+            for name, n in self.states.items():
+                units, long_name, index, index_long_name = CONTROLLER_STATES[name]
+                ds = c.create_dataset(name, (0, n), maxshape=(None, n), dtype="f8",
+                                      chunks=(CHUNK, n))  # fmt: skip
+                ds.attrs["units"], ds.attrs["long_name"] = units, long_name
+                axis = c.create_dataset(index, data=np.arange(n))
+                axis.attrs["long_name"] = index_long_name
+                _scale(axis, index, [ds], 1)
+                self._states[name] = ds
+            _scale(self._state_t, "t", list(self._states.values()), 0)
         if grid is not None:
             gg = self.h5.create_group("grid")
             for name, values in grid.items():
@@ -172,10 +174,11 @@ class ResultWriter:
             self.failed = True
             raise _os_error(exc, self.partial) from None
 
-    def sample(self, row: dict, w_hat: np.ndarray | None = None) -> None:
+    def sample(self, row: dict, states: dict[str, np.ndarray] | None = None) -> None:
+        """One sample: the time-series row and the recorded controller states."""
         self._buffer.append(tuple(row[name] for name in self.names))
-        if self.neurons:
-            self._w_buffer.append(np.asarray(w_hat, dtype=float))
+        for name, buffer in self._state_buffer.items():
+            buffer.append(np.asarray(states[name], dtype=float))
         if len(self._buffer) >= CHUNK:
             self.flush()
 
@@ -189,18 +192,21 @@ class ResultWriter:
             for j, ds in enumerate(self._series.values()):
                 ds.resize((m,))
                 ds[self.n : m] = block[:, j]
-            if self._w is not None:
-                self._w.resize((m, self.neurons))
-                self._w[self.n : m] = np.array(self._w_buffer)
-                self._w_t.resize((m,))
-                self._w_t[self.n : m] = block[:, 0]
+            for name, ds in self._states.items():
+                ds.resize((m, self.states[name]))
+                ds[self.n : m] = np.array(self._state_buffer[name])
+            if self._states:
+                self._state_t.resize((m,))
+                self._state_t[self.n : m] = block[:, 0]
 
         # whole chunks are allocated: at most one new chunk per dataset, plus metadata
         chunk_rows = max(len(block), CHUNK)
-        self._guarded(16e3 + 8.0 * chunk_rows * (len(TIMESERIES) + 1 + self.neurons), write)
+        width = len(TIMESERIES) + 1 + sum(self.states.values())
+        self._guarded(16e3 + 8.0 * chunk_rows * width, write)
         self.n = m
         self._buffer.clear()
-        self._w_buffer.clear()
+        for buffer in self._state_buffer.values():
+            buffer.clear()
 
     def _field_datasets(self, fields: dict[str, np.ndarray]) -> None:
         g = self.h5.create_group("fields")

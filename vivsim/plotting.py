@@ -57,7 +57,10 @@ def check_plottable(res: Result) -> None:
 def _switch_times(res: Result) -> dict[str, float]:
     """Controller and uncertainty switch-on times, read from the scenario stored in the file
     (through the bounded scenario parser: the file may be anyone's)."""
+    from .control.parameters import DEFAULT_START
+    from .control.uncertainty import UncertaintyParameters
     from .loading import parse_yaml
+    from .parameters import default_of
 
     try:
         data = parse_yaml(res.scenario_text)
@@ -68,10 +71,11 @@ def _switch_times(res: Result) -> dict[str, float]:
     unc = data.get("uncertainty")
     try:
         if ctrl.get("kind", "none") != "none":
-            marks["controller on"] = float(ctrl.get("start", 100.0))
+            marks["controller on"] = float(ctrl.get("start", DEFAULT_START))
         if unc is not None:
             unc = unc if isinstance(unc, dict) else {}
-            marks["uncertainty on"] = float(unc.get("start", 105.0))
+            default = default_of(UncertaintyParameters, "start")
+            marks["uncertainty on"] = float(unc.get("start", default))
     except (TypeError, ValueError):
         return {}
     return marks

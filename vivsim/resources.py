@@ -5,11 +5,10 @@
 whose memory estimate exceeds the memory available now. `vivsim validate` prints the
 estimate; `vivsim run`, `sweep` and `report` check it before building the solver.
 
-The time step repeats the solver's own formulas, kept equal by a test:
-- navier-stokes, dt: auto: cfl / (DEVELOPED_WALL_SPEED U / smallest cell side), the cell
-  side the smaller of the first radial spacing and r dtheta at the wall (log-polar grid,
-  vivsim.fluid.navier_stokes.NavierStokes.stable_dt);
-- wake-oscillator, dt: auto: a shedding period / STEPS_PER_PERIOD;
+The time step is the solver's own, from the same functions (no solver is built):
+- navier-stokes, dt: auto: vivsim.fluid.ns_parameters.developed_time_step of the grid's
+  smallest cell (what NavierStokes.stable_dt gives before the first step);
+- wake-oscillator, dt: auto: vivsim.fluid.wake_oscillator.resolution_time_step;
 - then dt is shortened so that time.sample_every is a whole number of steps
   (vivsim.simulation.fit_time_step).
 Memory: a base for the interpreter and libraries, MEMORY_PER_CELL bytes per grid cell
@@ -23,14 +22,10 @@ import math
 from dataclasses import dataclass
 
 from .errors import ScenarioError
+from .schema import TIMESERIES
 
 #: most time steps a run may take (1e9 steps of the default grid are ~25 days)
 MAX_STEPS = 1e9
-#: wall-adjacent speed of developed shedding / U (vivsim.fluid.navier_stokes)
-DEVELOPED_WALL_SPEED = 1.25
-#: wake-oscillator steps per shedding period (vivsim.fluid.wake_oscillator)
-STEPS_PER_PERIOD = 250
-CYLINDER_RADIUS = 0.5
 #: interpreter, numpy, numba, h5py (measured ~150 MB) and headroom
 MEMORY_BASE = 200e6
 MEMORY_PER_CELL = 320.0
@@ -41,8 +36,8 @@ MEMORY_PER_SAMPLE = 800.0
 #: of the 45,056-cell default grid)
 SECONDS_PER_STEP = 4.0e-4
 SECONDS_PER_CELL_STEP = 5.0e-8
-#: time-series datasets of a result file (vivsim.io.TIMESERIES)
-SERIES = 15
+#: time-series datasets of a result file
+SERIES = len(TIMESERIES)
 
 
 @dataclass(frozen=True)
@@ -61,15 +56,15 @@ def target_dt(s) -> float:
     if s.fluid.dt != "auto":
         return float(s.fluid.dt)
     if s.fluid.model == "wake-oscillator":
-        omega_f = 2 * math.pi * s.fluid.wake.strouhal
-        return 2 * math.pi / omega_f / STEPS_PER_PERIOD
+        from .fluid.wake_oscillator import resolution_time_step
+
+        return resolution_time_step(s.fluid.wake.strouhal)
+    from .fluid.grid import PolarGrid
+    from .fluid.ns_parameters import developed_time_step, smallest_cell
+
     g = s.fluid.grid
-    r0 = CYLINDER_RADIUS
-    r1 = r0 * (g.r_outer / r0) ** (1.0 / g.n_r)
-    cell = min(r1 - r0, 0.5 * (r0 + r1) * (2.0 * math.pi / g.n_theta))
-    if not cell > 0:  # a grid so fine that its spacing rounds to zero
-        return 0.0
-    return s.fluid.cfl / max(DEVELOPED_WALL_SPEED / cell, 1e-12)
+    return developed_time_step(smallest_cell(PolarGrid(g.n_theta, g.n_r, g.r_outer, None)),
+                               s.fluid.cfl)  # fmt: skip
 
 
 def _steps_error(s, dt: float, steps: float) -> ScenarioError:
@@ -104,7 +99,7 @@ def estimate(s) -> Estimate:
     samples = math.floor(s.time.end / s.time.sample_every) + 1.0
     ns = s.fluid.model == "navier-stokes"
     cells = float(s.fluid.grid.n_theta) * float(s.fluid.grid.n_r) if ns else 0.0
-    nn = s.controller is not None and s.controller.kind.startswith("nn-")
+    nn = s.controller is not None and s.controller.has_network
     neurons = s.controller.network.neurons if nn else 0
     per_sample = MEMORY_PER_SAMPLE + (24.0 * neurons + 112.0 if nn else 0.0)
     memory = MEMORY_BASE + MEMORY_PER_CELL * cells + per_sample * samples

@@ -62,8 +62,6 @@ def root_attributes(sim: Simulation) -> dict:
     for k, v in sim.fluid.settings().items():
         key = k if k.startswith("fluid_") else f"fluid_{k}"  # no 'fluid_fluid_model'
         attrs.setdefault(key, v)
-    if sim.controller is not None and hasattr(sim.controller, "describe"):
-        attrs["controller_settings"] = json.dumps(sim.controller.describe(), default=float)
     return attrs
 
 
@@ -217,7 +215,7 @@ def _run_locked(
     if resume:
         checkpoint.restore(sim, ckpt)
         old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
-    writer = io.ResultWriter(final, root_attributes(sim), neurons=sim.neurons,
+    writer = io.ResultWriter(final, root_attributes(sim), states=sim.recorded,
                              grid=sim.fluid.grid(), omit=omitted(sim))  # fmt: skip
     try:
         if resume or replay:
@@ -275,8 +273,8 @@ def _run_locked(
 def _replay(sim: Simulation, writer, old_snapshots) -> None:
     """Write what a restored checkpoint holds, so the new partial file is complete to sim.t."""
     for k, row in enumerate(sim.sampler.rows):
-        w = sim.sampler.w_hat[k] if sim.neurons else None
-        writer.sample(dict(zip(sim.sampler.names, row)), w)
+        states = {name: values[k] for name, values in sim.sampler.states.items()}
+        writer.sample(dict(zip(sim.sampler.names, row)), states)
     for t, fields in old_snapshots:
         writer.snapshot(t, fields)
 

@@ -18,6 +18,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from .units import UNITS
+
 #: name -> (units, long name) of every time-series dataset
 TIMESERIES = {
     "t": ("s", "time"),
@@ -27,14 +29,20 @@ TIMESERIES = {
     "vy": ("m/s", "cross-flow velocity"),
     "ax": ("m/s^2", "in-line acceleration"),
     "ay": ("m/s^2", "cross-flow acceleration"),
-    "fx": ("N/m", "drag force per unit span"),
-    "fy": ("N/m", "lift force per unit span"),
+    "fx": (UNITS["force"], "drag force per unit span"),
+    "fy": (UNITS["force"], "lift force per unit span"),
     "cd": ("1", "drag coefficient fx / (rho U^2 D / 2)"),
     "cl": ("1", "lift coefficient fy / (rho U^2 D / 2)"),
-    "u": ("N/m", "control force f_C"),
+    "u": (UNITS["force"], "control force f_C"),
     "delta": ("m/s^2", "plant uncertainty Delta"),
     "delta_hat": ("m/s^2", "controller's estimate of Delta"),
-    "controllability_det": ("1/kg^2", "det M = -(b + Delta2)^2"),
+    "controllability_det": (UNITS["b_squared"], "det M = -(b + Delta2)^2"),
+}
+#: controller state -> (units, long name, its index dimension, that dimension's long name):
+#: what a controller records (`Controller.recorded`), stored as /controller/NAME (t, index)
+CONTROLLER_STATES = {
+    "w_hat": ("m/s^2 per unit activation", "RBF output weights W_hat (Delta_hat = W_hat . mu)",
+              "neuron", "RBF neuron index"),
 }
 #: series that are identically zero without a controller (not stored in such runs)
 CONTROLLER_SERIES = ("u", "delta_hat", "controllability_det")

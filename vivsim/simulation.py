@@ -1,13 +1,12 @@
 """The time loop: staggered fluid/structure coupling, sampling, snapshots, checkpoints.
 
-One step, in a fixed order (cf. Oceananigans):
-  1. the fluid advances t -> t + dt with the body's motion at t and returns the force;
-  2. the structure (with the controller in its right-hand side) advances with that force
-     held, the added-mass part implicit (vivsim.structure);
-  3. diagnostics: NaN/Inf stop the run (DivergenceError naming time, step and CFL);
-  4. callbacks (progress), then samples, snapshots and checkpoints on their schedules.
-The time step is shortened so that `sample_every` is a whole number of steps: samples
-land exactly on t = k * sample_every and frequencies are not biased by jitter.
+`Simulation.step` is the coupled algorithm (its docstring names each phase); `run` adds
+the schedules: progress, then samples, snapshots and checkpoints (cf. Oceananigans). The
+loop knows the fluid only through vivsim.fluid.base.FluidModel, the controller only
+through the structure (vivsim.structure) and `Controller.recorded`, and the file layout
+not at all: the recorded names come from vivsim.schema. The time step is shortened so
+that `sample_every` is a whole number of steps: samples land exactly on
+t = k * sample_every and frequencies are not biased by jitter.
 """
 
 from __future__ import annotations
@@ -15,6 +14,7 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -23,7 +23,8 @@ from . import __version__
 from .errors import DivergenceError, ScenarioError
 from .fluid import BodyMotion, FluidForces, make_fluid_model
 from .scenario import Derived, LoadedScenario, derive
-from .structure import Axis, HeldForce, StageValues, Structure
+from .schema import TIMESERIES
+from .structure import Axis, AxisValues, LinearForce, Structure
 from .units import FORCE_SCALE
 
 
@@ -44,7 +45,8 @@ class Sampler:
 
     names: tuple[str, ...]
     rows: list = field(default_factory=list)
-    w_hat: list = field(default_factory=list)
+    #: the controller's recorded states, name -> one array per sample
+    states: dict[str, list] = field(default_factory=dict)
 
     def arrays(self) -> dict[str, np.ndarray]:
         block = np.array(self.rows, dtype=float).reshape(-1, len(self.names))
@@ -62,8 +64,7 @@ class Simulation:
         self.fluid = fluid if fluid is not None else make_fluid_model(s)
         dt_target = self.fluid.stable_dt() if s.fluid.dt == "auto" else float(s.fluid.dt)
         self.dt, self.steps_per_sample = fit_time_step(dt_target, s.time.sample_every)
-        if hasattr(self.fluid, "set_time_step"):
-            self.fluid.set_time_step(self.dt)
+        self.fluid.set_time_step(self.dt)
         self.n_steps = round(s.time.end / self.dt)
         self.steps_per_field = every(s.output.fields_every, self.dt)
         self.steps_per_checkpoint = every(s.output.checkpoint_every, self.dt)
@@ -85,13 +86,14 @@ class Simulation:
         )
         self.z = np.zeros(self.controller.n_states if self.controller else 0)
         self.step_index = 0
-        self.values = StageValues(0.0, 0.0, 0.0, 0.0, 0.0)
+        self.values = AxisValues(0.0, 0.0, 0.0, 0.0, 0.0)
         self.forces = FluidForces(0.0, 0.0)
-        self.sampler = Sampler(names=tuple(_sample_names()))
-        self.neurons = s.controller.network.neurons if _is_nn(s) else 0
+        #: what the controller records per sample, name -> width (vivsim.schema)
+        self.recorded = self.controller.recorded_sizes() if self.controller else {}
+        self.sampler = Sampler(names=tuple(TIMESERIES), states={n: [] for n in self.recorded})
         self.wall_time = 0.0
-        #: G = F + m_a a* of the last step (the linear force history); None before the first
-        self.g_prev: np.ndarray | None = None
+        #: G = F + m_a a* of the last step (the force history's last value); None at first
+        self.history_prev: np.ndarray | None = None
 
     # ------------------------------------------------------------------ state
 
@@ -126,65 +128,61 @@ class Simulation:
     # ------------------------------------------------------------------ the step
 
     def step(self) -> None:
+        """One coupled step t -> t + dt, in the algorithm's order:
+
+        1. switch-on: the controller starts at the first step with t >= its start, from
+           the state and lift measured then;
+        2. fluid: the flow advances with the body's motion at t (acceleration assumed
+           constant) and returns the force, its added-mass sensitivity and the CFL;
+        3. force history: G = F + m_a a*, linear in time over the step;
+        4. structure and controller: RK4 over the step, the added mass implicit;
+        5. fluid correction: the flow takes the body's true end-of-step motion;
+        6. the end-of-step force at the true acceleration, then the NaN/Inf check.
+        """
         t, dt = self.t, self.dt
-        assumed = self.body()
-        measured_lift = self.forces.fy
+        lift = self.forces.fy  # what the body felt at t: the controller's sample
         if self.controller is not None and not self.structure.controller_active:
             if t >= self.controller.start - 1e-9 * dt:
-                self.structure.controller_active = True
-                self.z = self.controller.initial_state(self.q[1], self.q[3], measured_lift)
-        try:
+                self.z = self.structure.switch_on(self.q[1], self.q[3], lift)
+        assumed = self.body()
+        with _divergence_at(t + dt, self.step_index + 1, self.forces.cfl):
             raw = self.fluid.advance(t, dt, assumed)
-        except DivergenceError as exc:
-            cfl = exc.cfl if math.isfinite(exc.cfl) else self.forces.cfl
-            raise DivergenceError(
-                f"the solution diverged at t = {t + dt:.6g} s, step {self.step_index + 1}, "
-                f"CFL = {cfl:.3g} ({exc})",
-                t=t + dt, step=self.step_index + 1, cfl=cfl,
-            ) from None  # fmt: skip
-        force = self._held_force(raw, assumed)
-        q, z, values = self.structure.advance(t, dt, self.q, self.z, force, measured_lift)
-        correct = getattr(self.fluid, "correct", None)
-        if correct is not None:  # the fluid takes the body's true end-of-step motion
-            correct(BodyMotion(q[0], q[1], q[2], q[3], values.ax, values.ay))
-        # Force at the end of the step, at the true acceleration (its added-mass part was
-        # implicit): F(t + dt) = G(1) - m_a a(t + dt).
-        gx1, gy1 = force.at(1.0)
-        m_a = force.added_mass
-        self.forces = FluidForces(gx1 - m_a * values.ax, gy1 - m_a * values.ay, m_a, raw.cfl)
+        force = self._force_history(raw, assumed)
+        q, z, values = self.structure.advance(t, dt, self.q, self.z, force, lift)
+        self.fluid.correct(BodyMotion(q[0], q[1], q[2], q[3], values.ax, values.ay))
+        self.forces = _felt_force(force, values, raw.cfl)
         self.q, self.z, self.values = q, z, values
         self.step_index += 1
         self._check_finite()
 
-    def _held_force(self, raw: FluidForces, assumed: BodyMotion) -> HeldForce:
+    def _force_history(self, raw: FluidForces, assumed: BodyMotion) -> LinearForce:
         """The acceleration-free force G = F + m_a a* over the step, linear in time through
         this step's value (at the fraction `raw.time` of the step) and the last one's."""
         m_a = raw.added_mass
         a_x = assumed.ax if raw.assumed_ax is None else raw.assumed_ax
         a_y = assumed.ay if raw.assumed_ay is None else raw.assumed_ay
         g_new = np.array([raw.fx + m_a * a_x, raw.fy + m_a * a_y])
-        if self.g_prev is None:  # first step of an impulsive start: no history, hold it
+        if self.history_prev is None:  # first step of an impulsive start: no history, hold it
             slope = np.zeros(2)
         else:  # the last value lies one step before this one
-            slope = g_new - self.g_prev
-        self.g_prev = g_new
+            slope = g_new - self.history_prev
+        self.history_prev = g_new
         g0 = g_new - raw.time * slope
         g1 = g_new + (1.0 - raw.time) * slope
-        return HeldForce(g0[0], g0[1], g1[0], g1[1], added_mass=m_a)
+        return LinearForce(g0[0], g0[1], g1[0], g1[1], added_mass=m_a)
 
     def _initial_acceleration(self) -> None:
         """Consistent a(0) and F(0) where the model knows its force at t = 0 (the wake
         oscillator); a CFD impulsive start has none, and the first step holds its force."""
-        initial = getattr(self.fluid, "initial_force", None)
-        force = initial(self.body()) if initial is not None else None
+        force = self.fluid.initial_force(self.body())
         if force is None:
             return
         m_a = force.added_mass
-        held = HeldForce.constant(force.fx, force.fy, m_a)  # body.a = 0: F is G here
-        _, _, values = self.structure._rhs(0.0, self.q, self.z, held, 0.0)
+        held = LinearForce.constant(force.fx, force.fy, m_a)  # body.a = 0: F is G here
+        values = self.structure.values(0.0, self.q, self.z, held)
         self.values = values
         self.forces = FluidForces(force.fx - m_a * values.ax, force.fy - m_a * values.ay, m_a)
-        self.g_prev = np.array([force.fx, force.fy])  # G at t = 0, one step before t + dt
+        self.history_prev = np.array([force.fx, force.fy])  # G at t = 0, a step before t + dt
 
     def _check_finite(self) -> None:
         f = self.forces
@@ -200,11 +198,11 @@ class Simulation:
     def record(self, writer=None) -> None:
         row = self._row()
         self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
-        w = self.controller.weights(self.z) if self.neurons else None
-        if self.neurons:
-            self.sampler.w_hat.append(np.array(w))
+        states = self.controller.recorded(self.z) if self.recorded else {}
+        for name, value in states.items():
+            self.sampler.states[name].append(np.array(value))
         if writer is not None:
-            writer.sample(row, w)
+            writer.sample(row, states)
 
     def run(
         self,
@@ -266,14 +264,15 @@ class Simulation:
             "vivsim_version": np.array(__version__),
             "step_index": np.array(self.step_index),
             "q": self.q, "z": self.z,
-            "values": np.array([getattr(self.values, n) for n in StageValues.__dataclass_fields__]),
+            "values": np.array([getattr(self.values, n) for n in AxisValues.__dataclass_fields__]),
             "forces": np.array([f.fx, f.fy, f.added_mass, f.cfl]),
-            "g_prev": np.array([]) if self.g_prev is None else self.g_prev,
+            "g_prev": np.array([]) if self.history_prev is None else self.history_prev,
             "controller_active": np.array(self.structure.controller_active),
             "samples": np.array(self.sampler.rows, dtype=float).reshape(-1, n_names),
-            "w_hat": np.array(self.sampler.w_hat, dtype=float).reshape(-1, max(self.neurons, 1)),
             "wall_time": np.array(self.wall_time),
         }  # fmt: skip
+        for name, width in self.recorded.items():  # e.g. "w_hat", as in 0.1 checkpoints
+            arrays[name] = np.array(self.sampler.states[name], dtype=float).reshape(-1, width)
         arrays.update({f"fluid/{k}": v for k, v in self.fluid.state().items()})
         if self.controller is not None:
             arrays.update({f"controller/{k}": v for k, v in self.controller.state().items()})
@@ -305,14 +304,13 @@ class Simulation:
                 )
         child.fluid.restore({k: np.array(v, copy=True) for k, v in self.fluid.state().items()})
         child.q, child.values, child.forces = self.q.copy(), self.values, self.forces
-        child.g_prev = None if self.g_prev is None else self.g_prev.copy()
+        child.history_prev = None if self.history_prev is None else self.history_prev.copy()
         child.step_index = self.step_index
         j = child.sampler.names.index("controllability_det")  # a property of the child
         child.sampler.rows = [(*r[:j], child.controllability_det(r[0]), *r[j + 1 :])
                               for r in self.sampler.rows]  # fmt: skip
-        child.sampler.w_hat = [np.zeros(child.neurons)] * len(child.sampler.rows)
-        if not child.neurons:
-            child.sampler.w_hat = []
+        child.sampler.states = {name: [np.zeros(width)] * len(child.sampler.rows)
+                                for name, width in child.recorded.items()}  # fmt: skip
         child.wall_time = self.wall_time
         return child
 
@@ -325,14 +323,14 @@ class Simulation:
         self.step_index = int(arrays["step_index"])
         self.q = np.array(arrays["q"], dtype=float)
         self.z = np.array(arrays["z"], dtype=float)
-        self.values = StageValues(*map(float, arrays["values"]))
+        self.values = AxisValues(*map(float, arrays["values"]))
         fx, fy, m_a, cfl = map(float, arrays["forces"])
         self.forces = FluidForces(fx, fy, m_a, cfl)
-        g_prev = np.array(arrays["g_prev"], dtype=float)
-        self.g_prev = g_prev if g_prev.size == 2 else None
-        self.structure.controller_active = bool(arrays["controller_active"])
+        history = np.array(arrays["g_prev"], dtype=float)
+        self.history_prev = history if history.size == 2 else None
+        self.structure.restore_active(bool(arrays["controller_active"]))
         self.sampler.rows = [tuple(r) for r in arrays["samples"]]
-        self.sampler.w_hat = [np.array(w) for w in arrays["w_hat"]] if self.neurons else []
+        self.sampler.states = {name: [np.array(w) for w in arrays[name]] for name in self.recorded}
         self.wall_time = float(arrays["wall_time"])
         self.fluid.restore({k[6:]: v for k, v in arrays.items() if k.startswith("fluid/")})
         if self.controller is not None:
@@ -341,10 +339,25 @@ class Simulation:
             )
 
 
-def _sample_names():
-    from .io import TIMESERIES
+@contextmanager
+def _divergence_at(t: float, step: int, last_cfl: float):
+    """A fluid model's DivergenceError, restated with the run's time, step and CFL."""
+    try:
+        yield
+    except DivergenceError as exc:
+        cfl = exc.cfl if math.isfinite(exc.cfl) else last_cfl
+        raise DivergenceError(
+            f"the solution diverged at t = {t:.6g} s, step {step}, CFL = {cfl:.3g} ({exc})",
+            t=t, step=step, cfl=cfl,
+        ) from None  # fmt: skip
 
-    return TIMESERIES.keys()
+
+def _felt_force(force: LinearForce, values: AxisValues, cfl: float) -> FluidForces:
+    """The force at the step's end at the true acceleration (its added-mass part was
+    implicit): F(t + dt) = G(1) - m_a a(t + dt)."""
+    gx1, gy1 = force.at(1.0)
+    m_a = force.added_mass
+    return FluidForces(gx1 - m_a * values.ax, gy1 - m_a * values.ay, m_a, cfl)
 
 
 def _acting_before(s, part: str, t: float):
@@ -355,39 +368,17 @@ def _acting_before(s, part: str, t: float):
     return c
 
 
-def _is_nn(s) -> bool:
-    return s.controller is not None and s.controller.kind.startswith("nn-")
-
-
 def _control_parts(s, d: Derived):
+    """The runtime controller and uncertainty of a scenario (None where it has none)."""
     controller = uncertainty = None
     if s.controller is not None and s.controller.kind != "none":
-        from .control import make_controller
+        from .control import controller_from_parameters
         from .control.base import NominalPlant
 
-        c = s.controller
-        controller = make_controller(
-            c.kind,
-            plant=NominalPlant(mass=d.mass, stiffness=d.stiffness_y, damping=d.damping_y),
-            start=c.start,
-            gains=c.gains.as_dict(),
-            neurons=c.network.neurons,
-            seed=c.network.seed,
-            max_force=c.max_force,
-            sensor_noise=c.sensor_noise,
-            variant=c.resolved_variant(),
-        )
+        plant = NominalPlant(mass=d.mass, stiffness=d.stiffness_y, damping=d.damping_y)
+        controller = controller_from_parameters(s.controller, plant)
     if s.uncertainty is not None:
         from .control.uncertainty import Uncertainty
 
-        u = s.uncertainty
-        uncertainty = Uncertainty(
-            start=u.start,
-            stiffness_fraction=u.stiffness_fraction,
-            actuator_fraction=u.actuator_fraction,
-            amplitude=u.disturbance.amplitude,
-            angular_frequency=u.disturbance.angular_frequency,
-            stiffness=d.stiffness_y,
-            b=d.b,
-        )
+        uncertainty = Uncertainty.from_parameters(s.uncertainty, d.stiffness_y, d.b)
     return controller, uncertainty

@@ -4,7 +4,7 @@
     m y'' = f_L - c_y y' - K_y y + u + m Delta(t, y, u)
 
 integrated over one fluid step by classical RK4 with `substeps` sub-steps, the fluid force
-varying linearly in time between its values at the two ends of the step (`HeldForce`:
+varying linearly in time between its values at the two ends of the step (`LinearForce`:
 second order, where a zero-order hold would be first order). The controller is part of
 the right-hand side: it is evaluated at every RK stage and its state z (network weights,
 estimator) is integrated together with the body, so its continuous dynamics are not
@@ -19,11 +19,53 @@ instability of explicit staggered coupling at low mass ratio.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
+from typing import Annotated, Literal
 
 import numpy as np
+from pydantic import Field, model_validator
 
 from .control.base import Controller
+from .parameters import Positive, Strict
+
+
+class Initial(Strict):
+    x: float = Field(0.0, description="initial in-line displacement (m)")
+    y: float = Field(0.0, description="initial cross-flow displacement (m)")
+    vx: float = Field(0.0, description="initial in-line velocity (m/s)")
+    vy: float = Field(0.0, description="initial cross-flow velocity (m/s)")
+
+
+class StructureParameters(Strict):
+    """`structure`: the spring-mounted cylinder (per metre of span; vivsim.units)."""
+
+    dof: list[Literal["x", "y"]] = Field(description="free degrees of freedom: [x, y], [y] or []")
+    mass: Positive | None = Field(None, description="mass m, per metre of span (kg/m)")
+    mass_ratio: Positive | None = Field(None, description="m* = m / (rho pi D^2 / 4) (-)")
+    stiffness: Positive | None = Field(
+        None, description="spring stiffness K of the y axis, per metre of span (N/m^2)"
+    )
+    reduced_velocity: Positive | None = Field(None, description="Ur = U / (f_n D) (-)")
+    damping_ratio: Annotated[float, Field(ge=0, lt=1)] = Field(
+        0.0, description="structural damping ratio zeta, both axes (-)"
+    )
+    frequency_ratio: Positive = Field(1.0, description="f_n,x / f_n,y (-)")
+    initial: Initial = Field(default_factory=Initial, description="initial state")
+    substeps: Annotated[int, Field(ge=1, le=1000)] = Field(
+        4, description="RK4 sub-steps of the structure per fluid step (-)"
+    )
+
+    @model_validator(mode="after")
+    def _mass_and_stiffness(self) -> StructureParameters:
+        if len(set(self.dof)) != len(self.dof):
+            raise ValueError(f"structure.dof: {self.dof} repeats an axis; allowed: [x, y], [y], []")
+        for a, b in (("mass", "mass_ratio"), ("stiffness", "reduced_velocity")):
+            if getattr(self, a) is not None and getattr(self, b) is not None:
+                raise ValueError(f"structure: both '{a}' and '{b}' given; give one of them")
+            if self.dof and getattr(self, a) is None and getattr(self, b) is None:
+                raise ValueError(f"structure: '{a}' or '{b}' is required when dof is {self.dof}")
+        return self
 
 
 @dataclass(frozen=True)
@@ -34,9 +76,9 @@ class Axis:
 
 
 @dataclass(frozen=True)
-class HeldForce:
+class LinearForce:
     """The fluid force over one step: G = F + m_a a* (its acceleration-free part) at the
-    step's start (gx0, gy0) and end (gx1, gy1), linear in between; m_a is implicit."""
+    step's start (gx0, gy0) and end (gx1, gy1), linear in time in between; m_a is implicit."""
 
     gx0: float
     gy0: float
@@ -45,7 +87,7 @@ class HeldForce:
     added_mass: float = 0.0
 
     @classmethod
-    def constant(cls, gx: float, gy: float, added_mass: float = 0.0) -> HeldForce:
+    def constant(cls, gx: float, gy: float, added_mass: float = 0.0) -> LinearForce:
         return cls(gx, gy, gx, gy, added_mass)
 
     def at(self, s: float) -> tuple[float, float]:
@@ -54,8 +96,9 @@ class HeldForce:
 
 
 @dataclass(frozen=True)
-class StageValues:
-    """Algebraic values at the end of a step: command, uncertainty, accelerations, lift."""
+class AxisValues:
+    """Algebraic values at one instant of a step (its end, in the loop): command,
+    uncertainty, its estimate, accelerations, the lift the body feels."""
 
     u: float
     delta: float
@@ -84,11 +127,31 @@ class Structure:
         self.substeps = substeps
         self.controller = controller
         self.uncertainty = uncertainty
-        self.controller_active = False
+        self._active = False
+
+    @property
+    def controller_active(self) -> bool:
+        """Whether the controller acts (after `switch_on`); before, u = 0 and z is frozen."""
+        return self._active
+
+    def switch_on(self, y: float, vy: float, lift: float) -> np.ndarray:
+        """Switch the controller on from the state measured now; returns its initial z.
+        The one place a controller starts acting."""
+        self._active = True
+        return self.controller.initial_state(y, vy, lift)
+
+    def restore_active(self, active: bool) -> None:
+        """Set the switch-on state of a restored run (checkpoint, continued test run)."""
+        self._active = bool(active) and self.controller is not None
 
     # -- the right-hand side -------------------------------------------------------------
 
-    def _rhs(self, t, q, z, force: HeldForce, s: float):
+    def values(self, t, q, z, force: LinearForce, s: float = 0.0) -> AxisValues:
+        """Command, uncertainty, accelerations and felt lift at the state (q, z), at the
+        fraction s of the step (e.g. the consistent initial acceleration at t = 0)."""
+        return self._rhs(t, q, z, force, s)[2]
+
+    def _rhs(self, t, q, z, force: LinearForce, s: float):
         x, y, vx, vy = q
         m_a = force.added_mass
         gx, gy = force.at(s)
@@ -104,7 +167,7 @@ class Structure:
             else:
                 ay, delta = self._y_acceleration(t, y, vy, gy, m_a, 0.0)
         dq = np.array([vx if self.x_axis.free else 0.0, vy if self.y_axis.free else 0.0, ax, ay])
-        return dq, dz, StageValues(u, delta, delta_hat, ax, ay, gy - m_a * ay)
+        return dq, dz, AxisValues(u, delta, delta_hat, ax, ay, gy - m_a * ay)
 
     def _y_acceleration(self, t, y, vy, gy, m_a, u) -> tuple[float, float]:
         """(y'', Delta) for the command u: (m + m_a) y'' = G - c y' - K y + u + m Delta."""
@@ -143,9 +206,9 @@ class Structure:
         dt: float,
         q: np.ndarray,
         z: np.ndarray,
-        force: HeldForce,
+        force: LinearForce,
         lift: float,
-    ) -> tuple[np.ndarray, np.ndarray, StageValues]:
+    ) -> tuple[np.ndarray, np.ndarray, AxisValues]:
         """Advance state q = [x, y, vx, vy] and controller state z from t to t + dt.
 
         `lift` is the lift the body felt at t (the controller's sample for the step).
@@ -172,3 +235,15 @@ def _rk4(rhs, t, h, s, ds, q, z, force):
     q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
     z = z + h / 6 * (k1z + 2 * k2z + 2 * k3z + k4z)
     return q, z
+
+
+_RENAMED = {"HeldForce": LinearForce, "StageValues": AxisValues}
+
+
+def __getattr__(name: str):
+    if name in _RENAMED:  # deprecated names of 0.1 (they misled: not held, not per stage)
+        new = _RENAMED[name]
+        warnings.warn(f"vivsim.structure.{name} is deprecated; use {new.__name__}",
+                      DeprecationWarning, stacklevel=2)  # fmt: skip
+        return new
+    raise AttributeError(f"module 'vivsim.structure' has no attribute {name!r}")

@@ -13,3 +13,22 @@ DENSITY = 1.0  # kg/m^3
 DISPLACED_MASS = DENSITY * math.pi * DIAMETER**2 / 4.0
 #: Dynamic pressure times diameter, 0.5 rho U^2 D (N/m): the force-coefficient reference.
 FORCE_SCALE = 0.5 * DENSITY * FREESTREAM_VELOCITY**2 * DIAMETER
+
+#: the unit of each kind of quantity, per metre of span where it applies (D = 1 m): the
+#: one table that the scenario keys, the derived values, the result file and the report use
+UNITS = {
+    "length": "m",
+    "time": "s",
+    "velocity": "m/s",
+    "acceleration": "m/s^2",
+    "frequency": "Hz",
+    "angular_frequency": "rad/s",
+    "viscosity": "m^2/s",
+    "mass": "kg/m",
+    "stiffness": "N/m^2",
+    "damping": "N s/m^2",
+    "force": "N/m",
+    "b": "m/kg",
+    "b_squared": "m^2/kg^2",
+    "dimensionless": "-",
+}

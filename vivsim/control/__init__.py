@@ -1,19 +1,25 @@
 """Active control of the cross-flow axis: a registry of controllers behind `base.Controller`.
 
-kinds: "none" (free vibration), "smc", "nn-simple", "nn-composite"; each in a variant of
-`variants.VARIANTS` ("robust", the default, or "paper").
+kinds: "none" (free vibration), "smc", "nn-simple", "nn-composite" (`CONTROLLERS`, whose
+keys are `parameters.CONTROLLER_KINDS`); each in a variant of `variants.VARIANTS`
+("robust", the default, or "paper"). Their scenario keys are `parameters`'.
 """
 
 from __future__ import annotations
 
-from .base import Controller, ControlOutput, NominalPlant
+from .base import PAPER_PLANT, Controller, ControlOutput, NominalPlant
 from .nn import NNCompositeController, NNSimpleController
-from .smc import DEFAULT_GAINS, SlidingModeController, sliding_surface
+from .parameters import CONTROLLER_KINDS, DEFAULT_GAINS, ControllerParameters
+from .smc import SlidingModeController, sliding_surface
 from .variants import DEFAULT_VARIANT, VARIANTS, Variant, resolve_variant
 
-CONTROLLER_KINDS: tuple[str, ...] = ("none", "smc", "nn-simple", "nn-composite")
-
-_NETWORK_CONTROLLERS = {"nn-simple": NNSimpleController, "nn-composite": NNCompositeController}
+#: kind -> controller class; "none" builds nothing
+CONTROLLERS: dict[str, type] = {
+    "smc": SlidingModeController,
+    "nn-simple": NNSimpleController,
+    "nn-composite": NNCompositeController,
+}
+assert set(CONTROLLERS) | {"none"} == set(CONTROLLER_KINDS), "registry and schema disagree"
 
 
 def make_controller(
@@ -49,13 +55,24 @@ def make_controller(
     )
     if kind == "smc":
         return SlidingModeController(plant, soft_start=v.soft_start, **common)
-    return _NETWORK_CONTROLLERS[kind](
-        plant, neurons=neurons, input_scales=input_scales, variant=v, **common
-    )
+    return CONTROLLERS[kind](plant, neurons=neurons, input_scales=input_scales, variant=v, **common)
+
+
+def controller_from_parameters(c: ControllerParameters, plant: NominalPlant) -> Controller | None:
+    """The controller a scenario's `controller` section describes, on the nominal plant."""
+    return make_controller(
+        c.kind, plant=plant, start=c.start, gains=c.gains.as_dict(), neurons=c.network.neurons,
+        seed=c.network.seed, max_force=c.max_force, sensor_noise=c.sensor_noise,
+        variant=c.resolved_variant(),
+    )  # fmt: skip
 
 
 __all__ = [
+    "CONTROLLERS",
     "CONTROLLER_KINDS",
+    "PAPER_PLANT",
+    "ControllerParameters",
+    "controller_from_parameters",
     "DEFAULT_GAINS",
     "DEFAULT_VARIANT",
     "VARIANTS",

@@ -46,6 +46,10 @@ class NominalPlant:
         return (lift - self.damping * vy - self.stiffness * y) / self.mass
 
 
+#: the paper's cylinder: m = 1.571 kg/m, K = 2.48 N/m^2 (Ur = 5 at U = 1 m/s, D = 1 m)
+PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
+
+
 @dataclass(frozen=True)
 class ControlOutput:
     u: float  #: control force f_C (N/m), after saturation
@@ -59,7 +63,8 @@ class ControlOutput:
 @runtime_checkable
 class Controller(Protocol):
     kind: str
-    #: time (s) the controller switches on; before it u = 0 and z is frozen
+    #: time (s) the controller switches on (vivsim.structure.Structure.switch_on); before
+    #: it u = 0 and z is frozen, and `evaluate` is not called
     start: float
     #: length of the state vector z
     n_states: int
@@ -82,6 +87,13 @@ class Controller(Protocol):
 
     def weights(self, z: np.ndarray) -> np.ndarray | None:
         """The network weights W_hat inside z (None for a controller without a network)."""
+
+    def recorded_sizes(self) -> dict[str, int]:
+        """The states a run records at each sample, name -> width; the names are
+        vivsim.schema.CONTROLLER_STATES' (e.g. {"w_hat": n})."""
+
+    def recorded(self, z: np.ndarray) -> dict[str, np.ndarray]:
+        """The values of `recorded_sizes()`' states in z."""
 
     def state(self) -> dict[str, np.ndarray]:
         """Everything besides z that a checkpoint needs (u_prev, latched noise, RNG state)."""

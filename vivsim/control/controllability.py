@@ -18,6 +18,8 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .base import PAPER_PLANT
+
 
 def lie_bracket(f: sp.Matrix, g: sp.Matrix, x: sp.Matrix) -> sp.Matrix:
     """[f, g] = (df/dx) g - (dg/dx) f, the sign of the paper's printed result (module doc)."""
@@ -70,7 +72,7 @@ def controllability_det(b: float, actuator_fraction: float = 0.0) -> float:
     return float(_det_function()(b, actuator_fraction))
 
 
-def is_controllable(actuator_fraction: float = 0.0, b: float = 1.0 / 1.571) -> bool:
+def is_controllable(actuator_fraction: float = 0.0, b: float = PAPER_PLANT.b) -> bool:
     """M full rank (det M != 0); false only when Delta2 = -b, no actuator left."""
     det = controllability_det(b, actuator_fraction)
     return abs(det) > 1e-12 * b * b

@@ -103,6 +103,12 @@ class NNSimpleController(SlidingModeController):
         """W_hat, a view of the first n entries of z."""
         return z[self.layout["w"]]
 
+    def recorded_sizes(self) -> dict[str, int]:
+        return {"w_hat": self.network.neurons}
+
+    def recorded(self, z: np.ndarray) -> dict[str, np.ndarray]:
+        return {"w_hat": self.weights(z)}
+
     def network_inputs(self, y: float, vy: float, z: np.ndarray) -> tuple[float, float]:
         """The (u, f_L) the network sees: filtered states, or the step's samples."""
         if "filter" in self.layout:

@@ -30,16 +30,7 @@ import math
 import numpy as np
 
 from .base import ControlOutput, NominalPlant
-
-#: paper table 'Controller Parameters'
-DEFAULT_GAINS: dict[str, float] = {
-    "Gamma": 1.5,
-    "lambda": 12.0,
-    "k_C": 1.5,
-    "lambda_D": 0.01,
-    "k_SE": 0.01,
-    "k_D": 6.0,
-}
+from .parameters import DEFAULT_GAINS, PAPER_K_SE
 
 _RNG_WORDS = 6  # PCG64 state and increment (128 bit each, two uint64 words) + uint32 cache
 
@@ -57,12 +48,16 @@ def soft_reference(tau: float, y0: float, v0: float, w: float) -> tuple[float, f
 
 
 def resolve_gains(gains: dict[str, float] | None) -> dict[str, float]:
-    """The paper's gains overridden by `gains`; an unknown name is an error, not ignored."""
+    """The paper's gains overridden by `gains`; an unknown name is an error, not ignored.
+    k_SE left at None (the variant's rule, applied by make_controller) is the paper's."""
     gains = dict(gains or {})
     unknown = sorted(set(gains) - set(DEFAULT_GAINS))
     if unknown:
         raise ValueError(f"unknown controller gain(s) {unknown}; allowed: {sorted(DEFAULT_GAINS)}")
-    return {**DEFAULT_GAINS, **{k: float(v) for k, v in gains.items()}}
+    merged = {**DEFAULT_GAINS, **{k: v for k, v in gains.items() if v is not None}}
+    if merged["k_SE"] is None:
+        merged["k_SE"] = PAPER_K_SE
+    return {k: float(v) for k, v in merged.items()}
 
 
 def _pack_rng(rng: np.random.Generator) -> np.ndarray:
@@ -159,9 +154,8 @@ class SlidingModeController:
     def evaluate(
         self, t: float, y: float, vy: float, lift: float, z: np.ndarray, rates: bool = True
     ) -> ControlOutput:
-        """`rates=False` skips dz/dt (a trial evaluation of the command alone)."""
-        if t < self.start:
-            return ControlOutput(u=0.0, delta_hat=0.0, dz=np.zeros(self.n_states))
+        """`rates=False` skips dz/dt (a trial evaluation of the command alone). Called only
+        once the structure has switched the controller on (vivsim.structure.switch_on)."""
         ym, vym = y + self._noise[0], vy + self._noise[1]
         yd, vd, ad = self.reference(t, z)
         e, de = ym - yd, vym - vd
@@ -179,6 +173,13 @@ class SlidingModeController:
 
     def weights(self, z: np.ndarray) -> np.ndarray | None:
         return None
+
+    def recorded_sizes(self) -> dict[str, int]:
+        """The states a run records per sample (vivsim.schema.CONTROLLER_STATES): none."""
+        return {}
+
+    def recorded(self, z: np.ndarray) -> dict[str, np.ndarray]:
+        return {}
 
     def state(self) -> dict[str, np.ndarray]:
         return {

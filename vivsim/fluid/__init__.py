@@ -1,11 +1,20 @@
-"""Fluid models behind one interface (vivsim.fluid.base.FluidModel), chosen by `fluid.model`."""
+"""Fluid models behind one interface (vivsim.fluid.base.FluidModel), chosen by `fluid.model`.
+
+The registry is `FLUID_MODELS`; each model owns its scenario keys (ns_parameters for
+the Navier-Stokes model, `WakeOscillatorParameters` in wake_oscillator). A new model:
+a module with a class implementing FluidModel (subclass FluidModelBase for the optional
+phases), its keys in a parameter model composed into vivsim.scenario.model.Fluid, and a
+branch in `make_fluid_model`.
+"""
 
 from __future__ import annotations
 
-from .base import BodyMotion, FluidForces, FluidModel
+from .base import BodyMotion, FluidForces, FluidModel, FluidModelBase
 
-__all__ = ["BodyMotion", "FluidForces", "FluidModel", "make_fluid_model", "FLUID_MODELS"]
+__all__ = ["BodyMotion", "FluidForces", "FluidModel", "FluidModelBase", "make_fluid_model",
+           "FLUID_MODELS"]  # fmt: skip
 
+#: the registry of `fluid.model` values (the first is the default)
 FLUID_MODELS = ("navier-stokes", "wake-oscillator")
 
 
@@ -15,7 +24,7 @@ def make_fluid_model(scenario) -> FluidModel:
     if fluid.model == "wake-oscillator":
         from .wake_oscillator import WakeOscillator
 
-        return WakeOscillator(**fluid.wake.model_dump())
+        return WakeOscillator(fluid.wake)
     if fluid.model == "navier-stokes":
         from .navier_stokes import NavierStokes
 

@@ -53,7 +53,7 @@ def weights(runs: dict, path: Path, label: str = "") -> Path:
         w = run.result.w_hat[keep]
         ax.plot(t, w, lw=0.5)
         mark_switches(ax, run.switches)
-        ax.set(ylabel="$\\hat W_i$ (N/m)", title=f"{TITLES[kind]}: {w.shape[1]} weights")
+        ax.set(ylabel="$\\hat W_i$ (m/s$^2$)", title=f"{TITLES[kind]}: {w.shape[1]} weights")
         ax.grid(True)
     axes[-1].set(xlabel="t (s)")
     legend_below(fig, axes, ncols=2)

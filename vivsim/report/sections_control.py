@@ -7,7 +7,10 @@ import math
 
 import numpy as np
 
+from ..analysis import CONTROLLED_WINDOW_DELAY as DELAY
 from ..analysis import window
+from ..schema import CONTROLLER_STATES
+from ..units import UNITS
 from . import figures_control as figs
 from .context import Context
 from .metrics import (
@@ -56,7 +59,7 @@ def section4(ctx: Context) -> str:
     t = Table("table4_estimation", "Estimation of Delta by the RBF network (with uncertainty)",
               {"method": "method", "run": "run", "rms_delta": "RMS Delta (m/s^2)",
                "rms_error": "RMS(Delta_hat - Delta) (m/s^2)", "relative_percent": "relative (%)",
-               "w_norm_end": "|W_hat| at end (N/m)",
+               "w_norm_end": f"|W_hat| at end ({CONTROLLER_STATES['w_hat'][0]})",
                "w_drift_percent": "W_hat drift, last 20 % (%)"})  # fmt: skip
     err, drift = {}, {}
     for kind, run in runs.items():
@@ -172,7 +175,8 @@ def section5(ctx: Context) -> str:
     start = next((r.controller_start for r, _, _ in rows.values() if r and r.controller_start),
                  math.nan)  # fmt: skip
     caption = (
-        f"Controlled y_max is the largest |y| from {start + 20:g} s (20 s after the controller "
+        f"Controlled y_max is the largest |y| from {start + DELAY:g} s ({DELAY:g} s after the "
+        f"controller "
         f"starts) to the end; suppression is against the matching free run (free, or free with "
         f"uncertainty). Composite learning suppresses {fmt(rows['nn-composite'][2])} % "
         f"({fmt(rows['nn-composite-uncertain'][2])} % with uncertainty) against the paper's "
@@ -284,7 +288,8 @@ def section7(ctx: Context) -> str:
     if not runs:
         return "\n".join(out + [ctx.missing(*ctx.plan.paper.values())])
     t = Table("table7_controllability", "det M = -(b + Delta2)^2 along each controlled run",
-              {"run": "run", "b": "b = 1/m (1/kg)", "det_before": "det M before uncertainty",
+              {"run": "run", "b": f"b = 1/m ({UNITS['b']})",
+               "det_before": "det M before uncertainty",
                "theory_before": "-b^2", "det_after": "det M after uncertainty",
                "theory_after": "-(b + Delta2)^2", "min_abs_det": "min |det M|",
                "controllable": "controllable"})  # fmt: skip
@@ -311,7 +316,8 @@ def section7(ctx: Context) -> str:
               controllable=bool(min_abs > 0))  # fmt: skip
     caption = (
         f"det M recorded along each run matches the analytic -(b + Delta2)^2 to "
-        f"{fmt(worst)} 1/kg^2 and never reaches zero, so the y axis stays controllable; the "
+        f"{fmt(worst)} {UNITS['b_squared']} and never reaches zero, so the y axis stays "
+        f"controllable; the "
         f"paper's 20 % actuator loss (Delta2 = -0.2 b) shrinks |det M| by 36 %, and only "
         f"Delta2 = -b (no actuator) would make M singular. det M steps from -b^2 to "
         f"-(b + Delta2)^2 when the uncertainty switches on and is constant otherwise: the "

@@ -1,0 +1,77 @@
+"""Parameters derived from a scenario, computed in one place, with their units.
+
+f_n is the natural frequency in vacuum, sqrt(K/m) / (2 pi), as in the paper; m* is
+m / (rho pi D^2 / 4). Structural damping c = 2 zeta sqrt(K m) on each axis. Everything
+is per metre of span (vivsim.units.UNITS).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY, UNITS
+from .model import Scenario
+
+
+@dataclass(frozen=True)
+class Derived:
+    nu: float
+    mass: float
+    mass_ratio: float
+    stiffness_y: float
+    stiffness_x: float
+    natural_frequency: float
+    reduced_velocity: float
+    b: float
+    damping_y: float
+    damping_x: float
+
+
+#: Derived field -> (label, unit): `vivsim validate`, the result file and the report
+DERIVED_QUANTITIES: dict[str, tuple[str, str]] = {
+    "nu": ("kinematic viscosity nu", UNITS["viscosity"]),
+    "mass": ("mass m", UNITS["mass"]),
+    "mass_ratio": ("mass ratio m*", UNITS["dimensionless"]),
+    "stiffness_y": ("stiffness K_y", UNITS["stiffness"]),
+    "stiffness_x": ("stiffness K_x", UNITS["stiffness"]),
+    "natural_frequency": ("natural frequency f_n (in vacuum)", UNITS["frequency"]),
+    "reduced_velocity": ("reduced velocity Ur", UNITS["dimensionless"]),
+    "b": ("input gain b = 1/m", UNITS["b"]),
+    "damping_y": ("damping c_y", UNITS["damping"]),
+    "damping_x": ("damping c_x", UNITS["damping"]),
+}
+
+
+def derive(s: Scenario) -> Derived:
+    st = s.structure
+    nu = FREESTREAM_VELOCITY * DIAMETER / s.flow.reynolds
+    if not st.dof:  # fixed cylinder: nothing moves; keep finite placeholders
+        return Derived(nu, math.inf, math.inf, math.inf, math.inf, 0.0, math.inf, 0.0, 0.0, 0.0)
+    mass = st.mass if st.mass is not None else st.mass_ratio * DISPLACED_MASS
+    if st.stiffness is not None:
+        k_y = st.stiffness
+    else:
+        f_n = FREESTREAM_VELOCITY / (st.reduced_velocity * DIAMETER)
+        k_y = mass * (2 * math.pi * f_n) ** 2
+    f_n = math.sqrt(k_y / mass) / (2 * math.pi)
+    k_x = k_y * st.frequency_ratio**2
+    zeta = st.damping_ratio
+    return Derived(
+        nu=nu,
+        mass=mass,
+        mass_ratio=mass / DISPLACED_MASS,
+        stiffness_y=k_y,
+        stiffness_x=k_x,
+        natural_frequency=f_n,
+        reduced_velocity=FREESTREAM_VELOCITY / (f_n * DIAMETER),
+        b=1.0 / mass,
+        damping_y=2 * zeta * math.sqrt(k_y * mass),
+        damping_x=2 * zeta * math.sqrt(k_x * mass),
+    )
+
+
+def derived_table(d: Derived) -> dict[str, float]:
+    """'label (unit)' -> value of every derived parameter, in DERIVED_QUANTITIES order."""
+    return {f"{label} ({unit})": getattr(d, name)
+            for name, (label, unit) in DERIVED_QUANTITIES.items()}  # fmt: skip

@@ -1,0 +1,85 @@
+"""Scenario files: bounded YAML loading, dotted-key overrides, one-line errors.
+
+Unknown keys, wrong types, NaN/inf and out-of-range values are errors, reported as one
+line naming the key path, the value and what is allowed (`ScenarioError`, from
+vivsim.loading), before anything runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import ValidationError
+
+from ..errors import ScenarioError
+from ..loading import parse_yaml, short  # noqa: F401 - re-exported
+from .model import Scenario
+
+
+def scenario_from_dict(data: dict) -> Scenario:
+    from ..limits import check_limits
+    from ..loading import validation_message
+
+    try:
+        scenario = Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(validation_message(exc, Scenario)) from None
+    except (RecursionError, OverflowError) as exc:
+        raise ScenarioError(
+            f"scenario too deeply nested or too large: {type(exc).__name__}"
+        ) from None
+    check_limits(scenario)
+    return scenario
+
+
+@dataclass(frozen=True)
+class LoadedScenario:
+    scenario: Scenario
+    text: str
+    path: Path | None
+
+    @property
+    def content_hash(self) -> str:
+        """Hash of the resolved scenario (not its formatting): keys the report cache."""
+        canonical = self.scenario.model_dump_json(by_alias=True)
+        return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+
+def load_text(text: str, path: Path | None = None) -> LoadedScenario:
+    return LoadedScenario(scenario_from_dict(parse_yaml(text)), text, path)
+
+
+def load(path: str | Path) -> LoadedScenario:
+    from ..loading import MAX_SCENARIO_CHARS, one_line
+
+    p = Path(path)
+    shown = one_line(p)
+    try:
+        with open(p, encoding="utf-8") as f:
+            text = f.read(MAX_SCENARIO_CHARS + 1)  # bounded: a huge file fails fast
+    except FileNotFoundError:
+        raise ScenarioError(f"scenario file '{shown}' does not exist") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"scenario file '{shown}' is a directory") from None
+    except UnicodeDecodeError:
+        raise ScenarioError(f"scenario file '{shown}' is not UTF-8 text") from None
+    except OSError as exc:
+        raise ScenarioError(f"scenario file '{shown}' cannot be read: {exc.strerror}") from None
+    return load_text(text, p)
+
+
+def with_overrides(loaded: LoadedScenario, **changes: Any) -> LoadedScenario:
+    """A copy with dotted-key overrides, e.g. {"time.end": 10.0}; re-validated, text re-dumped."""
+    data = loaded.scenario.model_dump(by_alias=True, exclude_unset=True)
+    for dotted, value in changes.items():
+        node = data
+        parts = dotted.split(".")
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+        node[parts[-1]] = value
+    text = yaml.safe_dump(data, sort_keys=False)
+    return LoadedScenario(scenario_from_dict(data), text, loaded.path)

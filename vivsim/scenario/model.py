@@ -1,0 +1,106 @@
+"""The scenario file's schema: each component's parameter model, composed.
+
+The sections are declared by the components that own them: `fluid.grid`, `fluid.cfl`,
+`fluid.convection` by the Navier-Stokes model (vivsim.fluid.ns_parameters), `fluid.wake`
+by the wake oscillator, `structure` by vivsim.structure, `controller` by
+vivsim.control.parameters, `uncertainty` by vivsim.control.uncertainty. This module adds
+the run's own sections (flow, time, output) and the checks that span sections.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from ..control.parameters import ControllerParameters
+from ..control.uncertainty import UncertaintyParameters
+from ..fluid import FLUID_MODELS
+from ..fluid.ns_parameters import NavierStokesKeys
+from ..fluid.wake_oscillator import WakeOscillatorParameters
+from ..parameters import NonNegative, Positive, Strict
+from ..structure import StructureParameters
+
+#: most time-series samples a run may ask for (time.end / time.sample_every)
+MAX_SAMPLES = 1e7
+
+
+class Flow(Strict):
+    reynolds: Positive = Field(description="Reynolds number U D / nu (-)")
+
+
+class Fluid(NavierStokesKeys):
+    """`fluid`: the model and its settings (grid, cfl, convection: vivsim.fluid.ns_parameters)."""
+
+    model: Literal[FLUID_MODELS] = Field(FLUID_MODELS[0], description="fluid model")
+    dt: Literal["auto"] | Positive = Field(
+        "auto", description="time step (s): auto = from the model's CFL/resolution target"
+    )
+    wake: WakeOscillatorParameters = Field(
+        default_factory=WakeOscillatorParameters, description="wake-oscillator coefficients"
+    )
+
+
+class Time(Strict):
+    end: Positive = Field(description="end time (s)")
+    sample_every: Positive = Field(0.05, description="time-series sampling interval (s)")
+
+
+class Output(Strict):
+    fields_every: NonNegative = Field(5.0, description="field-snapshot interval (s); 0 = none")
+    checkpoint_every: NonNegative = Field(20.0, description="checkpoint interval (s); 0 = none")
+
+
+class Scenario(Strict):
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,99}$")] = Field(
+        description="run name, used for the output file name"
+    )
+    description: str = Field("", description="free text")
+    flow: Flow = Field(description="the flow")
+    fluid: Fluid = Field(default_factory=Fluid, description="fluid model")
+    structure: StructureParameters = Field(description="the spring-mounted cylinder")
+    controller: ControllerParameters | None = Field(
+        None, description="feedback controller (absent: none)"
+    )
+    uncertainty: UncertaintyParameters | None = Field(
+        None, description="plant uncertainty (absent: none)"
+    )
+    time: Time = Field(description="run length and sampling")
+    output: Output = Field(default_factory=Output, description="snapshots and checkpoints")
+
+    @model_validator(mode="after")
+    def _times(self) -> Scenario:
+        samples = self.time.end / self.time.sample_every
+        if samples > MAX_SAMPLES:
+            raise ValueError(
+                f"time.sample_every: {self.time.sample_every} gives {samples:.3g} samples over "
+                f"time.end = {self.time.end}; at most {MAX_SAMPLES:.0e} are allowed"
+            )
+        if self.time.sample_every >= self.time.end:
+            raise ValueError(
+                f"time.sample_every: {self.time.sample_every} must be < time.end ({self.time.end})"
+            )
+        if self.controller is not None and self.controller.kind != "none":
+            if self.controller.start >= self.time.end:
+                raise ValueError(
+                    f"controller.start: {self.controller.start} must be < time.end "
+                    f"({self.time.end})"
+                )
+            if "y" not in self.structure.dof:
+                raise ValueError(
+                    f"controller.kind: '{self.controller.kind}' acts on y, but structure.dof "
+                    f"is {self.structure.dof}; add y"
+                )
+        if self.uncertainty is not None and "y" not in self.structure.dof:
+            raise ValueError(f"uncertainty: acts on y, but structure.dof is {self.structure.dof}")
+        if isinstance(self.fluid.dt, float) and self.fluid.dt > self.time.sample_every:
+            raise ValueError(
+                f"fluid.dt: {self.fluid.dt} must be <= time.sample_every ({self.time.sample_every})"
+            )
+        return self
+
+    @property
+    def controller_kind(self) -> str:
+        return "none" if self.controller is None else self.controller.kind
+
+
