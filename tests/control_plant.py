@@ -2,7 +2,7 @@
 
 The fluid is replaced by a prescribed force history G(t) (e.g. A sin(w_n t)), linear over
 each 'fluid step' of length dt exactly as the real coupling hands it to the structure
-(`HeldForce`), with an optional added mass m_a (the body then feels G - m_a y'' and the
+(`LinearForce`), with an optional added mass m_a (the body then feels G - m_a y'' and the
 controller senses that, through the loop that `Structure.resolve_lift` resolves). The
 controller and the structure are integrated together by the structure's RK4.
 """
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vivsim.control.base import NominalPlant
-from vivsim.structure import Axis, HeldForce, StageValues, Structure
+from vivsim.structure import Axis, AxisValues, LinearForce, Structure
 
 PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
 OMEGA_N = PAPER_PLANT.omega_n  # 1.256 rad/s
@@ -63,10 +63,10 @@ def simulate(
     n_z = 0 if controller is None else controller.n_states
     if state is None:
         k0, q, z, active = 0, np.array([0.0, y0, 0.0, vy0]), np.zeros(n_z), False
-        _, _, values = st._rhs(0.0, q, z, HeldForce.constant(0.0, lift(0.0), added_mass), 0.0)
+        values = st.values(0.0, q, z, LinearForce.constant(0.0, lift(0.0), added_mass))
     else:
         k0, q, z, values, active = state
-    st.controller_active = active
+    st.restore_active(active)
     n = steps if steps is not None else int(round(t_end / dt)) - k0
     rec = {k: np.empty(n + 1) for k in ("t", "y", "vy", "u", "delta", "delta_hat", "lift")}
     zs = np.empty((n + 1, n_z))
@@ -81,10 +81,9 @@ def simulate(
     for k in range(n):
         t = (k0 + k) * dt
         if controller is not None and not st.controller_active and t >= controller.start:
-            st.controller_active = True
-            z = controller.initial_state(q[1], q[3], values.lift)
+            z = st.switch_on(q[1], q[3], values.lift)
         record(k, t)
-        force = HeldForce(0.0, lift(t), 0.0, lift(t + dt), added_mass)
+        force = LinearForce(0.0, lift(t), 0.0, lift(t + dt), added_mass)
         q, z, values = st.advance(t, dt, q, z, force, values.lift)
     record(n, (k0 + n) * dt)
     return Run(z=zs, final=(k0 + n, q.copy(), z.copy(), values, st.controller_active), **rec)
@@ -95,4 +94,4 @@ def suppression(y_ref_max: float, y: np.ndarray) -> float:
     return 100.0 * (1.0 - np.max(np.abs(y)) / y_ref_max)
 
 
-__all__ = ["OMEGA_N", "PAPER_PLANT", "Run", "StageValues", "simulate", "suppression"]
+__all__ = ["OMEGA_N", "PAPER_PLANT", "AxisValues", "Run", "simulate", "suppression"]

@@ -37,7 +37,7 @@ def test_no_burst_and_bounded_weights_over_3000_s(kind):
     for key, factor in (("y", 3.0), ("u", 2.0)):
         early, late = _peak(t, ts[key], 150.0, 300.0), _peak(t, ts[key], 300.0, end)
         assert late <= factor * early, (key, early, late)
-    w_norm = np.linalg.norm(np.array(sim.sampler.w_hat), axis=1)
+    w_norm = np.linalg.norm(np.array(sim.sampler.states["w_hat"]), axis=1)
     on = t >= sim.controller.start
     half = t >= 0.5 * (sim.controller.start + end)
     assert np.max(w_norm[half]) <= 1.5 * np.max(w_norm[on & ~half])

@@ -37,15 +37,17 @@ def _make(kind, **kw):
 
 # -- registry ------------------------------------------------------------------------------
 def test_registry_kinds_and_defaults():
-    assert CONTROLLER_KINDS == ("none", "smc", "nn-simple", "nn-composite")
-    assert DEFAULT_GAINS == {
-        "Gamma": 1.5,
-        "lambda": 12.0,
-        "k_C": 1.5,
-        "lambda_D": 0.01,
-        "k_SE": 0.01,
-        "k_D": 6.0,
-    }
+    """The defaults are the paper's table (vivsim/data/reference.yaml, paper.gains); k_SE
+    is the variant's (None), which is the paper's 0.01 in the paper variant."""
+    from vivsim.control import CONTROLLERS
+    from vivsim.control.smc import resolve_gains
+    from vivsim.reference import load_reference
+
+    paper = load_reference()["paper"]
+    assert set(CONTROLLER_KINDS) == {"none", *CONTROLLERS}
+    assert DEFAULT_GAINS["k_SE"] is None
+    assert resolve_gains({}) == paper["gains"]
+    assert (PAPER_PLANT.mass, PAPER_PLANT.stiffness) == tuple(paper["plant"].values())
     assert _make("none") is None
     sizes = {"smc": 0, "nn-simple": 15, "nn-composite": 17}
     for kind, n in sizes.items():
@@ -106,12 +108,20 @@ def test_soft_start_reference_hand_values():
 
 
 def test_off_before_start_and_composite_initial_state():
+    """Before Structure.switch_on the controller is not evaluated: u = 0, z frozen."""
+    from vivsim.structure import Axis, LinearForce, Structure
+
     c = make_controller("nn-composite", plant=PAPER_PLANT, start=100.0, gains={}, variant="paper")
     z = c.initial_state(y=0.4, vy=-0.3)
     np.testing.assert_array_equal(z, np.r_[np.zeros(15), 0.4, -0.3])
-    c.begin_step(50.0, 0.4, -0.3, 1.0, z)
-    out = c.evaluate(50.0, 0.4, -0.3, 1.0, z)
-    assert out.u == 0.0 and not out.dz.any()
+    st = Structure(PAPER_PLANT.mass, Axis(False, 0.0, 0.0), Axis(True, PAPER_PLANT.stiffness, 0.0),
+                   controller=c)  # fmt: skip
+    q = np.array([0.0, 0.4, 0.0, -0.3])
+    _, z1, values = st.advance(50.0, 0.01, q, z, LinearForce.constant(0.0, 1.0), 1.0)
+    assert values.u == 0.0 and np.array_equal(z1, z)
+    z = st.switch_on(0.4, -0.3, 1.0)
+    _, z1, values = st.advance(100.0, 0.01, q, z, LinearForce.constant(0.0, 1.0), 1.0)
+    assert values.u != 0.0 and not np.array_equal(z1, z)
 
 
 def test_saturation_applies_to_plant_and_estimator():

@@ -30,7 +30,8 @@ def test_fork_equals_the_straight_run_bit_for_bit():
     a, b = straight.timeseries(), forked.timeseries()
     for name in a:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
-    np.testing.assert_array_equal(np.array(straight.sampler.w_hat), np.array(forked.sampler.w_hat))
+    np.testing.assert_array_equal(np.array(straight.sampler.states["w_hat"]),
+                                  np.array(forked.sampler.states["w_hat"]))
     assert parent.t == pytest.approx(100.0)  # the parent is untouched: fork again
     again = parent.fork(child_scenario)
     again.run()

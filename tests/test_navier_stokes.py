@@ -177,10 +177,13 @@ def shedding_stats(t, cd, cl, tstart):
 
 
 def test_fixed_cylinder_re100_strouhal():
-    """Re = 100, coarse grid (96 x 64, r_outer 20 D), 100 D/U from rest. Reference
-    St = 0.1643 (Williamson 1996, Annu. Rev. Fluid Mech. 28, fit St = -3.3265/Re + 0.1816
-    + 1.6e-4 Re); 0.165 +- 5 % asserted. Cd ~ 1.33-1.35, lift amplitude ~0.33 (e.g. Qu et
-    al. 2013, J. Fluids Struct. 39); coarse-grid bands asserted."""
+    """Re = 100, coarse grid (96 x 64, r_outer 20 D), 100 D/U from rest, against the
+    literature bands of vivsim/data/reference.yaml (fixed.re100: Qu et al. 2013 and
+    Williamson's 1996 St fit): within 5 % of the band's middle for St and mean Cd, 10 % for
+    the lift amplitude (the coarse grid's tolerance; the default grid is in the report)."""
+    from vivsim.reference import load_reference
+
+    band = {k: 0.5 * sum(v) for k, v in load_reference()["fixed"]["re100"].items()}
     m = NavierStokes(100.0, n_theta=96, n_r=64, r_outer=20.0)
     dt = m.stable_dt()
     n = int(100.0 / dt)
@@ -190,6 +193,6 @@ def test_fixed_cylinder_re100_strouhal():
         t[k], cd[k], cl[k] = (k + 1) * dt, 2.0 * f.fx, 2.0 * f.fy
     cycles, st, cd_mean, cl_amplitude = shedding_stats(t, cd, cl, tstart=60.0)
     assert cycles >= 5
-    assert st == pytest.approx(0.165, rel=0.05)
-    assert cd_mean == pytest.approx(1.34, rel=0.05)
-    assert cl_amplitude == pytest.approx(0.33, rel=0.10)
+    assert st == pytest.approx(band["strouhal"], rel=0.05)
+    assert cd_mean == pytest.approx(band["cd_mean"], rel=0.05)
+    assert cl_amplitude == pytest.approx(band["cl_amplitude"], rel=0.10)

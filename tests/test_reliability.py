@@ -53,8 +53,9 @@ def test_resume_is_identical_to_a_straight_run(text):
         scale = np.nanmax(np.abs(a[name])) if np.any(np.isfinite(a[name])) else 0.0
         np.testing.assert_allclose(b[name], a[name], rtol=1e-12, atol=1e-12 * scale,
                                    err_msg=name)
-    if straight.neurons:
-        w_a, w_b = np.array(straight.sampler.w_hat), np.array(resumed.sampler.w_hat)
+    if straight.recorded:
+        w_a = np.array(straight.sampler.states["w_hat"])
+        w_b = np.array(resumed.sampler.states["w_hat"])
         np.testing.assert_allclose(w_b, w_a, rtol=1e-12, atol=1e-12 * np.abs(w_a).max())
 
 

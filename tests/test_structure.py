@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.structure import Axis, HeldForce, Structure
+from vivsim.structure import Axis, LinearForce, Structure
 
 MASS, K = 1.571, 2.48  # the paper's cylinder
 OMEGA = math.sqrt(K / MASS)
-NO_FORCE = HeldForce.constant(0.0, 0.0)
+NO_FORCE = LinearForce.constant(0.0, 0.0)
 
 
 def integrate(structure, q0, dt, t_end, forces=NO_FORCE):
@@ -64,7 +64,7 @@ def test_observed_order_is_four():
 def test_constant_force_static_deflection_and_locked_axis():
     """A held force F on an undamped axis: y = F/K (1 - cos w t); the x axis is not free."""
     s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
-    f = HeldForce.constant(1.0, 0.3)
+    f = LinearForce.constant(1.0, 0.3)
     t_end = 7.0
     x, y, vx, vy = integrate(s, [0, 0, 0, 0], 0.01, t_end, f)
     assert x == 0.0 and vx == 0.0
@@ -76,7 +76,7 @@ def test_implicit_added_mass_lowers_the_frequency():
     oscillates at sqrt(K / (m + m_a)), stably even for m_a = 10 m (m* = 0.1)."""
     for m_a in (0.785, 15.71):
         s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0))
-        y = integrate(s, [0, 0.1, 0, 0.0], 0.01, 10.0, HeldForce.constant(0.0, 0.0, m_a))[1]
+        y = integrate(s, [0, 0.1, 0, 0.0], 0.01, 10.0, LinearForce.constant(0.0, 0.0, m_a))[1]
         assert y == pytest.approx(0.1 * math.cos(math.sqrt(K / (MASS + m_a)) * 10.0), abs=1e-8)
 
 
@@ -84,6 +84,6 @@ def test_linear_force_ramp_is_integrated_exactly():
     """G(t) = F1 t / T over one fluid step of length T: exact y for a ramp load (from rest)."""
     s = Structure(MASS, Axis(False, K, 0.0), Axis(True, K, 0.0), substeps=50)
     T, F1 = 2.0, 0.4
-    y = integrate(s, [0, 0, 0, 0], T, T, HeldForce(0.0, 0.0, 0.0, F1))[1]
+    y = integrate(s, [0, 0, 0, 0], T, T, LinearForce(0.0, 0.0, 0.0, F1))[1]
     exact = F1 / (K * T) * (T - math.sin(OMEGA * T) / OMEGA)
     assert y == pytest.approx(exact, rel=1e-7)

@@ -12,8 +12,3 @@ import yaml
 def load_reference() -> dict:
     text = resources.files("vivsim").joinpath("data/reference.yaml").read_text(encoding="utf-8")
     return yaml.safe_load(text)
-
-
-def williamson_strouhal(reynolds: float) -> float:
-    """Williamson's (1996) parallel-shedding fit, St = -3.3265/Re + 0.1816 + 1.6e-4 Re."""
-    return -3.3265 / reynolds + 0.1816 + 1.6e-4 * reynolds

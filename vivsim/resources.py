@@ -7,7 +7,8 @@ estimate; `vivsim run`, `sweep` and `report` check it before building the solver
 
 The time step is the solver's own, from the same functions (no solver is built):
 - navier-stokes, dt: auto: vivsim.fluid.ns_parameters.developed_time_step of the grid's
-  smallest cell (what NavierStokes.stable_dt gives before the first step);
+  smallest cell in closed form (what NavierStokes.stable_dt gives before the first step;
+  a test checks that the two agree);
 - wake-oscillator, dt: auto: vivsim.fluid.wake_oscillator.resolution_time_step;
 - then dt is shortened so that time.sample_every is a whole number of steps
   (vivsim.simulation.fit_time_step).
@@ -59,12 +60,10 @@ def target_dt(s) -> float:
         from .fluid.wake_oscillator import resolution_time_step
 
         return resolution_time_step(s.fluid.wake.strouhal)
-    from .fluid.grid import PolarGrid
-    from .fluid.ns_parameters import developed_time_step, smallest_cell
+    from .fluid.ns_parameters import developed_time_step, log_polar_smallest_cell
 
     g = s.fluid.grid
-    return developed_time_step(smallest_cell(PolarGrid(g.n_theta, g.n_r, g.r_outer, None)),
-                               s.fluid.cfl)  # fmt: skip
+    return developed_time_step(log_polar_smallest_cell(g.n_theta, g.n_r, g.r_outer), s.fluid.cfl)
 
 
 def _steps_error(s, dt: float, steps: float) -> ScenarioError:

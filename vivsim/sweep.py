@@ -168,20 +168,37 @@ def run_forked(
     tasks = [(p.text, t, [(c.text, str(out_dir / f"{c.scenario.name}.h5")) for c in kids])
              for p, t, kids in groups]  # fmt: skip
     warm_numba_cache([p for p, _, _ in groups])
+    return _execute(run_group, tasks, jobs, None, progress)
+
+
+def _execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | None,
+             progress) -> list:  # fmt: skip
+    """function(*task) for every task, in this process (jobs = 1), on a process pool or on
+    a Dask cluster (`scheduler`); results in task order, `progress(done, total)` after each."""
     results: list = [None] * len(tasks)
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(tasks) or 1))
-    if jobs == 1:
+
+    def completed(index: int, result, done: int) -> None:
+        results[index] = result
+        if progress:
+            progress(done, len(tasks))
+
+    if scheduler:
+        from dask.distributed import Client
+        from dask.distributed import as_completed as dask_completed
+
+        with Client(scheduler) as client:
+            futures = {client.submit(function, *t, pure=False): i for i, t in enumerate(tasks)}
+            for done, fut in enumerate(dask_completed(futures), start=1):
+                completed(futures[fut], fut.result(), done)
+    elif jobs == 1:
         for i, t in enumerate(tasks):
-            results[i] = run_group(*t)
-            if progress:
-                progress(i + 1, len(tasks))
-        return results
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(run_group, *t): i for i, t in enumerate(tasks)}
-        for done, fut in enumerate(as_completed(futures), start=1):
-            results[futures[fut]] = fut.result()
-            if progress:
-                progress(done, len(tasks))
+            completed(i, function(*t), i + 1)
+    else:
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
+            futures = {pool.submit(function, *t): i for i, t in enumerate(tasks)}
+            for done, fut in enumerate(as_completed(futures), start=1):
+                completed(futures[fut], fut.result(), done)
     return results
 
 
@@ -212,37 +229,7 @@ def run_many(
         dup = next(p for p in paths if paths.count(p) > 1)
         raise ScenarioError(f"two points would write the same file {dup}; give them distinct names")
     warm_numba_cache(points)
-    results: list[PointResult | None] = [None] * len(tasks)
-    done = 0
-    if scheduler:
-        from dask.distributed import Client
-        from dask.distributed import as_completed as dask_completed
-
-        with Client(scheduler) as client:
-            futures = {client.submit(run_point, *t, pure=False): i for i, t in enumerate(tasks)}
-            for fut in dask_completed(futures):
-                results[futures[fut]] = fut.result()
-                done += 1
-                if progress:
-                    progress(done, len(tasks))
-        return results  # type: ignore[return-value]
-    jobs = max(1, jobs or os.cpu_count() or 1)
-    if jobs == 1 or len(tasks) == 1:
-        for i, t in enumerate(tasks):
-            results[i] = run_point(*t)
-            if progress:
-                progress(i + 1, len(tasks))
-        return results  # type: ignore[return-value]
-    with ProcessPoolExecutor(
-        max_workers=min(jobs, len(tasks)), mp_context=get_context("spawn")
-    ) as pool:
-        futures = {pool.submit(run_point, *t): i for i, t in enumerate(tasks)}
-        for fut in as_completed(futures):
-            results[futures[fut]] = fut.result()
-            done += 1
-            if progress:
-                progress(done, len(tasks))
-    return results  # type: ignore[return-value]
+    return _execute(run_point, tasks, jobs, scheduler, progress)
 
 
 def prepare_out_dir(out_dir: Path) -> Path:

@@ -9,6 +9,9 @@ paper:
   ur5: {x_amplitude: 0.032, y_max: 0.615, f_ratio: 0.919}
   time_step: 0.2
   cells: 43000
+  # table 'Controller Parameters' and the plant of its section 'Problem statement'
+  gains: {Gamma: 1.5, lambda: 12.0, k_C: 1.5, lambda_D: 0.01, k_SE: 0.01, k_D: 6.0}
+  plant: {mass: 1.571, stiffness: 2.48}
   suppression:   # table 'Comparison of Suppression Results' (y_max in m, suppression %)
     free: {y_max: 0.625, y_max_uncertain: 0.769}
     nn-simple: {y_max: 3.10e-3, suppression: 99.5, y_max_uncertain: 1.10e-2, suppression_uncertain: 98.6}

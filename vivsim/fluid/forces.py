@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 
@@ -51,11 +50,3 @@ def wall_force(p, ut, vt_f, r_c, r_wall, theta_c, theta_f, dth, mu):
         vy += tau * math.cos(theta_f[i])
     ds = r_wall * dth
     return px * ds, py * ds, vx * ds, vy * ds
-
-
-def pressure_force(p, grid):
-    """Pressure part (fx, fy) of the force, N/m (diagnostics)."""
-    zero = np.zeros(grid.n_theta)
-    fx, fy, _, _ = wall_force(p, np.zeros((2, grid.n_theta)), zero, grid.r_c, grid.r_f[0],
-                              grid.theta_c, grid.theta_f, grid.dtheta, 0.0)
-    return fx, fy

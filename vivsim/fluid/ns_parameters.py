@@ -73,6 +73,17 @@ def developed_time_step(smallest_cell: float, cfl: float, freestream: float = 1.
     return cfl / max(DEVELOPED_WALL_SPEED * abs(freestream) / smallest_cell, 1e-12)
 
 
+def log_polar_smallest_cell(n_theta: int, n_r: int, r_outer: float) -> float:
+    """`smallest_cell` of the log-polar grid in closed form (no arrays: any size is cheap):
+    its first cell, the smaller of dr_0 and r_c0 dtheta (every cell has the same shape)."""
+    import math
+
+    from .grid import CYLINDER_RADIUS as r0
+
+    r1 = r0 * (r_outer / r0) ** (1.0 / n_r)
+    return min(r1 - r0, 0.5 * (r0 + r1) * (2.0 * math.pi / n_theta))
+
+
 def smallest_cell(grid) -> float:
     """The smallest cell side of a vivsim.fluid.grid.PolarGrid (radial or r dtheta)."""
     import numpy as np
