@@ -42,6 +42,14 @@ def section3(ctx: Context) -> str:
     if free is None or unc is None:
         return "\n".join(out + [ctx.missing(ctx.plan.paper["free"],
                                             ctx.plan.paper["free-uncertain"])])
+    out.append(_free_table(ctx, fixed, free, unc))
+    out += _free_figures(ctx, fixed, free, unc)
+    out.append(_vorticity(ctx, fixed, free))
+    return "\n".join(out)
+
+
+def _free_table(ctx: Context, fixed, free, unc) -> str:
+    """Table 3: one row per regime (the uncertain run split at the uncertainty's start)."""
     paper = ctx.ref["paper"]["suppression"]["free"]
     t = Table("table3_free", "Free vibration of the paper's cylinder (Ur = 5, m* = 2.0)",
               {"run": "run", "window": "window (s)", "y_max": "y_max/D",
@@ -68,12 +76,6 @@ def section3(ctx: Context) -> str:
     y0, y1 = free.value("y_max"), (after or {}).get("y_max", unc.value("y_max"))
     ours_up = percent_difference(y1, y0)
     paper_up = percent_difference(paper["y_max_uncertain"], paper["y_max"])
-    drag = ""
-    if fixed is not None:
-        change = percent_difference(free.value("cd_mean"), fixed.value("cd_mean"))
-        drag = (f" The mean drag rises by {pct(change)} from the fixed to the free cylinder "
-                f"({fmt(fixed.value('cd_mean'))} to {fmt(free.value('cd_mean'))}); the paper "
-                f"also reports an increase.")  # fmt: skip
     caption = (
         f"Free vibration gives y_max/D = {fmt(y0)} ({pct(percent_difference(y0, paper['y_max']))}"
         f" from the paper's {paper['y_max']}); with the uncertainty on at "
@@ -82,9 +84,32 @@ def section3(ctx: Context) -> str:
         f"the uncertainty, so no metric mixes the two regimes) "
         f"({pct(percent_difference(y1, paper['y_max_uncertain']))} from the paper's "
         f"{paper['y_max_uncertain']}). The uncertainty changes y_max by {pct(ours_up)} in vivsim "
-        f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{drag}"
+        f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{_drag_note(fixed, free)}"
     )
-    out.append(ctx.table(t, caption))
+    return ctx.table(t, caption)
+
+
+def _drag_note(fixed, free) -> str:
+    """The mean drag from the fixed to the free cylinder; 'rises' only beyond DECISIVE."""
+    if fixed is None:
+        return ""
+    a, b = free.value("cd_mean"), fixed.value("cd_mean")
+    values = f"({fmt(b)} to {fmt(a)})"
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return ""
+    if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
+        return (f" The mean drag of the free cylinder is that of the fixed one within "
+                f"{100 * DECISIVE:g} % {values}; the paper reports an increase.")
+    verb = "rises" if a > b else "falls"
+    agree = "as the paper also reports" if a > b else "unlike the paper, which reports a rise"
+    return (f" The mean drag {verb} by {pct(percent_difference(a, b))} from the fixed to the "
+            f"free cylinder {values}, {agree}.")
+
+
+def _free_figures(ctx: Context, fixed, free, unc) -> list[str]:
+    """Figures of section 3: y(t) and x(t), the orbit, the force coefficients."""
+    paper = ctx.ref["paper"]["suppression"]["free"]
+    out = []
     end = free.result.timeseries["t"][-1]
     sat = free.value("saturation_time")
     ratio = frequency_ratio_xy(free.result.timeseries, sat, end)
@@ -111,20 +136,22 @@ def section3(ctx: Context) -> str:
     path = figures.forces({k: r for k, r in (("fixed", fixed), ("free", free),
                                              ("free-uncertain", unc)) if r is not None},
                           ctx.figure_path("fig3_forces"), ctx.mode.label)  # fmt: skip
-    cl_text = ""
-    if fixed is not None:
-        cl_text = (f"The C_L amplitude goes from {fmt(fixed.value('cl_amplitude'))} (fixed) to "
-                   f"{fmt(free.value('cl_amplitude'))} (free): ")
-        a, b = free.value("cl_amplitude"), fixed.value("cl_amplitude")
-        if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
-            cl_text += (f"about the same (within {100 * DECISIVE:g} %; the paper's figure "
-                        "'fixvsfree' shows a larger lift on the free cylinder).")
-        else:
-            cl_text += ("larger on the free cylinder, as in the paper's figure 'fixvsfree'."
-                        if a > b else "larger on the fixed cylinder, unlike the paper.")
-    out.append(ctx.figure(path, "Lift and drag coefficients, fixed and free", cl_text))
-    out.append(_vorticity(ctx, fixed, free))
-    return "\n".join(out)
+    out.append(ctx.figure(path, "Lift and drag coefficients, fixed and free",
+                          _lift_note(fixed, free)))
+    return out
+
+
+def _lift_note(fixed, free) -> str:
+    if fixed is None:
+        return ""
+    text = (f"The C_L amplitude goes from {fmt(fixed.value('cl_amplitude'))} (fixed) to "
+            f"{fmt(free.value('cl_amplitude'))} (free): ")
+    a, b = free.value("cl_amplitude"), fixed.value("cl_amplitude")
+    if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
+        return text + (f"about the same (within {100 * DECISIVE:g} %; the paper's figure "
+                       "'fixvsfree' shows a larger lift on the free cylinder).")
+    return text + ("larger on the free cylinder, as in the paper's figure 'fixvsfree'."
+                   if a > b else "larger on the fixed cylinder, unlike the paper.")
 
 
 def _uncertainty_note(run) -> str:
