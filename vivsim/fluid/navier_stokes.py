@@ -250,11 +250,17 @@ class NavierStokes:
         ut_b[inflow_f] = -u * self._sin_f[inflow_f]
         return ur_b, ut_b
 
-    def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut) -> float:
+    def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut,
+                           source=None) -> float:
         """Advance by dt with the boundary values at t + dt given; returns the step's CFL.
 
         (vx, vy): mesh (body) velocity at t_n, which advects; wall_ur/outer_ur at theta_c,
         wall_ut/outer_ut at theta_f. Flexible boundaries serve the annulus tests.
+        source: None, or (s_r, s_t), a momentum source (acceleration) on the u_r faces
+        (shape of ur; rows 0 and n_r unused) and the u_theta faces (shape of ut), added as
+        dt * s to the predictor's explicit side. Give its value at the step's midpoint
+        t + dt/2, where it is second order in time like the CN/AB2 terms (the manufactured
+        solutions of tests/test_mms.py use it). None adds nothing.
         """
         g, nu = self.g, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
@@ -275,12 +281,16 @@ class NavierStokes:
         wall_ut, outer_ut = np.asarray(wall_ut, dtype=float), np.asarray(outer_ut, dtype=float)
         rhs = predictor_rhs_ur(self.ur, hr, self.hr_prev, self.p, c1, c2, dt, a, *self._lap_r,
                                g.delta, wall_ur, outer_ur, np.empty((g.n_r - 1, g.n_theta)))
+        if source is not None:
+            rhs += dt * np.asarray(source[0])[1:-1]
         ur_new = np.empty_like(self.ur)
         ur_new[1:-1] = solve_r.solve(rhs)
         ur_new[0], ur_new[-1] = wall_ur, outer_ur
         rhs = predictor_rhs_ut(self.ut, ht, self.ht_prev, self.p, c1, c2, dt, a, *self._lap_t,
                                g.r_c, g.dtheta, self.ut_wall, self.ut_outer, wall_ut, outer_ut,
                                np.empty_like(self.ut))
+        if source is not None:
+            rhs += dt * np.asarray(source[1])
         ut_new = solve_t.solve(rhs)
         # projection
         div = divergence(ur_new, ut_new, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(self.p))
