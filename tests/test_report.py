@@ -2,13 +2,13 @@
 
 Checks every section heading, table (Markdown and CSV) and figure; that a second report
 reruns nothing (the cache); that the tables' numbers are those of the run files' /summary;
-and the report's own arithmetic (observed order, resampled SSE) on exact cases.
+and the report's own arithmetic (resampled SSE; the convergence order and its flags in
+tests/test_report_metrics.py) on exact cases.
 """
 
 from __future__ import annotations
 
 import csv
-import math
 import re
 import time
 from pathlib import Path
@@ -19,7 +19,7 @@ import pytest
 from vivsim.io import Result
 from vivsim.report import SECTIONS, build_report
 from vivsim.report import runs as report_runs
-from vivsim.report.metrics import observed_order, resampled_cost
+from vivsim.report.metrics import resampled_cost
 from vivsim.scenario import load
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -166,18 +166,16 @@ def test_quick_mode_shortens_and_full_mode_keeps_the_scenarios():
     assert [(g.n_theta, g.n_r) for g in grids] == [(168, 116), (256, 176), (384, 264)]
 
 
-def test_observed_order_recovers_a_known_order():
-    # f = 1 + h^2: p = 2, Richardson value 1, for constant and for unequal refinement ratios
-    for h in ((1.0, 1.5, 2.25), (1.0, 1.5, 2.4)):
-        f = [1 + x**2 for x in h]
-        c = observed_order(*f, *h)
-        assert c.kind == "monotone"
-        assert c.order == pytest.approx(2.0, rel=1e-8)
-        assert c.extrapolated == pytest.approx(1.0, rel=1e-8)
-    assert observed_order(1.0, 1.1, 1.0, 1, 2, 4).kind == "oscillatory"
-    assert observed_order(1.0, 1.0, 1.0, 1, 2, 4).kind == "identical"
-    assert observed_order(1.0, 2.0, 2.5, 1, 2, 4).kind == "diverging"
-    assert math.isnan(observed_order(1.0, 2.0, 2.5, 1, 2, 4).order)
+def test_convergence_table_flags_grid_free_values(report):
+    """The wake model has no grid: the three values agree to round-off, so the table gives
+    no order, Richardson value or GCI (the arithmetic: tests/test_report_metrics.py)."""
+    out = report[0]
+    rows = _csv(out, "table1_convergence")
+    assert [r["quantity"] for r in rows] == ["mean C_D", "C_L amplitude", "St"]
+    for row in rows:
+        assert row["convergence"] == "round-off", row
+        assert row["order"] == row["richardson"] == row["gci_fine_percent"] == "nan"
+    assert "No order, Richardson value or GCI is given for" in (out / "REPORT.md").read_text()
 
 
 def test_sse_resampled_at_the_papers_time_step():

@@ -31,10 +31,22 @@ RUN_STYLE = {"fixed": ("0.4", "-"), "free": ("C0", "-"), "free-uncertain": ("C3"
              "nn-simple": ("C2", "-"), "nn-composite": ("C1", "-"), "smc": ("C4", "-")}  # fmt: skip
 
 
+def fitted_curve(h: np.ndarray, f: np.ndarray, study, points: int = 50):
+    """(h, f) of the fitted f_ext + C h^p through the finest point, from h = 0 to the
+    coarsest h; None for a flagged study (no order is reported, so no fit is drawn)."""
+    if study.flagged or not math.isfinite(study.extrapolated):
+        return None
+    k = int(np.argmin(h))
+    hs = np.linspace(0.0, float(np.max(h)), points)
+    c = (f[k] - study.extrapolated) / h[k] ** study.order
+    return hs, study.extrapolated + c * hs**study.order
+
+
 @styled()
 def convergence(levels: list[dict], studies: dict, literature: dict, path: Path,
                 label: str = "") -> Path:
-    """Cd mean, Cl amplitude and St against grid spacing, Richardson value and literature."""
+    """Cd mean, Cl amplitude and St against grid spacing, with the Richardson value and the
+    fitted order line where an order is reported (not for flagged studies), and the literature."""
     quantities = (("cd_mean", "mean $C_D$"), ("cl_amplitude", "$C_L$ amplitude"),
                   ("strouhal", "St"))  # fmt: skip
     fig, axes = figure(5.2, 3, 1, sharex=True)
@@ -45,11 +57,15 @@ def convergence(levels: list[dict], studies: dict, literature: dict, path: Path,
         ax.plot(h, f, "ko-", ms=3, label="vivsim")
         for x, lv in zip(h, levels):
             ax.annotate(lv["level"], (x, lv[key]), xytext=(3, 3), textcoords="offset points")
-        ext = studies[key].extrapolated
-        if math.isfinite(ext):
-            ax.plot([0], [ext], "k*", ms=7, label="Richardson extrapolation")
-            ax.annotate(f"p = {studies[key].order:.2f}", (0, ext), xytext=(5, -9),
+        c = studies[key]
+        curve = fitted_curve(h, f, c)
+        if curve is not None:
+            ax.plot(*curve, "k--", lw=0.6, label="fit f + C h^p")
+            ax.plot([0], [c.extrapolated], "k*", ms=7, label="Richardson extrapolation")
+            ax.annotate(f"p = {c.order:.2f}", (0, c.extrapolated), xytext=(5, -9),
                         textcoords="offset points")  # fmt: skip
+        else:  # flagged (vivsim.report.metrics.observed_order): no order, no fit
+            ax.annotate(f"no order: {c.kind}", (0.02, 0.06), xycoords="axes fraction")
         if key in literature:
             lo, hi = literature[key]
             ax.axhspan(lo, hi, color="C2", alpha=0.3, label="Qu et al. (2013)")

@@ -12,39 +12,84 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis import cost_metrics, dominant_frequency, window
+from ..analysis import (
+    cost_metrics,
+    dominant_frequency,
+    extrema_amplitude,
+    saturation_time,
+    window,
+)
 
 #: the paper's sampling of its cost table (its time step; Ilbeigi et al. 2025, 'Simulation Cost')
 PAPER_SAMPLE_INTERVAL = 0.2
 
 
+#: grid differences below this fraction of the value are round-off (the tables keep 4-6 digits)
+ROUND_OFF = 5e-6
+#: the solver's formal order in space (tests/test_mms.py: observed 1.9-2.0)
+FORMAL_ORDER = 2.0
+#: an observed order outside [P_MIN, P_MAX_FACTOR x formal] is not asymptotic
+P_MIN, P_MAX_FACTOR = 0.5, 2.0
+#: what each flagged kind means (for captions); 'monotone' is the only one with an order
+FLAGS = {
+    "round-off": f"the three values agree to within {ROUND_OFF:g} of the value (round-off)",
+    "unresolved": "a grid difference is at round-off or within the window uncertainty",
+    "oscillatory": "the differences change sign (not monotone)",
+    "diverging": "the differences grow with refinement (not monotone)",
+    "not asymptotic": f"p outside {P_MIN:g}-{P_MAX_FACTOR * FORMAL_ORDER:g} (not asymptotic)",
+    "n/a": "a value is missing",
+}
+#: the fixed cylinder's statistics start once the lift envelope reaches this of its final level
+LIFT_SATURATION_LEVEL = 0.99
+#: ... and never in the run's first fifth (the impulsive start), as vivsim.analysis does
+SKIP_FRACTION = 0.2
+
+
 @dataclass(frozen=True)
 class Convergence:
-    """Three-grid study of one quantity (fine f1, default f2, coarse f3)."""
+    """Three-grid study of one quantity (fine f1, default f2, coarse f3).
 
-    kind: str  # 'monotone', 'oscillatory', 'diverging', 'identical', 'n/a'
+    Only kind 'monotone' has an order, a Richardson value and a GCI; every other kind (FLAGS)
+    leaves them NaN, so a table prints 'n/a' and a figure draws no fitted line. raw_order is
+    the p a 'not asymptotic' study computed (for diagnostics, not for printing).
+    """
+
+    kind: str  # 'monotone' or one of FLAGS
     order: float = math.nan
     extrapolated: float = math.nan
     gci_fine_percent: float = math.nan
+    raw_order: float = math.nan
+
+    @property
+    def flagged(self) -> bool:
+        return self.kind != "monotone"
 
 
 def observed_order(f1: float, f2: float, f3: float, h1: float, h2: float, h3: float,
+                   uncertainty: float = 0.0, formal_order: float = FORMAL_ORDER,
                    iterations: int = 100) -> Convergence:
-    """Observed order p and the Richardson value from three grids, fine (1) to coarse (3).
+    """Observed order p, the Richardson value and the fine-grid GCI from three grids, fine
+    (1) to coarse (3); `uncertainty`: the values' own (absolute) uncertainty, e.g. a window's.
 
     Constant ratio r: p = ln((f3 - f2) / (f2 - f1)) / ln r. For r21 != r32 (rounded cell
     counts) the fixed-point form of Celik et al. (2008), J. Fluids Eng. 130, 078001 is used;
-    it reduces to the formula above when r21 = r32. p is defined only for monotone
-    convergence, 0 < (f2 - f1) / (f3 - f2) < 1; otherwise 'n/a'.
+    it reduces to the formula above when r21 = r32. GCI_fine = 1.25 |e21 / f1| / (r21^p - 1).
+    Flagged instead (no order, no GCI), in this order of tests:
+    'round-off' when both differences are below ROUND_OFF of the value; 'unresolved' when one
+    is below that or below `uncertainty` (its sign, and so p, is noise); 'oscillatory' or
+    'diverging' unless 0 < (f2 - f1) / (f3 - f2) < 1; 'not asymptotic' when p < P_MIN or
+    p > P_MAX_FACTOR * formal_order (e.g. p = 14.9 from a nearly zero fine-grid difference).
     """
     values = (f1, f2, f3)
     if not all(math.isfinite(v) for v in values):
         return Convergence("n/a")
     e21, e32 = f2 - f1, f3 - f2
     scale = max(abs(v) for v in values) or 1.0
-    if abs(e21) <= 1e-12 * scale and abs(e32) <= 1e-12 * scale:
-        return Convergence("identical")
-    if abs(e32) <= 1e-12 * scale or e21 / e32 < 0:
+    if max(abs(e21), abs(e32)) <= ROUND_OFF * scale:
+        return Convergence("round-off")
+    if min(abs(e21), abs(e32)) <= max(ROUND_OFF * scale, uncertainty):
+        return Convergence("unresolved")
+    if e21 / e32 < 0:
         return Convergence("oscillatory")
     if abs(e21 / e32) >= 1:
         return Convergence("diverging")
@@ -56,9 +101,46 @@ def observed_order(f1: float, f2: float, f3: float, h1: float, h2: float, h3: fl
         if abs(p_new - p) < 1e-10:
             break
         p = p_new
+    if not P_MIN <= p <= P_MAX_FACTOR * formal_order:
+        return Convergence("not asymptotic", raw_order=p)
     extrapolated = (r21**p * f1 - f2) / (r21**p - 1)
     gci = 1.25 * abs(e21 / f1) / (r21**p - 1) * 100 if f1 != 0 else math.nan
-    return Convergence("monotone", p, extrapolated, gci)
+    return Convergence("monotone", p, extrapolated, gci, p)
+
+
+def fixed_cylinder_window(t: np.ndarray, cl: np.ndarray) -> tuple[float, float]:
+    """[start, end] of a fixed cylinder's statistics: from the saturation of the lift.
+
+    start: vivsim.analysis.saturation_time of C_L (about its mean) at LIFT_SATURATION_LEVEL
+    of its final envelope, searched after the first SKIP_FRACTION of the run (the free-
+    vibration rule, applied to the lift; the run's /summary uses the whole of [20 %, end]).
+    """
+    t0 = t[0] + SKIP_FRACTION * (t[-1] - t[0])
+    after = t >= t0
+    s = cl[after] - cl[after].mean()
+    return saturation_time(t[after], s, LIFT_SATURATION_LEVEL), float(t[-1])
+
+
+def fixed_cylinder_values(ts: dict, start: float, end: float) -> dict:
+    """Mean C_D, C_L amplitude and St over [start, end] (vivsim.analysis definitions)."""
+    w = window(ts["t"], start, end)
+    return {"cd_mean": float(np.mean(ts["cd"][w])), "cl_amplitude": extrema_amplitude(ts["cl"][w]),
+            "strouhal": dominant_frequency(ts["t"][w], ts["cl"][w])}  # fmt: skip
+
+
+def saturated_fixed_metrics(ts: dict) -> dict:
+    """The fixed cylinder's values over its saturated window, with their window uncertainty.
+
+    {'window': (start, end), 'values': {...}, 'uncertainty': {...}}; the uncertainty of a
+    value is |value(window) - value(second half of the window)|, which measures a residual
+    drift and the finite number of cycles (for a stationary signal it is about half the
+    difference between the two halves).
+    """
+    start, end = fixed_cylinder_window(ts["t"], ts["cl"])
+    values = fixed_cylinder_values(ts, start, end)
+    half = fixed_cylinder_values(ts, 0.5 * (start + end), end)
+    return {"window": (start, end), "values": values,
+            "uncertainty": {k: abs(values[k] - half[k]) for k in values}}  # fmt: skip
 
 
 def grid_spacing(n_theta: int, n_r: int) -> float:

@@ -9,7 +9,19 @@ import numpy as np
 from ..sweep import sweep_table
 from . import figures
 from .context import Context
-from .metrics import grid_spacing, observed_order, percent_difference
+from .metrics import (
+    FLAGS,
+    FORMAL_ORDER,
+    LIFT_SATURATION_LEVEL,
+    P_MAX_FACTOR,
+    P_MIN,
+    ROUND_OFF,
+    SKIP_FRACTION,
+    grid_spacing,
+    observed_order,
+    percent_difference,
+    saturated_fixed_metrics,
+)
 from .tables import Table, fmt, pct
 
 FIXED_KEYS = {"cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude", "strouhal": "St"}
@@ -90,41 +102,59 @@ def _convergence(ctx: Context) -> str:
     runs = {level: ctx.run(name) for level, name in names.items()}
     if any(r is None for r in runs.values()):
         return ctx.missing(*names.values())
-    levels = []
+    levels, noise = [], {k: 0.0 for k in FIXED_KEYS}
     for level, run in runs.items():
         g = run.scenario.fluid.grid
+        sat = saturated_fixed_metrics(run.result.timeseries)
+        for k in FIXED_KEYS:  # the largest window uncertainty of the three grids
+            noise[k] = max(noise[k], sat["uncertainty"][k])
         levels.append({"level": level, "n_theta": g.n_theta, "n_r": g.n_r,
-                       "h": grid_spacing(g.n_theta, g.n_r),
-                       **{k: run.value(k) for k in FIXED_KEYS}})  # fmt: skip
+                       "h": grid_spacing(g.n_theta, g.n_r), "window": sat["window"],
+                       **{k: sat["values"][k] for k in FIXED_KEYS}})  # fmt: skip
     fine, default, coarse = (next(lv for lv in levels if lv["level"] == n)
                              for n in ("fine", "default", "coarse"))  # fmt: skip
     heads = {lv["level"]: f"{lv['level']} {lv['n_theta']} x {lv['n_r']}" for lv in levels}
     t = Table("table1_convergence", "Grid convergence of the fixed cylinder (three grids)",
               {"quantity": "quantity", "coarse": heads["coarse"], "default": heads["default"],
-               "fine": heads["fine"], "convergence": "convergence", "order": "observed order p",
+               "fine": heads["fine"], "uncertainty_percent": "window uncertainty (%)",
+               "convergence": "convergence", "order": "observed order p",
                "richardson": "Richardson value", "gci_fine_percent": "GCI fine (%)"})  # fmt: skip
     studies = {}
     for key, name in FIXED_KEYS.items():
         c = observed_order(fine[key], default[key], coarse[key], fine["h"], default["h"],
-                           coarse["h"])  # fmt: skip
+                           coarse["h"], uncertainty=noise[key])  # fmt: skip
         studies[key] = c
+        rel = 100 * noise[key] / abs(fine[key]) if fine[key] else math.nan
         t.add(quantity=name, coarse=coarse[key], default=default[key], fine=fine[key],
-              convergence=c.kind, order=c.order, richardson=c.extrapolated,
-              gci_fine_percent=c.gci_fine_percent)  # fmt: skip
+              uncertainty_percent=rel, convergence=c.kind, order=c.order,
+              richardson=c.extrapolated, gci_fine_percent=c.gci_fine_percent)  # fmt: skip
     r21, r32 = default["h"] / fine["h"], coarse["h"] / default["h"]
-    monotone = [FIXED_KEYS[k] for k, c in studies.items() if c.kind == "monotone"]
+    monotone = [FIXED_KEYS[k] for k, c in studies.items() if not c.flagged]
     if monotone:  # it starts a sentence
         monotone[0] = monotone[0][0].upper() + monotone[0][1:]
-    others = [f"{FIXED_KEYS[k]} ({c.kind})" for k, c in studies.items() if c.kind != "monotone"]
+    by_kind: dict[str, list[str]] = {}
+    for k, c in studies.items():
+        if c.flagged:
+            by_kind.setdefault(c.kind, []).append(FIXED_KEYS[k])
+    flagged = [f"{' and '.join(q)} ({kind}: {FLAGS[kind]})" for kind, q in by_kind.items()]
+    orders = [f"{studies[k].order:.2f}" for k in FIXED_KEYS if not studies[k].flagged]
+    starts = ", ".join(f"{lv['window'][0]:.1f}" for lv in (coarse, default, fine))
     caption = (
         f"The grids scale n_theta and n_r of the scenario's grid by 2/3, 1 and 3/2 (r_outer "
         f"kept; refinement ratios r21 = {r21:.3f}, r32 = {r32:.3f}, from the cell counts). "
-        + (f"{', '.join(monotone)} converge monotonically, with observed orders "
-           + ", ".join(f"{studies[k].order:.2f}" for k in FIXED_KEYS if studies[k].kind ==
-                       "monotone") + " (the scheme is nominally second order). "
-           if monotone else "")
-        + (f"No order is defined for {', '.join(others)}: p needs 0 < (f2 - f1)/(f3 - f2) < 1."
-           if others else "")
+        f"Each value is taken over its run's window after the lift amplitude has saturated "
+        f"({100 * LIFT_SATURATION_LEVEL:g} % of its final envelope, not before "
+        f"{100 * SKIP_FRACTION:g} % of the run): from t = {starts} s (coarse, default, fine) to "
+        f"the end, so the default column can differ in the last digits from the table above "
+        f"(the run summary's window, from 20 % of the run); the window uncertainty is the "
+        f"largest over the three runs of |value(window) - value(second half of the window)|. "
+        + (f"{', '.join(monotone)} {'converges' if len(monotone) == 1 else 'converge'} "
+           f"monotonically, with observed order{'s' if len(orders) > 1 else ''} "
+           f"{', '.join(orders)} (the scheme is nominally second order). " if monotone else "")
+        + (f"No order, Richardson value or GCI is given for {'; '.join(flagged)}: an order is "
+           f"reported only for differences above round-off ({ROUND_OFF:g} of the value) and "
+           f"the window uncertainty, monotone, with {P_MIN:g} <= p <= "
+           f"{P_MAX_FACTOR * FORMAL_ORDER:g}." if flagged else "")
         + (" The runs use the wake-oscillator model, which has no grid: the three values are "
            "the same by construction." if _is_wake(runs["default"]) else "")
     )  # fmt: skip
@@ -134,10 +164,12 @@ def _convergence(ctx: Context) -> str:
                                ctx.mode.label)  # fmt: skip
     best = {k: studies[k].extrapolated if math.isfinite(studies[k].extrapolated) else fine[k]
             for k in FIXED_KEYS}  # fmt: skip
-    cap = (f"Mean C_D, C_L amplitude and St on the three grids against the cell size; the star is "
-           f"the Richardson value where defined, the band Qu et al.'s range. The best estimates "
-           f"(Richardson, else the fine grid) are C_D {fmt(best['cd_mean'])}, C_L "
-           f"{fmt(best['cl_amplitude'])}, St {fmt(best['strouhal'])}.")  # fmt: skip
+    cap = (f"Mean C_D, C_L amplitude and St on the three grids against the cell size (each over "
+           f"its saturated window); where an order is reported (table above), the star is the "
+           f"Richardson value and the dashed line the fitted f + C h^p; flagged quantities get "
+           f"neither. The band is Qu et al.'s range. The best estimates (Richardson, else the "
+           f"fine grid) are C_D {fmt(best['cd_mean'])}, C_L {fmt(best['cl_amplitude'])}, St "
+           f"{fmt(best['strouhal'])}.")  # fmt: skip
     return md + "\n" + ctx.figure(path, "Grid convergence, fixed cylinder", cap)
 
 
