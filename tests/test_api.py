@@ -40,7 +40,7 @@ def test_run_takes_a_packaged_name_and_overrides(tmp_path):
 
 
 def test_load_opens_every_group_without_warnings(ns_result):
-    pytest.importorskip("xarray")
+    import xarray  # noqa: F401 - a dev dependency (make test installs it): fail, never skip
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         tree = vivsim.load(ns_result.path)

@@ -53,7 +53,7 @@ def test_layout_units_and_summary(nn_result):
 
 
 def test_xarray_opens_the_timeseries_group(nn_result):
-    xr = pytest.importorskip("xarray")  # a dev dependency: installed by make test
+    import xarray as xr  # a dev dependency, installed by make test: fail, never skip
     path = nn_result[0]
     with xr.open_dataset(path, group="timeseries", engine="h5netcdf") as ds:
         assert "t" in ds.coords and ds["y"].dims == ("t",)

@@ -252,11 +252,17 @@ class NavierStokes(FluidModelBase):
         ut_b[inflow_f] = -u * self._sin_f[inflow_f]
         return ur_b, ut_b
 
-    def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut) -> float:
+    def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut,
+                           source=None) -> float:
         """Advance by dt with the boundary values at t + dt given; returns the step's CFL.
 
         (vx, vy): mesh (body) velocity at t_n, which advects; wall_ur/outer_ur at theta_c,
         wall_ut/outer_ut at theta_f. Flexible boundaries serve the annulus tests.
+        source: None, or (s_r, s_t), a momentum source (acceleration) on the u_r faces
+        (shape of ur; rows 0 and n_r unused) and the u_theta faces (shape of ut), added as
+        dt * s to the predictor's explicit side. Give its value at the step's midpoint
+        t + dt/2, where it is second order in time like the CN/AB2 terms (the manufactured
+        solutions of tests/test_mms.py use it). None adds nothing.
         """
         mesh, nu = self.mesh, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
@@ -278,6 +284,8 @@ class NavierStokes(FluidModelBase):
         rhs = predictor_rhs_ur(self.ur, hr, self.hr_prev, self.p, c1, c2, dt, a, *self._lap_r,
                                mesh.delta, wall_ur, outer_ur,
                                np.empty((mesh.n_r - 1, mesh.n_theta)))
+        if source is not None:
+            rhs += dt * np.asarray(source[0])[1:-1]
         ur_new = np.empty_like(self.ur)
         ur_new[1:-1] = solve_r.solve(rhs)
         ur_new[0], ur_new[-1] = wall_ur, outer_ur
@@ -285,6 +293,8 @@ class NavierStokes(FluidModelBase):
                                mesh.r_c, mesh.dtheta, self.ut_wall, self.ut_outer, wall_ut,
                                outer_ut,
                                np.empty_like(self.ut))
+        if source is not None:
+            rhs += dt * np.asarray(source[1])
         ut_new = solve_t.solve(rhs)
         # projection
         div = divergence(ur_new, ut_new, mesh.r_f, mesh.r_c, mesh.dr, mesh.dtheta,
