@@ -227,47 +227,51 @@ def _run_locked(
             io.save_checkpoint(ckpt, s.state())
             last_ckpt.update(path=ckpt, t=s.t)
 
-        with _interrupt_guard() as flag:
-
-            def tick(t, k):
-                if progress is not None:
-                    progress(t, k)
-                if flag["hit"]:
-                    raise KeyboardInterrupt
-
-            try:
-                with _quiet_numerics():
-                    sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
-            except MemoryError:
-                raise VivsimError(
-                    f"out of memory at t = {sim.t:.6g} s; partial time series kept in "
-                    f"{writer.partial}"
-                ) from None
-            except OutputError as exc:
-                raise OutputError(f"{exc}; {_left_on_disk(writer, last_ckpt)}") from None
-            except KeyboardInterrupt:
-                write_checkpoint(sim)
-                writer.close()
-                raise Interrupted(ckpt) from None
-            except DivergenceError as exc:
-                writer.close()
-                where = (
-                    f"; last good checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s)"
-                    if last_ckpt["path"]
-                    else "; no checkpoint was written"
-                )
-                raise DivergenceError(
-                    f"{exc}{where}; partial time series kept in {writer.partial}",
-                    t=exc.t,
-                    step=exc.step,
-                    cfl=exc.cfl,
-                ) from None
+        _advance(sim, writer, progress, write_checkpoint, last_ckpt)
         summary = _finish(sim, writer)
         ckpt.unlink(missing_ok=True)
         return summary
     except BaseException:
         writer.close()
         raise
+
+
+def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dict) -> None:
+    """sim.run with the failure modes of a long run turned into one-line errors that say
+    what is left on disk: Ctrl-C (a checkpoint), divergence, a full disk, no memory."""
+    with _interrupt_guard() as flag:
+
+        def tick(t, k):
+            if progress is not None:
+                progress(t, k)
+            if flag["hit"]:
+                raise KeyboardInterrupt
+
+        try:
+            with _quiet_numerics():
+                sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
+        except MemoryError:
+            raise VivsimError(
+                f"out of memory at t = {sim.t:.6g} s; partial time series kept in "
+                f"{writer.partial}"
+            ) from None
+        except OutputError as exc:
+            raise OutputError(f"{exc}; {_left_on_disk(writer, last_ckpt)}") from None
+        except KeyboardInterrupt:
+            write_checkpoint(sim)
+            writer.close()
+            raise Interrupted(last_ckpt["path"]) from None
+        except DivergenceError as exc:
+            writer.close()
+            where = (
+                f"; last good checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s)"
+                if last_ckpt["path"]
+                else "; no checkpoint was written"
+            )
+            raise DivergenceError(
+                f"{exc}{where}; partial time series kept in {writer.partial}",
+                t=exc.t, step=exc.step, cfl=exc.cfl,
+            ) from None  # fmt: skip
 
 
 def _replay(sim: Simulation, writer, old_snapshots) -> None:

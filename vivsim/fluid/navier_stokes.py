@@ -55,7 +55,12 @@ from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID 
     developed_time_step,
     smallest_cell,
 )
-from vivsim.fluid.ns_predictor import predictor_rhs_ur, predictor_rhs_ut
+from vivsim.fluid.ns_predictor import (
+    laplacian_ur_coefficients,
+    laplacian_ut_coefficients,
+    predictor_rhs_ur,
+    predictor_rhs_ut,
+)
 from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
 
 
@@ -88,8 +93,8 @@ class NavierStokes(FluidModelBase):
         self._cos_f, self._sin_f = np.cos(mesh.theta_f), np.sin(mesh.theta_f)
         self._poisson = FourierTridiagonalSolver(*poisson_coefficients(mesh), n_theta,
                                                  singular=True)
-        self._lap_r = _laplacian_ur(mesh)
-        self._lap_t = _laplacian_ut(mesh)
+        self._lap_r = laplacian_ur_coefficients(mesh)
+        self._lap_t = laplacian_ut_coefficients(mesh)
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
         self._init_fields()
@@ -355,23 +360,6 @@ def _flux_balanced(outer_ur, wall_ur, mesh):
     if out.any() and abs(net) > 0.0:
         outer_ur[out] -= net / (mesh.r_f[-1] * out.sum())
     return outer_ur
-
-
-def _laplacian_ur(mesh: PolarGrid):
-    """Separable part of (lap u)_r = lap u_r - u_r/r^2 on the interior radial faces."""
-    j = np.arange(1, mesh.n_r)
-    lo = mesh.r_c[j - 1] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j - 1])
-    hi = mesh.r_c[j] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j])
-    mid = -(lo + hi) - 1.0 / mesh.r_f[j] ** 2
-    return lo, mid, hi, 1.0 / (mesh.r_f[j] * mesh.dtheta) ** 2
-
-
-def _laplacian_ut(mesh: PolarGrid):
-    """Separable part of (lap u)_th = lap u_th - u_th/r^2; the end rows reach the boundary."""
-    lo = mesh.r_f[:-1] / (mesh.r_c * mesh.dr * mesh.delta[:-1])
-    hi = mesh.r_f[1:] / (mesh.r_c * mesh.dr * mesh.delta[1:])
-    mid = -(lo + hi) - 1.0 / mesh.r_c**2
-    return lo, mid, hi, 1.0 / (mesh.r_c * mesh.dtheta) ** 2
 
 
 def _unit_wall_step(model: NavierStokes, dt: float, vx: float, vy: float) -> NavierStokes:

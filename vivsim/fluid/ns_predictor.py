@@ -12,6 +12,7 @@ instead of a dozen array temporaries.
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 
@@ -65,3 +66,20 @@ def predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, d
         out[0, i] += a * lo[0] * wall_new[i]
         out[nr - 1, i] += a * hi[nr - 1] * outer_new[i]
     return out
+
+
+def laplacian_ur_coefficients(mesh):
+    """Separable part of (lap u)_r = lap u_r - u_r/r^2 on the interior radial faces."""
+    j = np.arange(1, mesh.n_r)
+    lo = mesh.r_c[j - 1] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j - 1])
+    hi = mesh.r_c[j] / (mesh.r_m[j] * mesh.delta[j] * mesh.dr[j])
+    mid = -(lo + hi) - 1.0 / mesh.r_f[j] ** 2
+    return lo, mid, hi, 1.0 / (mesh.r_f[j] * mesh.dtheta) ** 2
+
+
+def laplacian_ut_coefficients(mesh):
+    """Separable part of (lap u)_th = lap u_th - u_th/r^2; the end rows reach the boundary."""
+    lo = mesh.r_f[:-1] / (mesh.r_c * mesh.dr * mesh.delta[:-1])
+    hi = mesh.r_f[1:] / (mesh.r_c * mesh.dr * mesh.delta[1:])
+    mid = -(lo + hi) - 1.0 / mesh.r_c**2
+    return lo, mid, hi, 1.0 / (mesh.r_c * mesh.dtheta) ** 2

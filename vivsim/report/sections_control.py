@@ -190,6 +190,12 @@ def section5(ctx: Context) -> str:
         f"give the spread over the network seeds; section 9 the digits the time step supports."
     )
     out.append(ctx.table(t, caption))
+    out.append(_controlled_figure(ctx, paper))
+    return "\n".join(out)
+
+
+def _controlled_figure(ctx: Context, paper: dict) -> str:
+    """Figure 5: y(t) and |y| under simple and composite learning."""
     panels = {}
     for title, suffix in (("without uncertainty", ""), ("with uncertainty", "-uncertain")):
         runs = {k: ctx.paper(k + suffix) for k in ("free", *NN)}
@@ -203,27 +209,17 @@ def section5(ctx: Context) -> str:
         settle = {k: ctx.paper(k).value("settling_time") if ctx.paper(k) else math.nan
                   for k in NN}  # fmt: skip
         conv = ctx.ref["paper"].get("convergence_time", {})
-        out.append(ctx.figure(path, "Controlled cross-flow response", (
+        return ctx.figure(path, "Controlled cross-flow response", (
             f"y(t) and |y| (log scale) under simple and composite learning, the dash-dotted "
             f"lines the paper's controlled y_max; without uncertainty "
             f"|y| stays below 2 % of the free amplitude from {fmt(settle['nn-composite'])} s after "
             f"switch-on for composite and {fmt(settle['nn-simple'])} s for simple learning (paper:"
-            f" about {conv.get('nn-composite', 2):g} s and {conv.get('nn-simple', 10):g} s).")))
-    return "\n".join(out)
+            f" about {conv.get('nn-composite', 2):g} s and {conv.get('nn-simple', 10):g} s)."))
+    return ""
 
 
-def section6(ctx: Context) -> str:
-    out = ["## 6. NN composite learning against sliding-mode control\n"]
-    pairs = {s: (ctx.paper("nn-composite" + s), ctx.paper("smc" + s)) for s in ("-uncertain", "")}
-    if any(r is None for r in pairs["-uncertain"]):
-        return "\n".join(out + [ctx.missing(ctx.plan.paper["nn-composite-uncertain"],
-                                            ctx.plan.paper["smc-uncertain"])])
-    paper = ctx.ref["paper"]["cost"]
-    t = Table("table6_cost", "Comparison of simulation cost: y against y_d = 0 over "
-              "[controller start, end]",
-              {"method": "method", "run": "run", "samples": "samples", "sse": "SSE",
-               "mse": "MSE", "rmse": "RMSE", "mae": "MAE", "samples_paper_dt": "samples at 0.2 s",
-               "sse_paper_dt": "SSE at 0.2 s"})  # fmt: skip
+def _cost_rows(t: Table, pairs: dict) -> dict:
+    """Table 6's rows of each regime (composite, SMC, their difference); the values by run."""
     values = {}
     for suffix, (nn, smc) in pairs.items():
         if nn is None or smc is None:
@@ -239,6 +235,22 @@ def section6(ctx: Context) -> str:
         a, b = values["nn-composite" + suffix], values["smc" + suffix]
         t.add(method=f"vivsim difference (%){tag}",
               **{k: reduction_percent(a[k], b[k]) for k in (*COST, "sse_paper_dt")})
+    return values
+
+
+def section6(ctx: Context) -> str:
+    out = ["## 6. NN composite learning against sliding-mode control\n"]
+    pairs = {s: (ctx.paper("nn-composite" + s), ctx.paper("smc" + s)) for s in ("-uncertain", "")}
+    if any(r is None for r in pairs["-uncertain"]):
+        return "\n".join(out + [ctx.missing(ctx.plan.paper["nn-composite-uncertain"],
+                                            ctx.plan.paper["smc-uncertain"])])
+    paper = ctx.ref["paper"]["cost"]
+    t = Table("table6_cost", "Comparison of simulation cost: y against y_d = 0 over "
+              "[controller start, end]",
+              {"method": "method", "run": "run", "samples": "samples", "sse": "SSE",
+               "mse": "MSE", "rmse": "RMSE", "mae": "MAE", "samples_paper_dt": "samples at 0.2 s",
+               "sse_paper_dt": "SSE at 0.2 s"})  # fmt: skip
+    values = _cost_rows(t, pairs)
     for kind in ("nn-composite", "smc"):
         ens = [r for n in ctx.plan.seeds.get(kind + "-uncertain", []) if (r := ctx.run(n))]
         if len(ens) >= 2:
@@ -265,6 +277,12 @@ def section6(ctx: Context) -> str:
         f" samples by its SSE/MSE) with the paper's SSE; MSE, RMSE and MAE do not depend on it."
     )
     out.append(ctx.table(t, caption))
+    out.append(_nn_vs_smc_figure(ctx, pairs))
+    return "\n".join(out)
+
+
+def _nn_vs_smc_figure(ctx: Context, pairs: dict) -> str:
+    """Figure 6: NN composite learning against SMC, with the verdict the numbers decide."""
     panels = {("with uncertainty" if s else "without uncertainty"): dict(zip(("nn-composite",
               "smc"), p)) for s, p in pairs.items() if all(r is not None for r in p)}  # fmt: skip
     path = figs.nn_vs_smc(panels, ctx.figure_path("fig6_nn_vs_smc"), ctx.mode.label)
@@ -273,12 +291,10 @@ def section6(ctx: Context) -> str:
     claim = ctx.ref["paper"].get("smc_comparison", {}).get("more_suppression_percent", 80)
     verdict = compare(nn.value("y_max_controlled"), smc.value("y_max_controlled"),
                       "composite learning", "SMC")  # fmt: skip
-    why = f": {verdict}."
-    out.append(ctx.figure(path, "NN composite learning against SMC", (
+    return ctx.figure(path, "NN composite learning against SMC", (
         f"With uncertainty the controlled y_max is {fmt(nn.value('y_max_controlled'))} under the "
         f"NN and {fmt(smc.value('y_max_controlled'))} under SMC, {fmt(more)} % smaller (paper: "
-        f"'nearly {claim} % more suppression'){why}")))
-    return "\n".join(out)
+        f"'nearly {claim} % more suppression'): {verdict}."))
 
 
 def section7(ctx: Context) -> str:

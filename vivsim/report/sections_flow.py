@@ -97,6 +97,40 @@ def section1(ctx: Context) -> str:
     return "\n".join(out)
 
 
+def _convergence_caption(runs, studies, fine, default, coarse) -> str:
+    """Table 1's caption: orders only for unflagged quantities, the reason for the others."""
+    r21, r32 = default["h"] / fine["h"], coarse["h"] / default["h"]
+    monotone = [FIXED_KEYS[k] for k, c in studies.items() if not c.flagged]
+    if monotone:  # it starts a sentence
+        monotone[0] = monotone[0][0].upper() + monotone[0][1:]
+    by_kind: dict[str, list[str]] = {}
+    for k, c in studies.items():
+        if c.flagged:
+            by_kind.setdefault(c.kind, []).append(FIXED_KEYS[k])
+    flagged = [f"{' and '.join(q)} ({kind}: {FLAGS[kind]})" for kind, q in by_kind.items()]
+    orders = [f"{studies[k].order:.2f}" for k in FIXED_KEYS if not studies[k].flagged]
+    starts = ", ".join(f"{lv['window'][0]:.1f}" for lv in (coarse, default, fine))
+    return (
+        f"The grids scale n_theta and n_r of the scenario's grid by 2/3, 1 and 3/2 (r_outer "
+        f"kept; refinement ratios r21 = {r21:.3f}, r32 = {r32:.3f}, from the cell counts). "
+        f"Each value is taken over its run's window after the lift amplitude has saturated "
+        f"({100 * LIFT_SATURATION_LEVEL:g} % of its final envelope, not before "
+        f"{100 * SKIP_FRACTION:g} % of the run): from t = {starts} s (coarse, default, fine) to "
+        f"the end, so the default column can differ in the last digits from the table above "
+        f"(the run summary's window, from 20 % of the run); the window uncertainty is the "
+        f"largest over the three runs of |value(window) - value(second half of the window)|. "
+        + (f"{', '.join(monotone)} {'converges' if len(monotone) == 1 else 'converge'} "
+           f"monotonically, with observed order{'s' if len(orders) > 1 else ''} "
+           f"{', '.join(orders)} (the scheme is nominally second order). " if monotone else "")
+        + (f"No order, Richardson value or GCI is given for {'; '.join(flagged)}: an order is "
+           f"reported only for differences above round-off ({ROUND_OFF:g} of the value) and "
+           f"the window uncertainty, monotone, with {P_MIN:g} <= p <= "
+           f"{P_MAX_FACTOR * FORMAL_ORDER:g}." if flagged else "")
+        + (" The runs use the wake-oscillator model, which has no grid: the three values are "
+           "the same by construction." if _is_wake(runs["default"]) else "")
+    )  # fmt: skip
+
+
 def _convergence(ctx: Context) -> str:
     names = ctx.plan.grids
     runs = {level: ctx.run(name) for level, name in names.items()}
@@ -128,36 +162,7 @@ def _convergence(ctx: Context) -> str:
         t.add(quantity=name, coarse=coarse[key], default=default[key], fine=fine[key],
               uncertainty_percent=rel, convergence=c.kind, order=c.order,
               richardson=c.extrapolated, gci_fine_percent=c.gci_fine_percent)  # fmt: skip
-    r21, r32 = default["h"] / fine["h"], coarse["h"] / default["h"]
-    monotone = [FIXED_KEYS[k] for k, c in studies.items() if not c.flagged]
-    if monotone:  # it starts a sentence
-        monotone[0] = monotone[0][0].upper() + monotone[0][1:]
-    by_kind: dict[str, list[str]] = {}
-    for k, c in studies.items():
-        if c.flagged:
-            by_kind.setdefault(c.kind, []).append(FIXED_KEYS[k])
-    flagged = [f"{' and '.join(q)} ({kind}: {FLAGS[kind]})" for kind, q in by_kind.items()]
-    orders = [f"{studies[k].order:.2f}" for k in FIXED_KEYS if not studies[k].flagged]
-    starts = ", ".join(f"{lv['window'][0]:.1f}" for lv in (coarse, default, fine))
-    caption = (
-        f"The grids scale n_theta and n_r of the scenario's grid by 2/3, 1 and 3/2 (r_outer "
-        f"kept; refinement ratios r21 = {r21:.3f}, r32 = {r32:.3f}, from the cell counts). "
-        f"Each value is taken over its run's window after the lift amplitude has saturated "
-        f"({100 * LIFT_SATURATION_LEVEL:g} % of its final envelope, not before "
-        f"{100 * SKIP_FRACTION:g} % of the run): from t = {starts} s (coarse, default, fine) to "
-        f"the end, so the default column can differ in the last digits from the table above "
-        f"(the run summary's window, from 20 % of the run); the window uncertainty is the "
-        f"largest over the three runs of |value(window) - value(second half of the window)|. "
-        + (f"{', '.join(monotone)} {'converges' if len(monotone) == 1 else 'converge'} "
-           f"monotonically, with observed order{'s' if len(orders) > 1 else ''} "
-           f"{', '.join(orders)} (the scheme is nominally second order). " if monotone else "")
-        + (f"No order, Richardson value or GCI is given for {'; '.join(flagged)}: an order is "
-           f"reported only for differences above round-off ({ROUND_OFF:g} of the value) and "
-           f"the window uncertainty, monotone, with {P_MIN:g} <= p <= "
-           f"{P_MAX_FACTOR * FORMAL_ORDER:g}." if flagged else "")
-        + (" The runs use the wake-oscillator model, which has no grid: the three values are "
-           "the same by construction." if _is_wake(runs["default"]) else "")
-    )  # fmt: skip
+    caption = _convergence_caption(runs, studies, fine, default, coarse)
     md = ctx.table(t, caption)
     path = figures.convergence(levels, studies, {k: ctx.ref["fixed"]["re150"][k]
                                for k in FIXED_KEYS}, ctx.figure_path("fig1_convergence"),
