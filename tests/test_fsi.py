@@ -73,10 +73,8 @@ def _y_from(start_state: Simulation, t0: float, end: float, dt: float) -> np.nda
     """y(t) on [t0, end] from the fine run's state at t0, with time step dt (the solver's
     AB2 takes the step change; an impulsive start would be singular and mask the order)."""
     sim = Simulation(scenario(FLOW_CASE, end=end, dt=dt, sample=0.04))
-    sim.fluid.restore(start_state.fluid.state())
-    sim.q, sim.values, sim.forces = start_state.q.copy(), start_state.values, start_state.forces
-    sim.g_prev = start_state.g_prev.copy()
-    sim.step_index = round(t0 / dt)
+    sim.take_state(start_state)
+    assert sim.t == pytest.approx(t0)
     ys = []
     while sim.step_index < sim.n_steps:
         sim.step()

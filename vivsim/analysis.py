@@ -8,7 +8,14 @@ Definitions (they differ between papers, so they are stated here and in the repo
 - f_y/f_n: the dominant frequency of y over that window (FFT, Hann window, zero padding and
   parabolic peak interpolation) over the natural frequency in vacuum sqrt(K/m)/(2 pi);
 - Cl amplitude: mean of the magnitudes of the lift coefficient's local extrema (about the
-  mean), i.e. the amplitude, not the r.m.s.; St = f(Cl) D / U; Cd mean over the window;
+  mean), i.e. the amplitude, not the r.m.s.; Cd mean over the window;
+- the dominant C_L frequency f D / U (`cl_frequency`); for a fixed cylinder it is the
+  Strouhal number, and only there the summary's `strouhal` is the shedding frequency (a
+  moving body's lift follows the body, so its dominant frequency is not St; for moving
+  runs `strouhal` repeats cl_frequency, kept for files of version 0.1);
+- `warnings`: what makes the free-vibration metrics indicative only: a window shorter
+  than MIN_PERIODS periods of the dominant lift frequency, or no saturated amplitude
+  (fewer than 6 peaks, or the envelope never reaching 95 % of its final level);
 - controlled y_max: the largest |y| from 20 s after the controller starts to the end;
 - suppression = 100 (1 - y_max,controlled / y_max,free);
 - SSE, MSE, RMSE, MAE of y against y_d = 0 over [controller start, end] on the samples
@@ -23,8 +30,10 @@ import numpy as np
 from scipy.fft import rfft, rfftfreq
 from scipy.signal import find_peaks
 
-#: the controlled window starts this long after the controller (SPEC section 5)
+#: the controlled window starts this long after the controller (README, 'Metrics')
 CONTROLLED_WINDOW_DELAY = 20.0
+#: a free-vibration window shorter than this many lift periods is flagged in `warnings`
+MIN_PERIODS = 10
 
 
 def dominant_frequency(t: np.ndarray, signal: np.ndarray) -> float:
@@ -55,14 +64,25 @@ def extrema_amplitude(signal: np.ndarray) -> float:
 
 
 def saturation_time(t: np.ndarray, y: np.ndarray, level: float = 0.95) -> float:
-    """First time the envelope of |y| peaks reaches `level` of its level in the last third."""
+    """First time the envelope of |y| peaks reaches `level` of its level in the last third
+    (the window's start when that cannot be told: see `is_saturated`)."""
+    found = _saturation(t, y, level)
+    return float(t[0]) if found is None else found
+
+
+def is_saturated(t: np.ndarray, y: np.ndarray, level: float = 0.95) -> bool:
+    """Whether the envelope of |y| has 6 peaks or more and reaches `level` of its final level."""
+    return _saturation(t, y, level) is not None
+
+
+def _saturation(t, y, level):
     peaks, _ = find_peaks(np.abs(y))
     if len(peaks) < 6:
-        return float(t[0])
+        return None
     amplitudes = np.abs(y[peaks])
     final = np.median(amplitudes[-max(3, len(peaks) // 3) :])
     above = np.nonzero(amplitudes >= level * final)[0]
-    return float(t[peaks[above[0]]]) if len(above) else float(t[0])
+    return float(t[peaks[above[0]]]) if len(above) else None
 
 
 def window(t: np.ndarray, start: float, end: float) -> np.ndarray:
@@ -76,20 +96,36 @@ def free_vibration_metrics(ts: dict, natural_frequency: float, free_end: float) 
     # Skip the first fifth: the impulsive start and the growth of shedding are no 'saturation'.
     t0 = t[pre][0] + 0.2 * (t[pre][-1] - t[pre][0])
     moving = np.max(np.abs(ts["y"][pre])) > 1e-9
-    t_sat = saturation_time(t[pre & (t >= t0)], ts["y"][pre & (t >= t0)]) if moving else t0
+    growth = pre & (t >= t0)
+    signal = ts["y"] if moving else ts["cl"]  # the fixed cylinder: the lift saturates
+    t_sat = saturation_time(t[growth], ts["y"][growth]) if moving else t0
     w = window(t, t_sat, free_end)
+    f_cl = dominant_frequency(t[w], ts["cl"][w])
     out = {
         "saturation_time": t_sat,
         "y_max": float(np.max(np.abs(ts["y"][w]))),
         "x_amplitude": float(0.5 * (np.max(ts["x"][w]) - np.min(ts["x"][w]))),
         "cd_mean": float(np.mean(ts["cd"][w])),
         "cl_amplitude": extrema_amplitude(ts["cl"][w]),
-        "strouhal": dominant_frequency(t[w], ts["cl"][w]),
+        "cl_frequency": f_cl,
+        "strouhal": f_cl,
         "f_y/f_n": math.nan,
+        "warnings": _window_warnings(t[w], f_cl, is_saturated(t[growth], signal[growth])),
     }
     if moving and natural_frequency > 0:
         out["f_y/f_n"] = dominant_frequency(t[w], ts["y"][w]) / natural_frequency
     return out
+
+
+def _window_warnings(t: np.ndarray, frequency: float, saturated: bool) -> str:
+    """'; '-separated reasons why the free-vibration metrics are indicative only ('' if none)."""
+    found = []
+    span = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+    if not (math.isfinite(frequency) and frequency * span >= MIN_PERIODS):
+        found.append(f"short window: {span:.3g} s holds fewer than {MIN_PERIODS} lift periods")
+    if not saturated:
+        found.append("not saturated: the amplitude's envelope has not levelled off")
+    return "; ".join(found)
 
 
 def cost_metrics(y: np.ndarray) -> dict:
@@ -133,7 +169,7 @@ def controlled_metrics(ts: dict, start: float, y_max_free: float) -> dict:
 
 
 def summarize(ts: dict, natural_frequency: float, controller_start: float | None) -> dict:
-    """The /summary attributes of a run (SPEC section 4)."""
+    """The /summary attributes of a run (README, 'Output file')."""
     t = ts["t"]
     free_end = controller_start if controller_start is not None else t[-1]
     summary = free_vibration_metrics(ts, natural_frequency, free_end)

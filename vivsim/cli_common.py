@@ -182,7 +182,7 @@ def print_summary(summary: dict, path) -> None:
 
     rows = [
         ("y_max / D", "y_max"), ("x' / D", "x_amplitude"), ("f_y / f_n", "f_y/f_n"),
-        ("mean Cd", "cd_mean"), ("Cl amplitude", "cl_amplitude"), ("St", "strouhal"),
+        ("mean Cd", "cd_mean"), ("Cl amplitude", "cl_amplitude"),
         ("controlled y_max / D", "y_max_controlled"), ("suppression (%)", "suppression_percent"),
         ("SSE", "sse"), ("MSE", "mse"), ("RMSE", "rmse"), ("MAE", "mae"),
         ("wall time (s)", "wall_time_s"),
@@ -190,9 +190,15 @@ def print_summary(summary: dict, path) -> None:
     table = Table(title="summary", show_header=True)
     table.add_column("quantity")
     table.add_column("value", justify="right")
+    # St only for a fixed cylinder: a moving body's lift frequency is not the shedding's
+    fixed = not (summary.get("y_max") or 0.0) > 0.0
+    rows.insert(5, ("St", "strouhal") if fixed else ("dominant C_L frequency f D/U",
+                                                     "cl_frequency"))  # fmt: skip
     for label, key in rows:
         if key in summary and summary[key] is not None:
             v = summary[key]
             table.add_row(label, "nan" if isinstance(v, float) and math.isnan(v) else f"{v:.4g}")
     console.print(table)
+    if summary.get("warnings"):
+        say(f"warning: {summary['warnings']}; these metrics are indicative only")
     say(f"wrote {path}")

@@ -56,7 +56,10 @@ SUMMARY = {
     "f_y_over_f_n": ("1", "FFT peak frequency of y over f_n in vacuum"),
     "cd_mean": ("1", "mean drag coefficient"),
     "cl_amplitude": ("1", "lift coefficient amplitude (mean magnitude of extrema)"),
-    "strouhal": ("1", "Strouhal number f_L D / U of the lift"),
+    "cl_frequency": ("1", "dominant frequency f D / U of the lift coefficient"),
+    "strouhal": ("1", "Strouhal number f D / U of the lift (fixed cylinder; moving runs: "
+                 "= cl_frequency, kept for 0.1 files)"),
+    "warnings": ("", "why the free-vibration metrics are indicative only ('' = none)"),
     "saturation_time": ("s", "time the free amplitude saturates"),
     "y_max_controlled": ("m", "max |y| from 20 s after the controller starts"),
     "suppression_percent": ("%", "100 (1 - y_max_controlled / y_max)"),

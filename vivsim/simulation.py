@@ -302,10 +302,7 @@ class Simulation:
                     f"cannot fork '{s.name}' at t = {self.t:g} s: its {part} acts earlier than "
                     f"that or differs from '{self.scenario.name}''s, so its history differs"
                 )
-        child.fluid.restore({k: np.array(v, copy=True) for k, v in self.fluid.state().items()})
-        child.q, child.values, child.forces = self.q.copy(), self.values, self.forces
-        child.history_prev = None if self.history_prev is None else self.history_prev.copy()
-        child.step_index = self.step_index
+        child.take_state(self)
         j = child.sampler.names.index("controllability_det")  # a property of the child
         child.sampler.rows = [(*r[:j], child.controllability_det(r[0]), *r[j + 1 :])
                               for r in self.sampler.rows]  # fmt: skip
@@ -313,6 +310,19 @@ class Simulation:
                                 for name, width in child.recorded.items()}  # fmt: skip
         child.wall_time = self.wall_time
         return child
+
+    def take_state(self, other: Simulation) -> None:
+        """Continue from `other`'s fluid and body state at other.t (a copy): the fork's
+        physics, and a restart with another time step (the fluid's variable-step AB2 takes
+        the change) when other.t is a whole number of this run's steps."""
+        steps = other.t / self.dt
+        if abs(steps - round(steps)) > 1e-9 * max(1.0, steps):
+            raise ScenarioError(f"cannot continue at t = {other.t:g} s: not a multiple of "
+                                f"dt = {self.dt:g} s")  # fmt: skip
+        self.fluid.restore({k: np.array(v, copy=True) for k, v in other.fluid.state().items()})
+        self.q, self.values, self.forces = other.q.copy(), other.values, other.forces
+        self.history_prev = None if other.history_prev is None else other.history_prev.copy()
+        self.step_index = round(steps)
 
     def restore(self, arrays: dict[str, np.ndarray]) -> None:
         if str(arrays["identity"]) != self.identity():

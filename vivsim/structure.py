@@ -28,6 +28,7 @@ from pydantic import Field, model_validator
 
 from .control.base import Controller
 from .parameters import Positive, Strict
+from .units import UNITS
 
 
 class Initial(Strict):
@@ -41,10 +42,11 @@ class StructureParameters(Strict):
     """`structure`: the spring-mounted cylinder (per metre of span; vivsim.units)."""
 
     dof: list[Literal["x", "y"]] = Field(description="free degrees of freedom: [x, y], [y] or []")
-    mass: Positive | None = Field(None, description="mass m, per metre of span (kg/m)")
+    mass: Positive | None = Field(None, description=f"mass m, per metre of span ({UNITS['mass']})")
     mass_ratio: Positive | None = Field(None, description="m* = m / (rho pi D^2 / 4) (-)")
     stiffness: Positive | None = Field(
-        None, description="spring stiffness K of the y axis, per metre of span (N/m^2)"
+        None,
+        description=f"spring stiffness K of the y axis, per metre of span ({UNITS['stiffness']})",
     )
     reduced_velocity: Positive | None = Field(None, description="Ur = U / (f_n D) (-)")
     damping_ratio: Annotated[float, Field(ge=0, lt=1)] = Field(

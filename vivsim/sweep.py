@@ -103,6 +103,11 @@ def sweep_points(base: LoadedScenario, urs: list[float], dof: list[str] | None =
     return points
 
 
+def _clean(summary: dict) -> dict:
+    """A run's summary with numbers as floats (picklable, JSON-ready); text kept."""
+    return {k: v if isinstance(v, str) else float(v) for k, v in summary.items()}
+
+
 def run_point(text: str, out: str) -> PointResult:
     """Run one scenario (given as YAML text) to `out`; never raises for a failed run."""
     from . import runner
@@ -116,7 +121,7 @@ def run_point(text: str, out: str) -> PointResult:
     try:
         # a file here is a stale result of this point (other scenario or solver): replace it
         _, summary, _ = runner.run(loaded, out=path, force=True)
-        clean = {k: float(v) for k, v in summary.items()}
+        clean = _clean(summary)
         return PointResult(loaded.scenario.name, out, True, clean, "", time.perf_counter() - start)
     except VivsimError as exc:
         return PointResult(
@@ -148,7 +153,7 @@ def run_group(parent_text: str, t_fork: float, tasks: list[tuple[str, str]]) -> 
                 parent = Simulation(load_text(parent_text))
                 parent.run(end=t_fork)
             _, summary, _ = runner.run(loaded, out=Path(path), force=True, start_from=parent)
-            clean = {k: float(v) for k, v in summary.items()}
+            clean = _clean(summary)
             out.append(PointResult(loaded.scenario.name, path, True, clean, "",
                                    time.perf_counter() - start, forked=True))  # fmt: skip
         except Exception as exc:  # noqa: BLE001 - record and go on, as run_point does
@@ -240,7 +245,7 @@ def prepare_out_dir(out_dir: Path) -> Path:
 
 
 SWEEP_COLUMNS = ("ur", "y_max_over_D", "x_amplitude_over_D", "f_y_over_f_n", "strouhal",
-                 "cd_mean", "wall_time_s", "status", "error")  # fmt: skip
+                 "cd_mean", "wall_time_s", "status", "error", "warnings")  # fmt: skip
 
 
 def sweep_table(urs: list[float], results: list[PointResult]) -> list[dict]:
@@ -257,6 +262,7 @@ def sweep_table(urs: list[float], results: list[PointResult]) -> list[dict]:
             "wall_time_s": s.get("wall_time_s", r.wall_time),
             "status": "reused" if r.reused else ("ok" if r.ok else "failed"),
             "error": r.error.splitlines()[0] if r.error else "",
+            "warnings": s.get("warnings", ""),
         })  # fmt: skip
     return rows
 

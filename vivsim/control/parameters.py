@@ -12,6 +12,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from ..parameters import NonNegative, Positive, Strict
+from ..units import UNITS
 from .variants import DEFAULT_VARIANT, SCALINGS, VARIANTS, resolve_variant
 
 #: the registry's kinds; "none" is free vibration (no controller is built)
@@ -101,7 +102,7 @@ class ControllerParameters(Strict):
         default_factory=Adaptation, description="robustness of the learning law"
     )
     max_force: Positive | None = Field(
-        None, description="actuator saturation: abs(u) <= max_force (N/m)"
+        None, description=f"actuator saturation: abs(u) <= max_force ({UNITS['force']})"
     )
     sensor_noise: NonNegative = Field(0.0, description="std of noise on measured y (m), y' (m/s)")
 

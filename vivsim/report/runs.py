@@ -210,7 +210,8 @@ class Run:
     def summary(self) -> dict:
         if self.result is None:
             return {}
-        return {k: float(v) for k, v in self.result.summary.items()}
+        return {k: v if isinstance(v, str) else float(v)
+                for k, v in self.result.summary.items()}  # fmt: skip
 
     def value(self, key: str) -> float:
         return self.summary.get(key, math.nan)

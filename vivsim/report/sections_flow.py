@@ -178,6 +178,12 @@ def _convergence(ctx: Context) -> str:
     return md + "\n" + ctx.figure(path, "Grid convergence, fixed cylinder", cap)
 
 
+def _indicative(*rows) -> str:
+    """The summaries' window warnings (vivsim.analysis), labelled by DOF ('' if none)."""
+    labels = ("2-DOF", "1-DOF")
+    return "; ".join(f"{lab}: {r['warnings']}" for lab, r in zip(labels, rows) if r.get("warnings"))
+
+
 def section2(ctx: Context) -> str:
     out = ["## 2. Validation sweep: amplitude response at m* = 2.56\n"]
     urs = list(ctx.mode.urs)
@@ -188,7 +194,8 @@ def section2(ctx: Context) -> str:
               {"ur": "Ur", "y_max_2dof": "y_max/D 2-DOF", "x_amplitude_2dof": "x'/D 2-DOF",
                "f_ratio_2dof": "f_y/f_n 2-DOF", "y_max_1dof": "y_max/D 1-DOF",
                "f_ratio_1dof": "f_y/f_n 1-DOF", "literature_low": "literature 1-DOF low",
-               "literature_high": "literature 1-DOF high", "status": "status"})  # fmt: skip
+               "literature_high": "literature 1-DOF high", "status": "status",
+               "note": "note"})  # fmt: skip
     inside, devs = 0, []
     for two, one in zip(rows["2dof"], rows["1dof"]):
         ur = two["ur"]
@@ -201,7 +208,8 @@ def section2(ctx: Context) -> str:
         t.add(ur=ur, y_max_2dof=two["y_max_over_D"], x_amplitude_2dof=two["x_amplitude_over_D"],
               f_ratio_2dof=two["f_y_over_f_n"], y_max_1dof=one["y_max_over_D"],
               f_ratio_1dof=one["f_y_over_f_n"], literature_low=lo, literature_high=hi,
-              status=f"{two['status']}/{one['status']}")  # fmt: skip
+              status=f"{two['status']}/{one['status']}",
+              note=_indicative(two, one))  # fmt: skip
     amp = np.array([r["y_max_over_D"] for r in rows["2dof"]], dtype=float)
     lock = [u for u, a in zip(urs, amp) if math.isfinite(a) and a >= 0.5 * np.nanmax(amp)]
     peak = urs[int(np.nanargmax(amp))] if np.any(np.isfinite(amp)) else math.nan

@@ -7,15 +7,13 @@ import math
 
 import numpy as np
 
-from ..analysis import free_vibration_metrics
+from ..analysis import MIN_PERIODS, free_vibration_metrics
 from . import figures
 from .context import Context
 from .metrics import frequency_ratio_xy, percent_difference
 from .sections_control import DECISIVE
 from .tables import Table, fmt, pct
 
-#: a metric window shorter than this many periods of y (or C_L) is flagged as too short
-MIN_PERIODS = 10
 #: the uncertain free run's 'after' window starts this long after the uncertainty
 SETTLE = 20.0
 
