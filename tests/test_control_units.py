@@ -37,7 +37,7 @@ def _make(kind, **kw):
 
 # -- registry ------------------------------------------------------------------------------
 def test_registry_kinds_and_defaults():
-    assert CONTROLLER_KINDS == ("none", "smc", "nn-simple", "nn-composite")
+    assert CONTROLLER_KINDS == ("none", "smc", "nn-simple", "nn-composite", "pid", "lqr", "external")
     assert DEFAULT_GAINS == {
         "Gamma": 1.5,
         "lambda": 12.0,

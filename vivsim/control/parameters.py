@@ -1,23 +1,29 @@
 """The controllers' scenario keys (`controller`), with their defaults, declared once.
 
 The gains default to the paper's table 'Controller Parameters' (Ilbeigi et al. 2025);
-k_SE defaults to the variant's rule (vivsim.control.variants). The allowed `kind` values
-are the registry's (vivsim.control.CONTROLLER_KINDS).
+k_SE defaults to the variant's rule (vivsim.control.variants). The classical baselines own
+the `pid` and `lqr` sections (vivsim.control.classical), plug-ins `options`
+(vivsim.control.plugins). The allowed `kind` values are the registry's
+(vivsim.control.CONTROLLER_KINDS) and the installed plug-ins' names.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field
+from pydantic import Field, ValidationError, field_validator, model_validator
 
 from ..parameters import NonNegative, Positive, Strict
 from .variants import DEFAULT_VARIANT, SCALINGS, VARIANTS, resolve_variant
 
 #: the registry's kinds; "none" is free vibration (no controller is built)
-CONTROLLER_KINDS: tuple[str, ...] = ("none", "smc", "nn-simple", "nn-composite")
+CONTROLLER_KINDS: tuple[str, ...] = (
+    "none", "smc", "nn-simple", "nn-composite", "pid", "lqr", "external",
+)  # fmt: skip
 #: kinds whose controller has an RBF network (and records its weights)
 NETWORK_KINDS: tuple[str, ...] = ("nn-simple", "nn-composite")
+#: the PID design's default bandwidth, in units of omega_n (vivsim.control.classical)
+DEFAULT_PID_BANDWIDTH = 3.0
 #: default switch-on time (s): the paper's t = 100 s
 DEFAULT_START = 100.0
 
@@ -80,10 +86,52 @@ class Adaptation(Strict):
     )
 
 
+class PID(Strict):
+    """`controller.pid`: null gains come from the pole-placement design
+    (vivsim.control.classical.pid_design)."""
+
+    bandwidth: Positive = Field(
+        DEFAULT_PID_BANDWIDTH,
+        description="design bandwidth w in units of omega_n = sqrt(K/m): poles at w (-1 +- j)"
+        "/sqrt(2), -w and -5 w (-)",
+    )
+    kp: NonNegative | None = Field(None, description="proportional gain K_p (N/m^2); null = design")
+    ki: NonNegative | None = Field(None, description="integral gain K_i (N/(m^2 s)); null = design")
+    kd: NonNegative | None = Field(None, description="derivative gain K_d (N s/m^2); null = design")
+    derivative_filter: Positive | None = Field(
+        None, description="time constant T_f of the derivative's first-order filter (s); "
+        "null = design",
+    )  # fmt: skip
+
+
+class LQR(Strict):
+    """`controller.lqr`: cost integral(q_y K y^2 + q_v m y'^2 + r u^2 / K) dt."""
+
+    q_y: NonNegative = Field(1.0, description="weight of y, in units of K (-)")
+    q_v: NonNegative = Field(0.1, description="weight of y', in units of m (-)")
+    r: Positive = Field(0.01, description="weight of u, in units of 1/K (-)")
+    cancel_lift: bool = Field(
+        False, description="add the feed-forward -f_L of the measured lift (false = pure "
+        "state feedback)",
+    )  # fmt: skip
+
+
+def allowed_kinds() -> list[str]:
+    """The built-in kinds and the installed plug-ins' (vivsim.control.plugins)."""
+    from .plugins import plugin_entry_points
+
+    return list(CONTROLLER_KINDS) + sorted(set(plugin_entry_points()) - set(CONTROLLER_KINDS))
+
+
 class ControllerParameters(Strict):
     """`controller`: the feedback controller of the cross-flow axis."""
 
-    kind: Literal[CONTROLLER_KINDS] = Field("none", description="controller")
+    kind: str = Field(
+        "none",
+        description="controller: " + ", ".join(CONTROLLER_KINDS) + " or an installed plug-in's "
+        "name (entry-point group vivsim.controllers); external = the command is set from "
+        "outside (vivsim.env)",
+    )
     variant: Literal[tuple(VARIANTS)] = Field(
         DEFAULT_VARIANT,
         description="robust = soft switch-on, e-modification, anti-windup, filtered network "
@@ -104,6 +152,44 @@ class ControllerParameters(Strict):
         None, description="actuator saturation: abs(u) <= max_force (N/m)"
     )
     sensor_noise: NonNegative = Field(0.0, description="std of noise on measured y (m), y' (m/s)")
+    pid: PID = Field(default_factory=PID, description="PID gains (kind pid)")
+    lqr: LQR = Field(default_factory=LQR, description="LQR weights (kind lqr)")
+    options: dict[str, Any] = Field(
+        default_factory=dict,
+        description="a plug-in's parameters, validated by its own model (plug-in kinds only)",
+    )
+
+    @field_validator("kind")
+    @classmethod
+    def _known_kind(cls, kind: str) -> str:
+        allowed = allowed_kinds()
+        if kind not in allowed:
+            raise ValueError(
+                f"controller.kind: {kind!r} is not allowed; allowed: {', '.join(allowed)}"
+            )
+        return kind
+
+    @model_validator(mode="after")
+    def _plugin_options(self) -> ControllerParameters:
+        if self.kind in CONTROLLER_KINDS:
+            if self.options:
+                raise ValueError(
+                    f"controller.options: only for plug-in kinds; '{self.kind}' is built in "
+                    "(its keys are controller.gains, .pid, .lqr, ...)"
+                )
+            return self
+        from ..loading import validation_message
+        from .plugins import load_plugin, plugin_options
+
+        factory = load_plugin(self.kind)
+        model = getattr(factory, "Parameters", None)
+        try:
+            plugin_options(factory, self.options)
+        except ValidationError as exc:
+            raise ValueError(
+                f"controller.options ({self.kind}): {validation_message(exc, model)}"
+            ) from None
+        return self
 
     @property
     def has_network(self) -> bool:

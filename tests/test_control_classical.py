@@ -1,0 +1,149 @@
+"""Classical baselines (issue 16): PID and LQR poles where designed, suppression on the wake
+oscillator, anti-windup, and checkpoint/resume equality."""
+
+import numpy as np
+import pytest
+
+from vivsim.control import ControllerParameters, NominalPlant, controller_from_parameters
+from vivsim.control.base import PAPER_PLANT
+from vivsim.control.classical import (
+    lqr_gain,
+    lqr_matrices,
+    pid_characteristic,
+    pid_design,
+    pid_design_poles,
+)
+from vivsim.scenario import load, with_overrides
+from vivsim.simulation import Simulation
+
+PLANTS = [PAPER_PLANT, NominalPlant(mass=7.0, stiffness=40.0, damping=0.3)]
+
+
+def _controller(kind, plant, **keys):
+    return controller_from_parameters(ControllerParameters(kind=kind, start=0.0, **keys), plant)
+
+
+def _closed_loop_matrix(c, plant):
+    """d/dx of [y', y'', z'] at rest, x = [y, y', z], by central differences of the
+    controller's own evaluate (so the implementation, not a formula, is tested)."""
+    n = 2 + c.n_states
+    jac = np.zeros((n, n))
+    for j in range(n):
+        cols = []
+        for h in (1e-6, -1e-6):
+            x = np.zeros(n)
+            x[j] = h
+            out = c.evaluate(0.0, x[0], x[1], 0.0, x[2:])
+            ay = plant.f(x[0], x[1], 0.0) + plant.b * out.u
+            cols.append(np.concatenate([[x[1], ay], out.dz]))
+        jac[:, j] = (cols[0] - cols[1]) / 2e-6
+    return jac
+
+
+@pytest.mark.parametrize("plant", PLANTS, ids=["paper", "heavy-damped"])
+def test_pid_closed_loop_poles_are_the_design(plant):
+    c = _controller("pid", plant)
+    design = np.sort_complex(pid_design_poles(plant))
+    poles = np.sort_complex(np.linalg.eigvals(_closed_loop_matrix(c, plant)))
+    np.testing.assert_allclose(poles, design, rtol=1e-6)
+    g = pid_design(plant)
+    roots = np.roots(pid_characteristic(plant, g["kp"], g["ki"], g["kd"], g["derivative_filter"]))
+    np.testing.assert_allclose(np.sort_complex(roots), design, rtol=1e-9)
+    # the design is the same in units of omega_n for any plant
+    paper = np.sort_complex(pid_design_poles(PAPER_PLANT))
+    np.testing.assert_allclose(design / plant.omega_n, paper / PAPER_PLANT.omega_n)
+
+
+def test_pid_gains_given_in_the_scenario_override_the_design():
+    c = _controller("pid", PAPER_PLANT, pid={"kp": 5.0, "kd": 2.0})
+    d = pid_design(PAPER_PLANT)
+    assert (c.kp, c.kd, c.ki, c.derivative_filter) == (5.0, 2.0, d["ki"], d["derivative_filter"])
+
+
+@pytest.mark.parametrize("plant", PLANTS, ids=["paper", "heavy-damped"])
+def test_lqr_closed_loop_poles_are_scipys_and_the_hamiltonians(plant):
+    c = _controller("lqr", plant)
+    a, b, q, r = lqr_matrices(plant, 1.0, 0.1, 0.01)
+    np.testing.assert_allclose(c.gain, lqr_gain(plant)[0])
+    poles = np.sort_complex(np.linalg.eigvals(_closed_loop_matrix(c, plant)))
+    np.testing.assert_allclose(poles, np.sort_complex(np.linalg.eigvals(a - b @ c.gain[None, :])),
+                               rtol=1e-6)
+    # independent of the Riccati solver: the stable eigenvalues of the Hamiltonian
+    ham = np.block([[a, -b @ np.linalg.solve(r, b.T)], [-q, -a.T]])
+    stable = np.sort_complex([e for e in np.linalg.eigvals(ham) if e.real < 0])
+    np.testing.assert_allclose(poles, stable, rtol=1e-6)
+    # plant-scaled weights: |s| = (1 + q_y / r)^(1/4) omega_n for an undamped plant
+    if plant.damping == 0:
+        np.testing.assert_allclose(np.abs(poles), 101 ** 0.25 * plant.omega_n, rtol=1e-9)
+
+
+def test_lqr_lift_cancellation_is_affine_with_slope_minus_one():
+    c = _controller("lqr", PAPER_PLANT, lqr={"cancel_lift": True})
+    u0, u1 = (c.evaluate(0.0, 0.1, 0.2, f, np.zeros(0)) for f in (0.0, 0.5))
+    assert u1.u - u0.u == pytest.approx(-0.5) and u0.du_dlift == -1.0
+    assert _controller("lqr", PAPER_PLANT).evaluate(0.0, 0.1, 0.2, 0.5, np.zeros(0)).du_dlift == 0.0
+    sat = _controller("lqr", PAPER_PLANT, lqr={"cancel_lift": True}, max_force=0.01)
+    out = sat.evaluate(0.0, 0.1, 0.2, 0.5, np.zeros(0))
+    assert out.u == -0.01 and out.du_dlift == 0.0
+
+
+def test_pid_anti_windup_back_calculates_while_saturated():
+    c = _controller("pid", PAPER_PLANT, max_force=0.5)
+    free = _controller("pid", PAPER_PLANT)
+    z = np.array([0.0, 0.0])
+    out, raw = c.evaluate(0.0, 0.2, 0.0, 0.0, z), free.evaluate(0.0, 0.2, 0.0, 0.0, z)
+    assert out.u == -0.5 and raw.u < -0.5
+    assert raw.dz[0] == pytest.approx(0.2)  # unsaturated: I' = e
+    expected = 0.2 - (out.u - raw.u) / (c.ki * c.tracking_time)
+    assert out.dz[0] == pytest.approx(expected) and out.dz[0] < 0.2
+
+
+# -- on the wake oscillator ----------------------------------------------------------------
+WAKE = {"time.end": 125.0, "output.checkpoint_every": 0.0}
+
+
+@pytest.fixture(scope="module")
+def free_state():
+    base = with_overrides(load("scenarios/wake/wake-smc.yaml"), **WAKE)
+    parent = Simulation(with_overrides(base, **{"controller.kind": "none"}))
+    parent.run(end=100.0)
+    return base, parent
+
+
+@pytest.mark.parametrize("keys", [
+    {"controller.kind": "pid"},
+    {"controller.kind": "pid", "controller.max_force": 0.5},
+    {"controller.kind": "lqr"},
+    {"controller.kind": "lqr", "controller.lqr": {"cancel_lift": True}},
+], ids=["pid", "pid-saturated", "lqr", "lqr-cancel-lift"])  # fmt: skip
+def test_classical_controllers_suppress_the_wake_oscillator_vibration(free_state, keys):
+    base, parent = free_state
+    ts = parent.timeseries()
+    free = np.max(np.abs(ts["y"][ts["t"] > 60.0]))
+    assert free > 0.2  # the saturated free vibration, y/D ~ 0.24
+    sim = parent.fork(with_overrides(base, **keys))
+    sim.run()
+    ts = sim.timeseries()
+    late = np.max(np.abs(ts["y"][ts["t"] >= 120.0]))
+    assert late < 0.03 * free, late
+    if "controller.max_force" in keys:
+        assert np.max(np.abs(ts["u"])) <= 0.5
+
+
+def test_pid_run_resumes_from_a_checkpoint_bit_for_bit():
+    sc = with_overrides(load("scenarios/wake/wake-smc.yaml"), **{
+        "controller.kind": "pid", "controller.start": 10.0, "controller.sensor_noise": 1e-3,
+        "controller.max_force": 1.0, "time.end": 30.0, "output.checkpoint_every": 0.0})  # fmt: skip
+    straight = Simulation(sc)
+    straight.run()
+    first = Simulation(sc)
+    first.run(end=20.0)
+    arrays = {k: np.array(v, copy=True) for k, v in first.state().items()}
+    resumed = Simulation(sc)
+    resumed.restore(arrays)
+    resumed.run()
+    a, b = straight.timeseries(), resumed.timeseries()
+    assert np.max(np.abs(a["u"])) > 0
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    np.testing.assert_array_equal(straight.z, resumed.z)

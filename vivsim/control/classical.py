@@ -1,0 +1,203 @@
+"""Classical baselines on the nominal plant: PID with a filtered derivative, and LQR.
+
+Both act on y like the other controllers (u = f_C in N/m; vivsim.control.base) and see
+the nominal plant y'' = (f_L - c y' - K y)/m + b u, b = 1/m, with the regulation error
+e = y (rest is the reference).
+
+PID (`kind: pid`):
+
+    u = -(K_p e + K_i I + K_d d),   I' = e,   d' = (e' - d) / T_f
+
+d is e' through a first-order filter of time constant T_f (the measured y' with its sensor
+noise; d starts at the y' measured at switch-on, so there is no derivative kick). z = [I, d].
+Anti-windup by back-calculation: while the actuator saturates (|u| = max_force),
+I' = e - (u - u_cmd) / (K_i T_t) with the tracking time T_t = sqrt(T_i T_d)
+(T_i = K_p/K_i, T_d = K_d/K_p; T_i without a derivative), Astrom & Hagglund (2006) sec. 3.5.
+The closed loop (no lift, no saturation) has the characteristic polynomial
+
+    m T_f s^4 + (m + c T_f) s^3 + (c + (K + K_p) T_f + K_d) s^2 + (K + K_p + K_i T_f) s + K_i
+
+whose four coefficients the four gains place exactly (`pid_design`): by default the poles
+are a pair at bandwidth w = bandwidth * omega_n with damping ratio 1/sqrt(2), a real pole at
+-w (the integrator) and the filter's at -5 w (omega_n = sqrt(K/m)).
+
+LQR (`kind: lqr`): u = -K_lqr [y, y'] (- f_L with `cancel_lift`), K_lqr = R^-1 B^T P with P
+the stabilising solution of A^T P + P A - P B R^-1 B^T P + Q = 0 on
+A = [[0, 1], [-K/m, -c/m]], B = [0, b]. The weights are scaled by the plant so that the
+design is the same in units of omega_n for any mass and stiffness: the cost is
+integral(q_y K y^2 + q_v m y'^2 + r u^2 / K) dt (each term an energy per length).
+The lift is a measured disturbance: with `cancel_lift` the command adds -f_L (feed-forward
+cancellation, as the sliding-mode law does; du_dlift = -1, the structure resolves the
+added-mass loop); without it (the default) LQR is the pure state-feedback baseline.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.linalg
+
+from .base import ControlOutput, NominalPlant
+from .parameters import DEFAULT_PID_BANDWIDTH
+from .smc import _pack_rng, _unpack_rng
+
+#: the PID design's closed-loop damping ratio, and its filter pole over the bandwidth
+PID_DAMPING = 1.0 / math.sqrt(2.0)
+PID_FILTER_RATIO = 5.0
+
+
+class _Feedback:
+    """What the classical controllers share: sensor noise, saturation, checkpoint state."""
+
+    kind = ""
+    n_states = 0
+
+    def __init__(self, plant, *, start, max_force=None, sensor_noise=0.0, seed=1):
+        if max_force is not None and max_force <= 0:
+            raise ValueError(f"max_force must be positive or None, got {max_force}")
+        if sensor_noise < 0:
+            raise ValueError(f"sensor_noise must be >= 0, got {sensor_noise}")
+        self.plant = plant
+        self.start = float(start)
+        self.max_force = None if max_force is None else float(max_force)
+        self.sensor_noise = float(sensor_noise)
+        self._noise_rng = np.random.default_rng(np.random.SeedSequence([int(seed), 0x5E]))
+        self._noise = np.zeros(2)
+        self._u_prev = 0.0
+
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
+        return np.zeros(self.n_states)
+
+    def begin_step(self, t, y, vy, lift, z) -> None:
+        if self.sensor_noise > 0.0:
+            self._noise = self.sensor_noise * self._noise_rng.standard_normal(2)
+
+    def end_step(self, u: float) -> None:
+        self._u_prev = float(u)
+
+    def saturate(self, u: float) -> float:
+        if self.max_force is None:
+            return u
+        return min(max(u, -self.max_force), self.max_force)
+
+    def weights(self, z):
+        return None
+
+    def recorded_sizes(self) -> dict[str, int]:
+        return {}
+
+    def recorded(self, z) -> dict[str, np.ndarray]:
+        return {}
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {"u_prev": np.array([self._u_prev]), "noise": self._noise.copy(),
+                "rng": _pack_rng(self._noise_rng)}  # fmt: skip
+
+    def restore(self, state: dict[str, np.ndarray]) -> None:
+        self._u_prev = float(state["u_prev"][0])
+        self._noise = np.array(state["noise"], dtype=float)
+        _unpack_rng(self._noise_rng, state["rng"])
+
+
+# -- PID -----------------------------------------------------------------------------------
+def pid_design(plant: NominalPlant, bandwidth: float = DEFAULT_PID_BANDWIDTH) -> dict[str, float]:
+    """K_p, K_i, K_d (N/m per m, per m s, per m/s) and T_f (s) placing the closed-loop poles
+    at w (-1/sqrt(2) +- j/sqrt(2)), -w and -5 w, w = bandwidth * omega_n."""
+    return pid_gains_for_poles(plant, pid_design_poles(plant, bandwidth))
+
+
+def pid_design_poles(plant: NominalPlant, bandwidth: float = DEFAULT_PID_BANDWIDTH) -> np.ndarray:
+    w = bandwidth * plant.omega_n
+    z = PID_DAMPING
+    pair = w * (-z + 1j * math.sqrt(1 - z * z))
+    return np.array([pair, pair.conjugate(), -w, -PID_FILTER_RATIO * w])
+
+
+def pid_gains_for_poles(plant: NominalPlant, poles) -> dict[str, float]:
+    """The gains whose characteristic polynomial (module docstring) has these four roots."""
+    m, c, k = plant.mass, plant.damping, plant.stiffness
+    _, a3, a2, a1, a0 = np.real(np.poly(poles))
+    if a3 <= c / m:
+        raise ValueError("the poles are too slow for the derivative filter: need sum > c/m")
+    tf = 1.0 / (a3 - c / m)
+    ki = a0 * m * tf
+    kp = a1 * m * tf - k - ki * tf
+    kd = a2 * m * tf - c - (k + kp) * tf
+    return {"kp": float(kp), "ki": float(ki), "kd": float(kd), "derivative_filter": float(tf)}
+
+
+def pid_characteristic(plant: NominalPlant, kp, ki, kd, tf) -> np.ndarray:
+    """The closed loop's characteristic polynomial, highest power first."""
+    m, c, k = plant.mass, plant.damping, plant.stiffness
+    return np.array([m * tf, m + c * tf, c + (k + kp) * tf + kd, k + kp + ki * tf, ki])
+
+
+class PIDController(_Feedback):
+    """PID on e = y with a filtered derivative and back-calculation anti-windup. z = [I, d]."""
+
+    kind = "pid"
+    n_states = 2
+
+    def __init__(self, plant, *, start, kp, ki, kd, derivative_filter, **common):
+        super().__init__(plant, start=start, **common)
+        if derivative_filter <= 0:
+            raise ValueError(f"derivative_filter must be > 0, got {derivative_filter}")
+        self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
+        self.derivative_filter = float(derivative_filter)
+        ti = self.kp / self.ki if self.ki > 0 else math.inf
+        td = self.kd / self.kp if self.kp > 0 else 0.0
+        self.tracking_time = math.sqrt(ti * td) if td > 0 else ti
+
+    def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
+        return np.array([0.0, vy])  # d starts on the measured rate: no derivative kick
+
+    def evaluate(self, t, y, vy, lift, z, rates: bool = True) -> ControlOutput:
+        e, de = y + self._noise[0], vy + self._noise[1]
+        integral, d = z
+        u_cmd = -(self.kp * e + self.ki * integral + self.kd * d)
+        u = self.saturate(u_cmd)
+        dz = None
+        if rates:
+            di = e
+            if u != u_cmd and self.ki > 0 and math.isfinite(self.tracking_time):
+                di -= (u - u_cmd) / (self.ki * self.tracking_time)
+            dz = np.array([di, (de - d) / self.derivative_filter])
+        return ControlOutput(u=u, delta_hat=0.0, dz=dz, du_dlift=0.0)
+
+
+# -- LQR -----------------------------------------------------------------------------------
+def lqr_matrices(plant: NominalPlant, q_y=1.0, q_v=0.1, r=0.01):
+    """(A, B, Q, R) of the nominal plant with the plant-scaled weights."""
+    m, c, k = plant.mass, plant.damping, plant.stiffness
+    a = np.array([[0.0, 1.0], [-k / m, -c / m]])
+    b = np.array([[0.0], [plant.b]])
+    return a, b, np.diag([q_y * k, q_v * m]), np.array([[r / k]])
+
+
+def lqr_gain(plant: NominalPlant, q_y=1.0, q_v=0.1, r=0.01) -> np.ndarray:
+    """K_lqr (1 x 2): u = -K_lqr [y, y'] minimises the plant-scaled quadratic cost."""
+    a, b, q, rr = lqr_matrices(plant, q_y, q_v, r)
+    p = scipy.linalg.solve_continuous_are(a, b, q, rr)
+    return np.linalg.solve(rr, b.T @ p)
+
+
+class LQRController(_Feedback):
+    """u = -K_lqr [y, y'] (- f_L with cancel_lift); no controller state."""
+
+    kind = "lqr"
+    n_states = 0
+
+    def __init__(self, plant, *, start, q_y=1.0, q_v=0.1, r=0.01, cancel_lift=False, **common):
+        super().__init__(plant, start=start, **common)
+        self.gain = lqr_gain(plant, q_y, q_v, r)[0]
+        self.cancel_lift = bool(cancel_lift)
+
+    def evaluate(self, t, y, vy, lift, z, rates: bool = True) -> ControlOutput:
+        ym, vym = y + self._noise[0], vy + self._noise[1]
+        u_cmd = -(self.gain[0] * ym + self.gain[1] * vym)
+        if self.cancel_lift:
+            u_cmd -= lift
+        u = self.saturate(u_cmd)
+        slope = -1.0 if self.cancel_lift and u == u_cmd else 0.0
+        return ControlOutput(u=u, delta_hat=0.0, dz=np.zeros(0), du_dlift=slope)

@@ -1,0 +1,52 @@
+"""Plug-in controllers: the entry-point group `vivsim.controllers`.
+
+A package adds a controller kind without editing vivsim by declaring, in its pyproject.toml,
+
+    [project.entry-points."vivsim.controllers"]
+    my-law = "my_package.control:MyController"
+
+The entry point's name is the scenario's `controller.kind`; the object it loads is a class
+(or factory) called as
+
+    MyController(plant, start=..., max_force=..., sensor_noise=..., seed=..., options=...)
+
+with `plant` the vivsim.control.base.NominalPlant, the common `controller` keys, and
+`options` the scenario's `controller.options` mapping. If the object has an attribute
+`Parameters` (a pydantic model class), `controller.options` is validated by it when the
+scenario is loaded (a one-line error naming the key) and passed as that model's instance;
+otherwise it is passed as a plain dict. What it returns must implement
+vivsim.control.base.Controller (every method there; `n_states` may be 0).
+A plug-in cannot shadow a built-in kind.
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import EntryPoint, entry_points
+
+GROUP = "vivsim.controllers"
+
+
+def plugin_entry_points() -> dict[str, EntryPoint]:
+    """The installed plug-ins, name -> entry point (discovered at each call)."""
+    return {ep.name: ep for ep in entry_points(group=GROUP)}
+
+
+def load_plugin(name: str):
+    """The class or factory of plug-in `name` (ValueError when it is not installed or fails
+    to import)."""
+    eps = plugin_entry_points()
+    if name not in eps:
+        raise ValueError(f"no controller plug-in named {name!r} ({GROUP})")
+    try:
+        return eps[name].load()
+    except Exception as exc:  # noqa: BLE001 - a broken plug-in is one line, not a traceback
+        raise ValueError(
+            f"controller plug-in {name!r} ({eps[name].value}) failed to load: "
+            f"{type(exc).__name__}: {exc}"
+        ) from None
+
+
+def plugin_options(factory, options: dict):
+    """`options` validated by the plug-in's `Parameters` model (or the dict as it is)."""
+    model = getattr(factory, "Parameters", None)
+    return dict(options) if model is None else model.model_validate(dict(options))
