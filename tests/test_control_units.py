@@ -43,7 +43,7 @@ def test_registry_kinds_and_defaults():
         "lambda": 12.0,
         "k_C": 1.5,
         "lambda_D": 0.01,
-        "k_SE": 0.01,
+        "k_SE": None,  # the variant's rule (make_controller)
         "k_D": 6.0,
     }
     assert _make("none") is None
@@ -61,7 +61,7 @@ def test_registry_kinds_and_defaults():
 
 def test_registry_rejects_unknown_names():
     with pytest.raises(ValueError, match="nn-composite"):
-        _make("pid")
+        _make("mpc")
     with pytest.raises(ValueError, match="k_C"):
         _make("smc", gains={"kc": 1.0})
     with pytest.raises(ValueError, match="sigma_max"):
