@@ -107,6 +107,19 @@ def test_vector_envs_step():
         envs.close()
 
 
+def test_a_few_steps_on_the_navier_stokes_model():
+    keys = {"fluid.grid": {"n_theta": 32, "n_r": 16, "r_outer": 10}, "controller.start": 0.2,
+            "uncertainty.start": 0.3, "time.end": 0.5, "time.sample_every": 0.1}  # fmt: skip
+    env = VIVEnv("ns-demo", overrides=keys, max_force=1.0)
+    obs, _ = env.reset(seed=0)
+    assert env.sim.t == pytest.approx(0.2) and np.all(np.isfinite(obs))
+    obs, reward, term, trunc, info = env.step(np.array([5.0], np.float32))
+    assert info["u"] == 1.0 and np.isfinite(reward) and not term  # clipped at max_force
+    while not (term or trunc):
+        obs, reward, term, trunc, info = env.step(np.array([0.5], np.float32))
+    assert trunc and info["t"] == pytest.approx(0.5) and np.all(np.isfinite(obs))
+
+
 def test_import_vivsim_does_not_import_gymnasium():
     code = "import sys, vivsim, vivsim.simulation; assert 'gymnasium' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -135,7 +135,8 @@ class VIVEnv(gym.Env):
             return self._observation(finite=True), DIVERGENCE_REWARD, True, False, {
                 "t": sim.t, "error": str(exc)}  # fmt: skip
         truncated = sim.step_index >= sim.n_steps
-        return self._observation(), total / max(n, 1), False, truncated, {"t": sim.t}
+        info = {"t": sim.t, "u": sim.values.u}  # u: the applied (saturated) command
+        return self._observation(), total / max(n, 1), False, truncated, info
 
     # -- parts -----------------------------------------------------------------------------
     def _reward(self, y, vy, lift, u) -> float:

@@ -14,6 +14,15 @@ What the controller senses (time-consistent, so the closed loop converges as dt 
   `ControlOutput.du_dlift` (vivsim.structure.Structure.resolve_lift);
 - the network's own inputs u and f_L either through a low-pass filter (controller states:
   no algebraic loop) or, in the paper variant, sampled at the start of the fluid step.
+
+What any controller, built in or a plug-in (vivsim.control.plugins), implements: the
+attributes `kind`, `start`, `n_states` and every method of `Controller` below. The
+structure calls, per fluid step once switched on: `begin_step`, then `evaluate` at each RK
+stage (pure: the same arguments give the same output; `dz` of length n_states, or None
+when rates=False), then `end_step`. `initial_state` gives z at switch-on; `state`/`restore`
+hold everything else a checkpoint needs (a resumed run must equal a straight one bit for
+bit); `recorded_sizes`/`recorded` may be empty, `weights` None. A command that uses the
+sensed lift must report du/df_L in `ControlOutput.du_dlift` (e.g. -1 for -f_L), else 0.
 """
 
 from __future__ import annotations
