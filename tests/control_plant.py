@@ -66,7 +66,7 @@ def simulate(
         _, _, values = st._rhs(0.0, q, z, HeldForce.constant(0.0, lift(0.0), added_mass), 0.0)
     else:
         k0, q, z, values, active = state
-    st.controller_active = active
+    st.restore_active(active)
     n = steps if steps is not None else int(round(t_end / dt)) - k0
     rec = {k: np.empty(n + 1) for k in ("t", "y", "vy", "u", "delta", "delta_hat", "lift")}
     zs = np.empty((n + 1, n_z))
@@ -81,8 +81,7 @@ def simulate(
     for k in range(n):
         t = (k0 + k) * dt
         if controller is not None and not st.controller_active and t >= controller.start:
-            st.controller_active = True
-            z = controller.initial_state(q[1], q[3], values.lift)
+            z = st.switch_on(q[1], q[3], values.lift)
         record(k, t)
         force = HeldForce(0.0, lift(t), 0.0, lift(t + dt), added_mass)
         q, z, values = st.advance(t, dt, q, z, force, values.lift)

@@ -109,9 +109,13 @@ def test_off_before_start_and_composite_initial_state():
     c = make_controller("nn-composite", plant=PAPER_PLANT, start=100.0, gains={}, variant="paper")
     z = c.initial_state(y=0.4, vy=-0.3)
     np.testing.assert_array_equal(z, np.r_[np.zeros(15), 0.4, -0.3])
-    c.begin_step(50.0, 0.4, -0.3, 1.0, z)
-    out = c.evaluate(50.0, 0.4, -0.3, 1.0, z)
-    assert out.u == 0.0 and not out.dz.any()
+    # before switch-on the structure does not call the controller: u = 0 and z is frozen
+    from vivsim.structure import Axis, LinearForce, Structure
+
+    st = Structure(mass=1.571, x=Axis(False, 0.0, 0.0), y=Axis(True, 2.48, 0.0), controller=c)
+    q = np.array([0.0, 0.4, 0.0, -0.3])
+    _, z1, values = st.advance(50.0, 0.01, q, z, LinearForce.constant(0.0, 1.0), 1.0)
+    assert values.u == 0.0 and np.array_equal(z1, z)
 
 
 def test_saturation_applies_to_plant_and_estimator():

@@ -106,8 +106,8 @@ def test_validate_prints_resolved_scenario_and_derived(runner, write_scenario):
     assert result.exit_code == 0, result.output
     for needle in (
         "sample_every: 0.05",
-        "mass ratio m*: 2.00026",
-        "reduced velocity Ur: 5.00083",
+        "mass ratio m* (-): 2.00026",
+        "reduced velocity Ur (-): 5.00083",
         "time step dt (s)",
         "b = 1/m",
     ):
