@@ -162,6 +162,8 @@ class ControllerParameters(Strict):
     @field_validator("kind")
     @classmethod
     def _known_kind(cls, kind: str) -> str:
+        if kind in CONTROLLER_KINDS:  # no entry-point scan for a built-in kind
+            return kind
         allowed = allowed_kinds()
         if kind not in allowed:
             raise ValueError(
