@@ -56,8 +56,11 @@ def test_key_table_defaults_are_the_components_own():
 
 
 def test_allowed_values_come_from_the_registries():
-    kind = ControllerParameters.model_fields["kind"].annotation
-    assert set(kind.__args__) == set(CONTROLLER_KINDS) == {"none", *CONTROLLERS}
+    from vivsim.control.parameters import allowed_kinds
+
+    assert set(CONTROLLER_KINDS) == {"none", *CONTROLLERS} <= set(allowed_kinds())
+    with pytest.raises(ValueError, match="allowed: none, smc"):
+        ControllerParameters(kind="not-a-controller")
     model = Fluid.model_fields["model"].annotation
     assert model.__args__ == FLUID_MODELS
     assert ns_parameters.Grid.model_fields["n_theta"].metadata[0].ge == (

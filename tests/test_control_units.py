@@ -63,7 +63,7 @@ def test_registry_kinds_and_defaults():
 
 def test_registry_rejects_unknown_names():
     with pytest.raises(ValueError, match="nn-composite"):
-        _make("pid")
+        _make("mpc")
     with pytest.raises(ValueError, match="k_C"):
         _make("smc", gains={"kc": 1.0})
     with pytest.raises(ValueError, match="sigma_max"):
