@@ -12,7 +12,9 @@ def test_run_prints_summary_and_plot_writes_pngs(runner, write_scenario, tmp_pat
     out = tmp_path / "res" / "free.h5"
     result = runner.invoke(app, ["run", str(path), "--out", str(out), "--quiet"])
     assert result.exit_code == 0, result.output
-    assert "y_max / D" in result.output and "St" in result.output and out.exists()
+    assert "y_max / D" in result.output and out.exists()
+    # a moving body: its lift's dominant frequency, not 'St' (the fixed cylinder's)
+    assert "dominant C_L frequency" in result.output and "St " not in result.output
     result = runner.invoke(app, ["plot", str(out), "--out", str(tmp_path / "png")])
     assert result.exit_code == 0, result.output
     names = sorted(p.name for p in (tmp_path / "png").iterdir())

@@ -76,9 +76,10 @@ def _y_from(start_state: Simulation, t0: float, end: float, dt: float) -> np.nda
     sim.take_state(start_state)
     assert sim.t == pytest.approx(t0)
     ys = []
+    every = round(sim.sample_every / dt)  # the study's dt divide the sampling interval
     while sim.step_index < sim.n_steps:
         sim.step()
-        if sim.step_index % sim.steps_per_sample == 0:
+        if sim.step_index % every == 0:
             ys.append(sim.q[1])
     return np.array(ys)
 

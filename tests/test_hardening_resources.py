@@ -77,7 +77,9 @@ def test_check_names_the_limit():
     s = load_text(WAKE_FREE).scenario
     with pytest.raises(ScenarioError, match="time.sample_every.*of memory.*1 kB is available"):
         resources.check(s, available=1e3)
-    assert resources.check(s, available=1e12).steps == 2400
+    from vivsim.simulation import Simulation
+
+    assert resources.check(s, available=1e12).steps == Simulation(load_text(WAKE_FREE)).n_steps
 
 
 def test_run_checks_resources_before_building_the_solver(tmp_path, monkeypatch):

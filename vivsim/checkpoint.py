@@ -102,7 +102,7 @@ def restore(sim, path: Path) -> None:
         end = sim.scenario.time.end
         why = f"its step {k} is beyond the scenario's end (step {n}, t = {end:g} s)"
         raise _unreadable(path, why)
-    expected = k // sim.steps_per_sample + 1
+    expected = sim.samples_through(sim.t)
     if len(sim.sampler.rows) != expected:
         held = len(sim.sampler.rows)
         raise _unreadable(path, f"it holds {held} samples at step {k}, expected {expected}")

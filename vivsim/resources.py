@@ -10,8 +10,8 @@ The time step is the solver's own, from the same functions (no solver is built):
   smallest cell in closed form (what NavierStokes.stable_dt gives before the first step;
   a test checks that the two agree);
 - wake-oscillator, dt: auto: vivsim.fluid.wake_oscillator.resolution_time_step;
-- then dt is shortened so that time.sample_every is a whole number of steps
-  (vivsim.simulation.fit_time_step).
+- never shortened for the output: samples are interpolated (vivsim.sampling); the step
+  count is vivsim.simulation.step_count.
 Memory: a base for the interpreter and libraries, MEMORY_PER_CELL bytes per grid cell
 (measured: ~225 bytes of numpy arrays a cell at the peak, plus the solver factors), and
 MEMORY_PER_SAMPLE bytes per time-series sample held in memory (the summary needs them).
@@ -84,12 +84,8 @@ def fitted_dt(s) -> tuple[float, float]:
     wanted = s.time.end / target if target > 0 else math.inf
     if not wanted <= MAX_STEPS:  # also inf and nan: no int() of them below
         raise _steps_error(s, target, wanted)
-    n = max(1, math.ceil(s.time.sample_every / target - 1e-9))
-    dt = s.time.sample_every / n
-    steps = float(round(s.time.end / dt))
-    if steps > MAX_STEPS:
-        raise _steps_error(s, dt, steps)
-    return dt, steps
+    steps = float(max(1, math.ceil(s.time.end / target - 1e-9)))  # simulation.step_count
+    return target, steps
 
 
 def estimate(s) -> Estimate:

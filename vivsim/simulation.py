@@ -4,9 +4,10 @@
 the schedules: progress, then samples, snapshots and checkpoints (cf. Oceananigans). The
 loop knows the fluid only through vivsim.fluid.base.FluidModel, the controller only
 through the structure (vivsim.structure) and `Controller.recorded`, and the file layout
-not at all: the recorded names come from vivsim.schema. The time step is shortened so
-that `sample_every` is a whole number of steps: samples land exactly on
-t = k * sample_every and frequencies are not biased by jitter.
+not at all: the recorded names come from vivsim.schema. The time step is the fluid
+model's (its CFL target) or `fluid.dt`, never shortened for the output: samples land
+exactly on t = k * sample_every, interpolated inside the step at the scheme's order
+(vivsim.sampling), so frequencies are not biased by jitter.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import __version__
+from . import __version__, sampling
 from .errors import DivergenceError, ScenarioError
 from .fluid import BodyMotion, FluidForces, make_fluid_model
 from .scenario import Derived, LoadedScenario, derive
@@ -29,9 +30,15 @@ from .units import FORCE_SCALE
 
 
 def fit_time_step(dt_target: float, interval: float) -> tuple[float, int]:
-    """Largest dt <= dt_target that divides `interval` exactly, and the steps per interval."""
+    """Largest dt <= dt_target that divides `interval` exactly, and the steps per interval
+    (0.1's rule, which cost up to 20 % of a run; kept for scripts that call it)."""
     n = max(1, math.ceil(interval / dt_target - 1e-9))
     return interval / n, n
+
+
+def step_count(end: float, dt: float) -> int:
+    """Steps to reach `end`: the last one ends at or just after it (samples stop at end)."""
+    return max(1, math.ceil(end / dt - 1e-9))
 
 
 def every(interval: float, dt: float) -> int:
@@ -63,9 +70,12 @@ class Simulation:
         self.derived: Derived = derive(s)
         self.fluid = fluid if fluid is not None else make_fluid_model(s)
         dt_target = self.fluid.stable_dt() if s.fluid.dt == "auto" else float(s.fluid.dt)
-        self.dt, self.steps_per_sample = fit_time_step(dt_target, s.time.sample_every)
+        self.dt = dt_target
+        self.sample_every = s.time.sample_every
+        #: samples per step, for the file's attributes (not an integer in general)
+        self.steps_per_sample = self.sample_every / self.dt
         self.fluid.set_time_step(self.dt)
-        self.n_steps = round(s.time.end / self.dt)
+        self.n_steps = step_count(s.time.end, self.dt)
         self.steps_per_field = every(s.output.fields_every, self.dt)
         self.steps_per_checkpoint = every(s.output.checkpoint_every, self.dt)
         self.controller, self.uncertainty = _control_parts(s, self.derived)
@@ -114,6 +124,10 @@ class Simulation:
             "u": v.u, "delta": v.delta, "delta_hat": v.delta_hat,
             "controllability_det": self.controllability_det(self.t),
         }  # fmt: skip
+
+    def samples_through(self, t: float) -> int:
+        """How many samples a run holds once it has reached t (t = 0 is the first)."""
+        return len(sampling.due(0, self.sample_every, t, self.dt, self.scenario.time.end))
 
     def controllability_det(self, t: float) -> float:
         """det M = -(b + Delta2)^2 at t, the closed form of vivsim.control.controllability
@@ -195,14 +209,35 @@ class Simulation:
 
     # ------------------------------------------------------------------ the loop
 
-    def record(self, writer=None) -> None:
-        row = self._row()
-        self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
+    def _point(self) -> tuple[dict, dict]:
+        """The recorded row and controller states at the end of the current step."""
         states = self.controller.recorded(self.z) if self.recorded else {}
+        return self._row(), {k: np.array(v) for k, v in states.items()}
+
+    def _emit(self, row: dict, states: dict, writer) -> None:
+        self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
         for name, value in states.items():
-            self.sampler.states[name].append(np.array(value))
+            self.sampler.states[name].append(value)
         if writer is not None:
             writer.sample(row, states)
+
+    def record(self, writer=None) -> None:
+        """A sample of the current state (t = 0)."""
+        self._emit(*self._point(), writer)
+
+    def _record_step(self, before: tuple[dict, dict], writer) -> tuple[dict, dict]:
+        """The samples t_k = k sample_every that the step just taken completes, interpolated
+        between its two ends; returns the step's end point (the next step's start)."""
+        after = self._point()
+        t0, t1 = before[0]["t"], after[0]["t"]
+        for k in sampling.due(len(self.sampler.rows), self.sample_every, t1, self.dt,
+                              self.scenario.time.end):  # fmt: skip
+            t_k = k * self.sample_every
+            s = (t_k - t0) / (t1 - t0)
+            row = sampling.interpolate(before[0], after[0], s, self.dt)
+            row["t"], row["controllability_det"] = t_k, self.controllability_det(t_k)
+            self._emit(row, sampling.interpolate_states(before[1], after[1], s), writer)
+        return after
 
     def run(
         self,
@@ -218,14 +253,14 @@ class Simulation:
             self.record(writer)
             self._snapshot(writer)
         start = _time.perf_counter()
+        point = self._point()
         try:
             while self.step_index < n_end:
                 self.step()
                 k = self.step_index
                 if progress is not None and k % 16 == 0:
                     progress(self.t, k)
-                if k % self.steps_per_sample == 0:
-                    self.record(writer)
+                point = self._record_step(point, writer)
                 if self.steps_per_field and k % self.steps_per_field == 0:
                     self._snapshot(writer)
                 if checkpoint and self.steps_per_checkpoint and k % self.steps_per_checkpoint == 0:

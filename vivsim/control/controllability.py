@@ -7,9 +7,9 @@ the state, as in the paper. M = [g, [f, g]] and det M = -(b + Delta2)^2, compute
 
 Sign convention: the paper states [f, g] = (dg/dx) f - (df/dx) g but prints the bracket
 [b + Delta2, (b + Delta2)(...)], which is the opposite sign, -(dg/dx) f + (df/dx) g. We use the
-sign that reproduces the paper's printed M and det M = -(b + Delta2)^2 (SPEC section 1); the
-other sign gives +(b + Delta2)^2. Either way M is full rank iff b + Delta2 != 0, i.e.
-controllable unless the actuator is lost (a = -1).
+sign that reproduces the paper's printed M and det M = -(b + Delta2)^2 (the paper's section
+'Controllability'); the other sign gives +(b + Delta2)^2. Either way M is full rank iff
+b + Delta2 != 0, i.e. controllable unless the actuator is lost (a = -1).
 """
 
 from __future__ import annotations

@@ -52,7 +52,7 @@ def _default(name: str, model=UncertaintyParameters):
 class Uncertainty:
     """Delta(t, y, u) in m/s^2, zero before `start`.
 
-    - Delta1 = stiffness_fraction * K * y. Taken literally from SPEC: the paper writes
+    - Delta1 = stiffness_fraction * K * y. Taken literally from the paper, which writes
       Delta1 = -0.2 K y as an acceleration term although K y is a force (N/m); a consistent
       '20 % stiffness error' would be -0.2 K y / m. With m = 1.571 the literal term is
       1.571 times larger.

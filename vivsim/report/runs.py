@@ -1,7 +1,7 @@
 """The report's runs: which scenarios, how quick mode and a model swap change them, the cache.
 
 Every run goes through `vivsim.sweep.run_many`, which reuses a result file whose stored
-scenario hash and solver version match: that is the report's cache (SPEC section 2). A run
+scenario hash and solver version match: that is the report's cache (README, 'Commands'). A run
 is named after its role in the report, so its file is `runs/NAME.h5`.
 
 Quick mode keeps the physics of each scenario and shortens what costs time: a coarse

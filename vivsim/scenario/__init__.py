@@ -1,4 +1,5 @@
-"""Scenario files (SPEC section 3): the schema, derived parameters, loading and errors.
+"""Scenario files: the schema, derived parameters, loading and errors (README, 'A scenario,
+walked through').
 
 - `model`: the `Scenario` schema, composed of each component's own parameter model
   (`fluid` from vivsim.fluid, `structure` from vivsim.structure, `controller` and
