@@ -27,7 +27,7 @@ def couette_error(n_r, convection):
     marching from the sampled exact solution."""
     m = NavierStokes(2.0, n_theta=16, n_r=n_r, r_outer=R2, convection=convection,
                      perturbation=0.0, freestream=0.0)
-    g = m.g
+    g = m.mesh
     m.ur[:] = 0.0
     m.ut[:] = couette_exact(g.r_c)[:, None]
     m.p[:] = 0.0
@@ -70,7 +70,7 @@ def run_steps(model, n, t0=0.0, dt=None, oscillate=0.0):
 
 def test_projected_velocity_is_divergence_free_every_step():
     m = NavierStokes(150.0, n_theta=48, n_r=32, r_outer=15.0)
-    g = m.g
+    g = m.mesh
     dt = m.stable_dt()
     t = 0.0
     for _ in range(25):  # moving body: wall velocity changes every step

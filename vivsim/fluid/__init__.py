@@ -36,5 +36,6 @@ def make_fluid_model(scenario) -> FluidModel:
             r_outer=g.r_outer,
             cfl=fluid.cfl,
             convection=fluid.convection,
+            threads=fluid.threads,
         )
     raise ValueError(f"fluid.model: {fluid.model!r}; allowed: {', '.join(FLUID_MODELS)}")

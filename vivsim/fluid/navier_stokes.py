@@ -25,6 +25,12 @@ time loop assumed). The step is affine in V^(n+1), so `FluidForces.added_mass` i
 discrete sensitivity -dF/da, the force of one step's response to a unit wall-velocity
 change (potential-flow rho pi D^2/4 plus ~2 % impulsive viscous part on the default grid),
 computed once per dt with the same direct solvers.
+
+Threads: the kernels of a step run their radial rows (and the direct solvers their
+Fourier modes and FFT rows) in parallel on `threads` threads, set around each step and
+restored after it. Every value is computed by the same arithmetic whatever the split, so
+results are bit-identical for any thread count (tests/test_threads.py), and the count
+is not among settings(): a checkpoint resumes with another.
 """
 
 from __future__ import annotations
@@ -57,6 +63,7 @@ from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID 
 )
 from vivsim.fluid.ns_predictor import predictor_rhs_ur, predictor_rhs_ut
 from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
+from vivsim.fluid.threads import kernel_threads, usable_threads
 
 
 class NavierStokes(FluidModelBase):
@@ -68,7 +75,7 @@ class NavierStokes(FluidModelBase):
                  n_r: int = DEFAULT_GRID["n_r"], r_outer: float = DEFAULT_GRID["r_outer"],
                  cfl: float = DEFAULT_CFL, convection: str = CONVECTION_SCHEMES[0],
                  wall_spacing: float | None = None, perturbation: float = 0.05,
-                 freestream: float = 1.0):
+                 freestream: float = 1.0, threads: int | None = None):
         if not reynolds > 0:
             raise ValueError(f"reynolds must be > 0, got {reynolds}")
         if n_theta < MIN_GRID["n_theta"] or n_theta % 4 or n_r < MIN_GRID["n_r"]:
@@ -80,6 +87,8 @@ class NavierStokes(FluidModelBase):
             raise ValueError(f"cfl must be in (0, {CFL_LIMIT}], got {cfl}")
         if convection not in CONVECTION_SCHEMES:
             raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
+        #: threads of the step's kernels (vivsim.fluid.threads; None: the available cores)
+        self.threads = usable_threads(threads)
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
         self.cfl_target, self.convection = float(cfl), convection
         self.perturbation, self.freestream = float(perturbation), float(freestream)
@@ -149,7 +158,8 @@ class NavierStokes(FluidModelBase):
         if self.step_count == 0:  # the initial field is the artificial impulsive start
             return developed
         zero = np.zeros(mesh.n_theta)
-        rate = max_cfl_rate(self.ur, self.ut, zero, zero, mesh.dr, mesh.r_c, mesh.dtheta)
+        with kernel_threads(self.threads):
+            rate = max_cfl_rate(self.ur, self.ut, zero, zero, mesh.dr, mesh.r_c, mesh.dtheta)
         return min(developed, self.cfl_target / max(rate, 1e-12))
 
     def set_time_step(self, dt: float) -> None:
@@ -257,7 +267,12 @@ class NavierStokes(FluidModelBase):
 
         (vx, vy): mesh (body) velocity at t_n, which advects; wall_ur/outer_ur at theta_c,
         wall_ut/outer_ut at theta_f. Flexible boundaries serve the annulus tests.
+        Runs on self.threads threads (numba and scipy.fft), restored afterwards.
         """
+        with kernel_threads(self.threads):
+            return self._step(dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut)
+
+    def _step(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut) -> float:
         mesh, nu = self.mesh, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
         vt_c = -vx * self._sin_c + vy * self._cos_c

@@ -21,7 +21,13 @@ value interpolated by QUICK (upwind-biased quadratic, Leonard 1979) or linearly
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+#: the fast-math flags of the kernels: only those that never change a finite value (no
+#: reassociation, FMA contraction or reciprocal approximation), so that every value is
+#: the same however LLVM vectorises, inlines or splits a loop over threads: results are
+#: bit-identical for any thread count and whether a kernel was compiled now or cached
+FASTMATH = {"nnan", "ninf"}
 
 
 @njit(cache=True, inline="always")
@@ -96,7 +102,7 @@ def _radial_flux_ur(U, VRC, r_f, j, c, quick):
     return fa * qa - fb * qb
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def radial_momentum_terms(padded, velocity, geometry, nu, quick, hr):
     """hr <- (w.grad u)_r + (2 nu / r^2) du_th/dth on the interior radial faces j = 1..n_r-1;
     each u_r control volume spans r_c[j-1]..r_c[j], theta_f[i]..theta_f[i+1]."""
@@ -104,7 +110,7 @@ def radial_momentum_terms(padded, velocity, geometry, nu, quick, hr):
     VRC, VTC, VTF = velocity
     r_f, r_c, r_m, dr, delta, dth = geometry
     nr, n = T.shape[0], T.shape[1] - 4
-    for j in range(1, nr):
+    for j in prange(1, nr):
         weight = (r_f[j] - r_c[j - 1]) / delta[j]  # linear interpolation of u_th to r_f[j]
         for i in range(n):
             c = i + 2  # column in the padded copies
@@ -148,7 +154,7 @@ def _radial_flux_ut(U, T, VRC, ut_wall, ut_outer, r_f, r_c, delta, j, c, quick):
     return fa * qa - fb * qb
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def angular_momentum_terms(padded, boundary, velocity, geometry, nu, quick, ht):
     """ht <- (w.grad u)_th - (2 nu / r^2) du_r/dth; each u_th control volume spans
     r_f[j]..r_f[j+1], theta_c[i-1]..theta_c[i]."""
@@ -157,7 +163,7 @@ def angular_momentum_terms(padded, boundary, velocity, geometry, nu, quick, ht):
     VRC, VTC, VTF = velocity
     r_f, r_c, r_m, dr, delta, dth = geometry
     nr, n = T.shape[0], T.shape[1] - 4
-    for j in range(nr):
+    for j in prange(nr):
         for i in range(n):
             c = i + 2
             radial = _radial_flux_ut(U, T, VRC, ut_wall, ut_outer, r_f, r_c, delta, j, c, quick)
@@ -177,31 +183,39 @@ def angular_momentum_terms(padded, boundary, velocity, geometry, nu, quick, ht):
 
 
 # The simple loops below keep the periodic wrap out of the inner loop (the last or first
-# column is done apart), so that it vectorises.
+# column is done apart), so that it vectorises. The kernels of a step run their radial rows
+# in parallel (prange; the thread count is NavierStokes `threads`).
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
-    """max over cells of |w_r|/dr + |w_th|/(r dth): the CFL number per unit time step."""
+    """max over cells of |w_r|/dr + |w_th|/(r dth): the CFL number per unit time step.
+
+    Each row's maximum is taken apart (rows in parallel), then the rows' in order: a max
+    is exact, so the result does not depend on the thread count."""
     nr, n = ut.shape
-    worst = 0.0
-    for j in range(nr):
+    row_worst = np.zeros(nr)
+    for j in prange(nr):
         a, b = 1.0 / dr[j], 1.0 / (r_c[j] * dth)
+        worst = 0.0
         for i in range(n - 1):
             wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
             wt = 0.5 * (ut[j, i] + ut[j, i + 1]) - vt_c[i]
             worst = max(worst, abs(wr) * a + abs(wt) * b)
         wr = 0.5 * (ur[j, n - 1] + ur[j + 1, n - 1]) - vr_c[n - 1]
         wt = 0.5 * (ut[j, n - 1] + ut[j, 0]) - vt_c[n - 1]
-        worst = max(worst, abs(wr) * a + abs(wt) * b)
+        row_worst[j] = max(worst, abs(wr) * a + abs(wt) * b)
+    worst = 0.0
+    for j in range(nr):
+        worst = max(worst, row_worst[j])
     return worst
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def divergence(ur, ut, r_f, r_c, dr, dth, out):
     """Discrete divergence per unit area of every cell."""
     nr, n = ut.shape
-    for j in range(nr):
+    for j in prange(nr):
         a, b = 1.0 / (r_c[j] * dr[j]), 1.0 / (r_c[j] * dth)
         for i in range(n):
             out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a - ut[j, i] * b
@@ -211,15 +225,15 @@ def divergence(ur, ut, r_f, r_c, dr, dth, out):
     return out
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def project(ur, ut, phi, delta, r_c, dth, scale):
     """u <- u - scale * grad(phi) on the interior faces (boundary normal velocities kept)."""
     nr, n = ut.shape
-    for j in range(1, nr):
+    for j in prange(1, nr):
         a = scale / delta[j]
         for i in range(n):
             ur[j, i] -= a * (phi[j, i] - phi[j - 1, i])
-    for j in range(nr):
+    for j in prange(nr):
         b = scale / (r_c[j] * dth)
         ut[j, 0] -= b * (phi[j, 0] - phi[j, n - 1])
         for i in range(1, n):

@@ -6,6 +6,7 @@ import it without the solver. vivsim.fluid.navier_stokes takes its defaults from
 
 from __future__ import annotations
 
+import os
 from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
@@ -63,6 +64,12 @@ class NavierStokesKeys(Strict):
     convection: Literal[CONVECTION_SCHEMES] = Field(
         CONVECTION_SCHEMES[0], description="convection scheme (navier-stokes)"
     )
+    threads: Annotated[int, Field(ge=1)] | None = Field(
+        None,
+        description="threads of one run's kernels (navier-stokes); null = the cores "
+        "available to the process (in a sweep: cores // workers); results are identical "
+        "for any count (-)",
+    )
 
 
 def developed_time_step(smallest_cell: float, cfl: float, freestream: float = 1.0) -> float:
@@ -78,3 +85,11 @@ def smallest_cell(grid) -> float:
     import numpy as np
 
     return float(np.minimum(grid.dr, grid.r_c * grid.dtheta).min())
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity), at least 1."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # no affinity on this platform (macOS, Windows)
+        return max(1, os.cpu_count() or 1)

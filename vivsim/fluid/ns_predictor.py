@@ -7,12 +7,15 @@ For each velocity component (interior unknowns only),
 with a = dt nu / 2, L the separable viscous operator (coefficients lo, mid, hi, eth as in
 vivsim.fluid.poisson) applied with the boundary values of t_n, and L_b u_b^(n+1) the part
 of L u* that involves the known boundary values of t_n+1. One fused loop per component
-instead of a dozen array temporaries.
+instead of a dozen array temporaries; the rows run in parallel (prange), each row by the
+same code whatever the thread count.
 """
 
 from __future__ import annotations
 
-from numba import njit
+from numba import njit, prange
+
+from .ns_convection import FASTMATH
 
 
 @njit(cache=True, inline="always")
@@ -25,13 +28,13 @@ def _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta, j, im,
     return ur[j, i] + dt * (-h - grad_p) + a * lap
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
                      wall_new, outer_new, out):
     """out[j - 1] for the interior radial faces j = 1..n_r-1; row 0/n_r of ur are the
     boundary values of t_n. The periodic ends are done apart so the inner loop vectorises."""
     nr, n = p.shape
-    for j in range(1, nr):
+    for j in prange(1, nr):
         row = out[j - 1]
         row[0] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
                            j, n - 1, 0, 1)
@@ -46,12 +49,12 @@ def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
     return out
 
 
-@njit(cache=True, fastmath=True, error_model="numpy")
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
                      wall_old, outer_old, wall_new, outer_new, out):
     """out[j] for all u_theta rows; the first/last rows reach the wall/outer boundary."""
     nr, n = ut.shape
-    for j in range(nr):
+    for j in prange(nr):
         for i in range(n):
             ip = i + 1 if i < n - 1 else 0
             below = ut[j - 1, i] if j > 0 else wall_old[i]

@@ -10,14 +10,15 @@ with the values beyond the first and last rows being known boundary values (move
 right-hand side by the caller) or absent (Neumann). A real FFT in i diagonalises the
 theta second difference (eigenvalue -(2 - 2 cos(2 pi k / n))), leaving one tridiagonal
 system in j per Fourier mode k. The Thomas factors (pivots and modified upper diagonal)
-are computed once per operator, so a solve is two FFTs and one sweep.
+are computed once per operator, so a solve is two FFTs and one sweep (the modes' sweeps
+in parallel, the FFTs with scipy.fft's workers).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import scipy.fft
-from numba import njit
+from numba import get_num_threads, njit, prange
 
 
 def theta_eigenvalues(n_theta: int) -> np.ndarray:
@@ -51,21 +52,30 @@ def thomas_factors(lo, mid, hi, eth, sigma, pin_mean_mode):
     return inv, cp
 
 
-@njit(cache=True)
-def thomas_solve(rhs_hat, lo, inv, cp, pin_mean_mode):
-    """Solve all modes in place; the inner loop runs over modes (contiguous memory)."""
+@njit(cache=True, parallel=True)
+def thomas_solve(rhs_hat, lo, inv, cp, pin_mean_mode, n_blocks=1):
+    """Solve all modes in place. The modes are independent: they are split into
+    `n_blocks` contiguous blocks (one per thread) that run in parallel (prange); within a
+    block the inner loop runs over its modes (contiguous memory). Each mode's arithmetic
+    is the same for any split, so the solution is bit-identical for any thread count."""
     m, nk = rhs_hat.shape
     if pin_mean_mode:
         rhs_hat[0, 0] = 0.0
-    for k in range(nk):
-        rhs_hat[0, k] = rhs_hat[0, k] * inv[0, k]
-    for j in range(1, m):
-        a = lo[j]
-        for k in range(nk):
-            rhs_hat[j, k] = (rhs_hat[j, k] - a * rhs_hat[j - 1, k]) * inv[j, k]
-    for j in range(m - 2, -1, -1):
-        for k in range(nk):
-            rhs_hat[j, k] = rhs_hat[j, k] - cp[j, k] * rhs_hat[j + 1, k]
+    n_blocks = max(1, min(n_blocks, nk))
+    width = -(-nk // n_blocks)
+    width += -width % 4  # whole cache lines (4 complex values) per block
+    n_blocks = -(-nk // width)
+    for b in prange(n_blocks):
+        k0, k1 = b * width, min(nk, (b + 1) * width)
+        for k in range(k0, k1):
+            rhs_hat[0, k] = rhs_hat[0, k] * inv[0, k]
+        for j in range(1, m):
+            a = lo[j]
+            for k in range(k0, k1):
+                rhs_hat[j, k] = (rhs_hat[j, k] - a * rhs_hat[j - 1, k]) * inv[j, k]
+        for j in range(m - 2, -1, -1):
+            for k in range(k0, k1):
+                rhs_hat[j, k] = rhs_hat[j, k] - cp[j, k] * rhs_hat[j + 1, k]
 
 
 @njit(cache=True)
@@ -96,10 +106,14 @@ class FourierTridiagonalSolver:
         self.inv, self.cp = thomas_factors(self.lo, self.mid, self.hi, self.eth, sigma, singular)
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
-        """x with A x = rhs; rhs has shape (m, n_theta)."""
-        rhs_hat = scipy.fft.rfft(rhs, axis=1, workers=1)
-        thomas_solve(rhs_hat, self.lo, self.inv, self.cp, self.singular)
-        return scipy.fft.irfft(rhs_hat, n=self.n_theta, axis=1, workers=1)
+        """x with A x = rhs; rhs has shape (m, n_theta).
+
+        The FFTs use scipy.fft's current workers (1 unless set with scipy.fft.set_workers,
+        as NavierStokes does around a step), the mode solves numba's thread count; the
+        rows' transforms are independent, so the result does not depend on either."""
+        rhs_hat = scipy.fft.rfft(rhs, axis=1)
+        thomas_solve(rhs_hat, self.lo, self.inv, self.cp, self.singular, get_num_threads())
+        return scipy.fft.irfft(rhs_hat, n=self.n_theta, axis=1)
 
     def apply(self, x, below=None, above=None) -> np.ndarray:
         zero = np.zeros(self.n_theta)

@@ -36,6 +36,10 @@ def scenario_from_dict(data: dict) -> Scenario:
     return scenario
 
 
+#: keys that do not change a run's numbers, left out of LoadedScenario.content_hash
+HASH_EXCLUDED = {"fluid": {"threads"}}
+
+
 @dataclass(frozen=True)
 class LoadedScenario:
     scenario: Scenario
@@ -44,8 +48,12 @@ class LoadedScenario:
 
     @property
     def content_hash(self) -> str:
-        """Hash of the resolved scenario (not its formatting): keys the report cache."""
-        canonical = self.scenario.model_dump_json(by_alias=True)
+        """Hash of the resolved scenario (not its formatting): keys the report cache.
+
+        `fluid.threads` is left out: it never changes a result (tests/test_threads.py), so
+        a result or checkpoint of one thread count serves another, and the hashes of
+        scenarios written before the key existed are unchanged."""
+        canonical = self.scenario.model_dump_json(by_alias=True, exclude=HASH_EXCLUDED)
         return hashlib.sha256(canonical.encode()).hexdigest()[:16]
 
 
