@@ -56,6 +56,15 @@ def draw(rng: np.random.Generator) -> dict:
     return d
 
 
+#: fluid.threads of this worker's runs (set by the pool's initializer: cores // jobs)
+_THREADS = None
+
+
+def _set_threads(threads: int) -> None:
+    global _THREADS
+    _THREADS = threads
+
+
 def _base(model: str, d: dict):
     from vivsim.scenario import load, with_overrides
 
@@ -63,7 +72,7 @@ def _base(model: str, d: dict):
         "name": "robustness-free", "fluid.model": model, "flow.reynolds": d["reynolds"],
         "structure": {"dof": ["x", "y"], "mass": 1.571, "reduced_velocity": d["ur"]},
         "time.end": d["t_on"] + CONTROLLED_TIME, "output.fields_every": 0.0,
-        "output.checkpoint_every": 0.0})  # fmt: skip
+        "output.checkpoint_every": 0.0, "fluid.threads": _THREADS})  # fmt: skip
 
 
 def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
@@ -110,7 +119,8 @@ def run_fixed(model: str, cases: list[str]) -> list[dict]:
     from vivsim.simulation import Simulation
 
     base = with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
-        "fluid.model": model, "output.fields_every": 0.0, "output.checkpoint_every": 0.0})
+        "fluid.model": model, "output.fields_every": 0.0, "output.checkpoint_every": 0.0,
+        "fluid.threads": _THREADS})
     free = Simulation(base)
     free.run(end=100.0)
     ts = free.timeseries()
@@ -151,7 +161,12 @@ def main(argv=None) -> int:
     _warm(args.model)
     rows: list = [None] * len(draws)
     fixed: list = []
-    with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn")) as pool:
+    from vivsim.fluid.ns_parameters import available_cores
+    from vivsim.sweep import threads_per_worker
+
+    threads = threads_per_worker(args.jobs, available_cores())  # no oversubscription
+    with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn"),
+                             initializer=_set_threads, initargs=(threads,)) as pool:
         futures = {}
         if not args.no_fixed:  # long tasks first, so the pool ends together
             half = len(FIXED_CASES) // 2 + 1

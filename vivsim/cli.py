@@ -46,6 +46,16 @@ app = typer.Typer(
 
 SET_HELP = "override a scenario key, e.g. --set time.end=50 (repeatable; VALUE is YAML)"
 SetOption = typer.Option(None, "--set", metavar="KEY=VALUE", help=SET_HELP)
+ThreadsOption = typer.Option(
+    None, "--threads", min=1,
+    help="threads of each run (= --set fluid.threads=N; navier-stokes); default: the "
+         "available cores, in a sweep cores // worker processes; results are identical",
+)  # fmt: skip
+
+
+def _with_threads(overrides: dict, threads: int | None) -> dict:
+    """`--threads N`: the `--set fluid.threads=N` override (it wins over a --set of it)."""
+    return overrides if threads is None else {**overrides, "fluid.threads": threads}
 
 
 def _show_version(value: bool) -> None:
@@ -76,6 +86,7 @@ def run(
     out: Optional[Path] = typer.Option(None, "--out", help="output .h5 path or directory"),
     end: Optional[float] = typer.Option(None, "--end", help="override time.end (s)"),
     sets: Optional[list[str]] = SetOption,
+    threads: Optional[int] = ThreadsOption,
     resume: bool = typer.Option(False, "--resume", help="continue from the latest checkpoint"),
     force: bool = typer.Option(False, "--force", help="overwrite an existing result file"),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="no progress bar or lines"),
@@ -86,7 +97,7 @@ def run(
     with exit_codes():
         from . import runner
 
-        overrides = parse_sets(sets)
+        overrides = _with_threads(parse_sets(sets), threads)
         loaded = [runner.with_end(_load(s, overrides), end) for s in scenarios]  # all checked
         if len(loaded) > 1 and out is not None and out.suffix == ".h5":
             raise ScenarioError(f"--out: '{out}' is a file; with several scenarios give a "
@@ -198,6 +209,7 @@ def sweep(
     end: Optional[float] = typer.Option(None, "--end", help="override time.end (s)"),
     dof: Optional[str] = typer.Option(None, "--dof", help="override structure.dof: 'x,y' or 'y'"),
     sets: Optional[list[str]] = SetOption,
+    threads: Optional[int] = ThreadsOption,
     quiet: bool = typer.Option(False, "--quiet", "-q"),
 ):
     """Free-vibration runs over reduced velocity: one HDF5 per point, a CSV and a figure.
@@ -209,7 +221,7 @@ def sweep(
         from .runner import with_end
 
         urs = sw.parse_range(ur)
-        loaded = with_end(_load(Path(base), parse_sets(sets)), end)
+        loaded = with_end(_load(Path(base), _with_threads(parse_sets(sets), threads)), end)
         axes = None
         if dof is not None:
             axes = [a.strip() for a in dof.split(",") if a.strip()]

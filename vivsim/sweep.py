@@ -6,6 +6,11 @@ a point whose file exists with the same scenario hash and solver version is reus
 sweeps resume); a failed point is recorded with its message and the others go on.
 The Numba cache is warmed in the parent first: several processes compiling into one
 cache at once is a known source of crashes.
+
+Threads: a pool of W workers never oversubscribes the cores. A Navier-Stokes point whose
+`fluid.threads` is unset runs on `threads_per_worker(W, cores)` = max(1, cores // W)
+threads; one that sets it keeps it, with one warning if W x threads exceeds the cores.
+The thread count changes no result and is not in the scenario hash (reuse still works).
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ import math
 import os
 import time
 import traceback
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -103,6 +109,42 @@ def sweep_points(base: LoadedScenario, urs: list[float], dof: list[str] | None =
     return points
 
 
+def threads_per_worker(workers: int, cores: int) -> int:
+    """Threads for each of `workers` processes sharing `cores` cores: max(1, cores // W)."""
+    return max(1, cores // max(1, workers))
+
+
+def pool_workers(jobs: int | None, n_tasks: int) -> int:
+    """The worker processes a pool of `jobs` (None: the CPU count) uses for n_tasks tasks."""
+    return max(1, min(jobs or os.cpu_count() or 1, n_tasks or 1))
+
+
+def with_pool_threads(points: list[LoadedScenario], workers: int,
+                      cores: int | None = None) -> list[LoadedScenario]:  # fmt: skip
+    """The points with `fluid.threads` set for a pool of `workers` processes (module
+    docstring): unset -> threads_per_worker; set -> kept, warned once if it oversubscribes."""
+    from .fluid.ns_parameters import available_cores
+
+    cores = available_cores() if cores is None else cores
+    share = threads_per_worker(workers, cores)
+    out, over = [], 0
+    for p in points:
+        threads = p.scenario.fluid.threads
+        if p.scenario.fluid.model != "navier-stokes":
+            out.append(p)
+        elif threads is None:
+            out.append(p if workers == 1 else with_overrides(p, **{"fluid.threads": share}))
+        else:
+            out.append(p)
+            over = max(over, threads if workers * threads > cores else 0)
+    if over:
+        warnings.warn(f"sweep: {workers} worker processes x fluid.threads {over} > {cores} "
+                      f"cores: the runs oversubscribe the cores and slow each other down; "
+                      f"leave fluid.threads unset for cores // workers = {share}",
+                      stacklevel=3)  # fmt: skip
+    return out
+
+
 def run_point(text: str, out: str) -> PointResult:
     """Run one scenario (given as YAML text) to `out`; never raises for a failed run."""
     from . import runner
@@ -165,6 +207,10 @@ def run_forked(
 ) -> list[list[PointResult]]:
     """`run_group` for each (parent, t_fork, children) on the process pool, in order."""
     out_dir = prepare_out_dir(out_dir)
+    flat = with_pool_threads([x for p, _, kids in groups for x in (p, *kids)],
+                             pool_workers(jobs, len(groups)))  # fmt: skip
+    threaded = iter(flat)  # back into groups, in order
+    groups = [(next(threaded), t, [next(threaded) for _ in kids]) for _, t, kids in groups]
     tasks = [(p.text, t, [(c.text, str(out_dir / f"{c.scenario.name}.h5")) for c in kids])
              for p, t, kids in groups]  # fmt: skip
     warm_numba_cache([p for p, _, _ in groups])
@@ -206,6 +252,8 @@ def run_many(
 ) -> list[PointResult]:
     """Run every point; results in the order of `points`. `progress(done, total)` is called."""
     out_dir = prepare_out_dir(out_dir)
+    if not scheduler:  # a Dask worker's cores are the cluster's to share out
+        points = with_pool_threads(points, pool_workers(jobs, len(points)))
     tasks = [(p.text, str(out_dir / f"{p.scenario.name}.h5")) for p in points]
     paths = [t[1] for t in tasks]
     if len(set(paths)) != len(paths):

@@ -1,0 +1,213 @@
+"""Issue 13, both cores in one run: the Navier-Stokes kernels run on `fluid.threads`
+threads (numba prange over radial rows, the direct solver over Fourier modes and FFT rows)
+and give bit-identical results for any thread count; the count is restored after a step,
+a checkpoint resumes with another count, and a sweep's pool never oversubscribes the cores."""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+import pytest
+import scipy.fft
+from conftest import WAKE_FREE
+from numba import njit
+
+from vivsim.cli import app
+from vivsim.errors import ScenarioError
+from vivsim.fluid import ns_convection, ns_predictor, poisson
+from vivsim.fluid.base import BodyMotion
+from vivsim.fluid.grid import PolarGrid
+from vivsim.fluid.navier_stokes import NavierStokes
+from vivsim.fluid.threads import kernel_threads
+from vivsim.io import Result
+from vivsim.scenario import load_text, with_overrides
+from vivsim.simulation import Simulation
+from vivsim.sweep import threads_per_worker, with_pool_threads
+
+NS = """\
+name: ns-threads
+flow: {reynolds: 150}
+fluid: {model: navier-stokes, grid: {n_theta: 48, n_r: 24, r_outer: 10}}
+structure: {dof: [x, y], mass: 1.571, stiffness: 2.48}
+time: {end: 100.0}
+output: {fields_every: 0, checkpoint_every: 0}
+"""
+two_threads = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2,
+                                 reason="numba's thread pool has one thread here")  # fmt: skip
+
+
+def _simulation(threads: int | None) -> Simulation:
+    return Simulation(with_overrides(load_text(NS), **{"fluid.threads": threads}))
+
+
+def _steps(sim: Simulation, n: int) -> Simulation:
+    for _ in range(n):
+        sim.step()
+        if sim.step_index % sim.steps_per_sample == 0:
+            sim.record()
+    return sim
+
+
+def _outcome(sim: Simulation) -> dict[str, np.ndarray]:
+    out = {f"timeseries/{k}": np.asarray(v) for k, v in sim.timeseries().items()}
+    out.update({f"fluid/{k}": v for k, v in sim.fluid.state().items()})
+    out["q"] = sim.q
+    return out
+
+
+def _assert_identical(a: dict, b: dict) -> None:
+    assert a.keys() == b.keys()
+    different = [k for k in a if not np.array_equal(a[k], b[k], equal_nan=True)]
+    assert not different, f"differ between thread counts: {different}"
+
+
+@two_threads
+def test_two_dof_run_is_bit_identical_on_one_and_two_threads():
+    one, two = (_outcome(_steps(_simulation(t), 60)) for t in (1, 2))
+    assert len(one["timeseries/t"]) > 10 and np.abs(one["timeseries/y"]).max() > 0
+    _assert_identical(one, two)
+
+
+def _kernel_outputs(k: dict, threads: int) -> dict[str, np.ndarray]:
+    """Every parallel kernel of a step on random fields of a small grid."""
+    rng = np.random.default_rng(13)
+    g = PolarGrid(48, 24, 10.0, None)
+    nr, n = g.n_r, g.n_theta
+    ur, ut, p = (rng.standard_normal(s) for s in ((nr + 1, n), (nr, n), (nr, n)))
+    vel = [rng.standard_normal(n) for _ in range(3)]
+    bnd = (rng.standard_normal(n), rng.standard_normal(n))
+    geom = (g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta)
+    padded = (ns_convection.pad_theta(ur), ns_convection.pad_theta(ut))
+    padded_vel = tuple(ns_convection.pad_theta_1d(v) for v in vel)
+    coef_r = [rng.standard_normal(nr - 1) for _ in range(4)]
+    coef_t = [rng.standard_normal(nr) for _ in range(4)]
+    lo, mid, hi, eth = poisson.poisson_coefficients(g)
+    inv, cp = poisson.thomas_factors(lo, mid, hi, eth, poisson.theta_eigenvalues(n), True)
+    out = {}
+    for quick in (True, False):
+        out[f"hr {quick}"] = np.zeros_like(ur)
+        k["radial_momentum_terms"](padded, padded_vel, geom, 0.01, quick, out[f"hr {quick}"])
+        out[f"ht {quick}"] = np.empty_like(ut)
+        k["angular_momentum_terms"](padded, bnd, padded_vel, geom, 0.01, quick,
+                                    out[f"ht {quick}"])  # fmt: skip
+    out["cfl"] = np.array(k["max_cfl_rate"](ur, ut, vel[0], vel[1], g.dr, g.r_c, g.dtheta))
+    out["div"] = k["divergence"](ur, ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(p))
+    out["ur"], out["ut"] = ur.copy(), ut.copy()
+    k["project"](out["ur"], out["ut"], p, g.delta, g.r_c, g.dtheta, 0.1)
+    out["rhs_ur"] = k["predictor_rhs_ur"](ur, 0.3 * ur, 0.2 * ur, p, 1.5, 0.5, 0.01, 0.002,
+                                          *coef_r, g.delta, *bnd, np.empty((nr - 1, n)))
+    out["rhs_ut"] = k["predictor_rhs_ut"](ut, 0.3 * ut, 0.2 * ut, p, 1.5, 0.5, 0.01, 0.002,
+                                          *coef_t, g.r_c, g.dtheta, *bnd, *bnd,
+                                          np.empty_like(ut))  # fmt: skip
+    out["modes"] = scipy.fft.rfft(p, axis=1)
+    k["thomas_solve"](out["modes"], lo, inv, cp, True, threads)
+    return out
+
+
+KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_convection,
+           "max_cfl_rate": ns_convection, "divergence": ns_convection, "project": ns_convection,
+           "predictor_rhs_ur": ns_predictor, "predictor_rhs_ut": ns_predictor,
+           "thomas_solve": poisson}  # fmt: skip
+
+
+@two_threads
+def test_each_parallel_kernel_equals_its_serial_compile():
+    """prange is range in a serial compile of the same source: the parallel kernels must
+    give its bits exactly, on 1 and 2 threads (no thread-dependent reduction or rounding)."""
+    parallel = {name: getattr(module, name) for name, module in KERNELS.items()}
+    serial = {name: njit(fastmath=ns_convection.FASTMATH, error_model="numpy")(f.py_func)
+              for name, f in parallel.items()}  # fmt: skip
+    serial["thomas_solve"] = njit(parallel["thomas_solve"].py_func)  # as declared: no fastmath
+    reference = _kernel_outputs(serial, 1)
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, 2):
+            numba.set_num_threads(threads)
+            _assert_identical(reference, _kernel_outputs(parallel, threads))
+    finally:
+        numba.set_num_threads(before)
+
+
+def test_thread_setting_is_restored_after_a_step():
+    model = NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0, threads=2)
+    dt = model.stable_dt()
+    model.set_time_step(dt)
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        model.advance(0.0, dt, BodyMotion(vy=0.1))
+        model.stable_dt()
+        assert numba.get_num_threads() == 1 and scipy.fft.get_workers() == 1
+    finally:
+        numba.set_num_threads(before)
+    with kernel_threads(min(2, numba.config.NUMBA_NUM_THREADS)) as _:
+        assert numba.get_num_threads() == scipy.fft.get_workers() == min(
+            2, numba.config.NUMBA_NUM_THREADS)
+    assert scipy.fft.get_workers() == 1
+
+
+def test_threads_default_and_validation():
+    assert NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0).threads >= 1
+    for bad in (0, -1, 1.5, True):
+        with pytest.raises(ValueError, match="threads must be an integer >= 1"):
+            NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0, threads=bad)
+
+
+def test_zero_threads_is_one_clear_line(runner):
+    with pytest.raises(ScenarioError) as err:
+        load_text(NS.replace("r_outer: 10}", "r_outer: 10}, threads: 0"))
+    message = str(err.value)
+    assert "\n" not in message and "fluid.threads" in message and "0" in message
+    result = runner.invoke(app, ["validate", "demo", "--set", "fluid.threads=0"])
+    assert result.exit_code == 2 and "fluid.threads" in result.output
+    assert len(result.output.strip().splitlines()) == 1
+    assert runner.invoke(app, ["run", "demo", "--threads", "0"]).exit_code == 2
+
+
+def test_threads_are_not_in_the_hash_or_the_checkpoint_identity():
+    """A result or checkpoint of one thread count serves another (the numbers are equal)."""
+    base = load_text(NS)
+    assert with_overrides(base, **{"fluid.threads": 2}).content_hash == base.content_hash
+    assert "threads" not in NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0).settings()
+
+
+@two_threads
+def test_checkpoint_of_two_threads_resumes_on_one_exactly():
+    straight = _steps(_simulation(1), 30)
+    first = _steps(_simulation(2), 15)
+    resumed = _simulation(1)
+    resumed.restore(first.state())
+    _assert_identical(_outcome(straight), _outcome(_steps(resumed, 15)))
+
+
+def test_threads_per_worker_never_oversubscribes():
+    assert threads_per_worker(1, 2) == 2
+    assert threads_per_worker(2, 2) == 1
+    assert threads_per_worker(3, 2) == 1  # more workers than cores: one thread each
+    assert threads_per_worker(3, 16) == 5
+    for workers in range(1, 20):
+        for cores in range(1, 33):
+            t = threads_per_worker(workers, cores)
+            assert t >= 1 and (workers * t <= cores or t == 1)
+
+
+def test_pool_sets_unset_threads_and_warns_once_for_explicit_oversubscription():
+    ns, explicit = load_text(NS), with_overrides(load_text(NS), **{"fluid.threads": 2})
+    wake = load_text(WAKE_FREE)
+    points = with_pool_threads([ns, explicit, wake], workers=2, cores=4)
+    assert [p.scenario.fluid.threads for p in points] == [2, 2, None]
+    assert points[0].content_hash == ns.content_hash  # reuse of finished points still works
+    assert with_pool_threads([ns], workers=1, cores=4)[0].scenario.fluid.threads is None
+    with pytest.warns(UserWarning, match="oversubscribe") as record:
+        with_pool_threads([explicit, explicit], workers=3, cores=4)
+    assert len(record) == 1
+
+
+def test_run_threads_option_is_the_fluid_threads_override(runner, tmp_path):
+    out = tmp_path / "w.h5"
+    text = tmp_path / "w.yaml"
+    text.write_text(WAKE_FREE.replace("end: 40.0", "end: 2.0"))
+    result = runner.invoke(app, ["run", str(text), "--out", str(out), "--threads", "1", "-q"])
+    assert result.exit_code == 0, result.output
+    stored = load_text(Result(out).scenario_text)
+    assert stored.scenario.fluid.threads == 1
