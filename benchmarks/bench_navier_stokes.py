@@ -96,7 +96,7 @@ def bench_child(kind: str, n_theta: int, n_r: int, steps: int) -> dict:
     dt = model.stable_dt()
     model.advance(0.0, dt, BodyMotion())
     startup = time.perf_counter() - t0
-    out = {"startup_s": startup, "cells": model.g.cells, "dt": dt}
+    out = {"startup_s": startup, "cells": model.mesh.cells, "dt": dt}
     if kind == "run":
         for n in range(50):  # past the impulsive start
             model.advance(n * dt, dt, BodyMotion())
@@ -104,7 +104,7 @@ def bench_child(kind: str, n_theta: int, n_r: int, steps: int) -> dict:
         for n in range(steps):
             model.advance(n * dt, dt, BodyMotion())
         per_step = (time.perf_counter() - t1) / steps
-        out.update(step_ms=1e3 * per_step, cell_updates_per_s=model.g.cells / per_step,
+        out.update(step_ms=1e3 * per_step, cell_updates_per_s=model.mesh.cells / per_step,
                    wall_per_sim_s=per_step / dt)
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return out

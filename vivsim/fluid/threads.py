@@ -10,23 +10,33 @@ same arithmetic whatever the split (tests/test_threads.py).
 from __future__ import annotations
 
 import numbers
+import os
 import warnings
 from contextlib import contextmanager
 
-import numba
-import scipy.fft
+# Threads that wait at the end of a parallel loop sleep instead of spinning (GNU OpenMP,
+# numba's usual threading layer; read when numba starts its threads, so set before that;
+# an OMP_WAIT_POLICY of the user's is kept). Spinning threads on a busy machine cost ~11
+# ms per parallel loop (measured, 2 cores shared with other jobs: a 2-thread step 30x
+# slower than 1 thread); sleeping ones ~10 us.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from .ns_parameters import available_cores
+import numba  # noqa: E402 - after OMP_WAIT_POLICY
+import scipy.fft  # noqa: E402
+
+from .ns_parameters import available_cores  # noqa: E402
 
 
 def usable_threads(value: int | None) -> int:
     """`value` (None: the available cores), at most the size of numba's thread pool
-    (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps it."""
+    (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps a given value."""
     if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)
                               or value < 1):
         raise ValueError(f"threads must be an integer >= 1 or None, got {value!r}")
-    wanted = available_cores() if value is None else int(value)
     limit = numba.config.NUMBA_NUM_THREADS
+    if value is None:  # as many as there are: the pool may be smaller (NUMBA_NUM_THREADS=1)
+        return min(available_cores(), limit)
+    wanted = int(value)
     if wanted > limit:
         warnings.warn(f"navier-stokes: {wanted} threads asked for, numba's pool has {limit} "
                       f"(NUMBA_NUM_THREADS); using {limit}", stacklevel=3)  # fmt: skip
