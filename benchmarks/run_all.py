@@ -4,8 +4,9 @@
 
 Sections: the machine; the Navier-Stokes solver (bench_navier_stokes.py bench: cells,
 dt, cell-updates/s, wall s per simulated s, cold-cache compile, warm start-up, peak
-memory); the wake-oscillator model; the coupled runs (one 200 s free-vibration run on the
-default grid and the Ur 3..9 sweep with --jobs 2, from bench_coupled.py).
+memory); ms per step on 1, 2, ... threads (bench_threads.py); the wake-oscillator
+model; the coupled runs (one 200 s free-vibration run on the default grid and the Ur
+3..9 sweep with --jobs 2, from bench_coupled.py).
 Setup, warm-up (compilation) and run time are reported separately.
 """
 
@@ -75,6 +76,12 @@ def main(argv=None) -> None:
         f"`{' '.join(ns[1:])}`\n\n```\n",
         run(ns, 1800),
         "```\n",
+    ]
+    threads = [py, "benchmarks/bench_threads.py"] + (["--quick"] if args.quick else [])
+    parts += [
+        "\n## Threads in one run (`fluid.threads`, `--threads`), default grid\n",
+        f"`{' '.join(threads[1:])}`\n\n",
+        run(threads, 1800),
     ]
     of = [py, "benchmarks/openfoam/compare.py", "--end", "2" if args.quick else "5"]
     parts += [
