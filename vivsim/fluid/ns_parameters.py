@@ -66,9 +66,9 @@ class NavierStokesKeys(Strict):
     )
     threads: Annotated[int, Field(ge=1)] | None = Field(
         None,
-        description="threads of one run's kernels (navier-stokes); null = the cores "
-        "available to the process (in a sweep: cores // workers); results are identical "
-        "for any count (-)",
+        description="threads of one run's kernels (navier-stokes); default null: the "
+        "cores available to the process, in a sweep cores // worker processes; any count "
+        "gives identical results (-)",
     )
 
 
