@@ -25,11 +25,16 @@ time loop assumed). The step is affine in V^(n+1), so `FluidForces.added_mass` i
 discrete sensitivity -dF/da, the force of one step's response to a unit wall-velocity
 change (potential-flow rho pi D^2/4 plus ~2 % impulsive viscous part on the default grid),
 computed once per dt with the same direct solvers.
+
+Threads: the kernels of a step run their radial rows (and the direct solvers their
+Fourier modes and FFT rows) in parallel on `threads` threads, set around each step and
+restored after it. Every value is computed by the same arithmetic whatever the split, so
+results are bit-identical for any thread count (tests/test_threads.py), and the count
+is not among settings(): a checkpoint resumes with another.
 """
 
 from __future__ import annotations
 
-import copy
 import math
 
 import numpy as np
@@ -61,7 +66,9 @@ from vivsim.fluid.ns_predictor import (
     predictor_rhs_ur,
     predictor_rhs_ut,
 )
+from vivsim.fluid.ns_response import unit_wall_fields, unit_wall_response
 from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
+from vivsim.fluid.threads import kernel_threads, usable_threads
 
 
 class NavierStokes(FluidModelBase):
@@ -73,7 +80,7 @@ class NavierStokes(FluidModelBase):
                  n_r: int = DEFAULT_GRID["n_r"], r_outer: float = DEFAULT_GRID["r_outer"],
                  cfl: float = DEFAULT_CFL, convection: str = CONVECTION_SCHEMES[0],
                  wall_spacing: float | None = None, perturbation: float = 0.05,
-                 freestream: float = 1.0):
+                 freestream: float = 1.0, threads: int | None = None):
         if not reynolds > 0:
             raise ValueError(f"reynolds must be > 0, got {reynolds}")
         if n_theta < MIN_GRID["n_theta"] or n_theta % 4 or n_r < MIN_GRID["n_r"]:
@@ -85,6 +92,8 @@ class NavierStokes(FluidModelBase):
             raise ValueError(f"cfl must be in (0, {CFL_LIMIT}], got {cfl}")
         if convection not in CONVECTION_SCHEMES:
             raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
+        #: threads of the step's kernels (vivsim.fluid.threads; None: the available cores)
+        self.threads = usable_threads(threads)
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
         self.cfl_target, self.convection = float(cfl), convection
         self.perturbation, self.freestream = float(perturbation), float(freestream)
@@ -154,7 +163,8 @@ class NavierStokes(FluidModelBase):
         if self.step_count == 0:  # the initial field is the artificial impulsive start
             return developed
         zero = np.zeros(mesh.n_theta)
-        rate = max_cfl_rate(self.ur, self.ut, zero, zero, mesh.dr, mesh.r_c, mesh.dtheta)
+        with kernel_threads(self.threads):
+            rate = max_cfl_rate(self.ur, self.ut, zero, zero, mesh.dr, mesh.r_c, mesh.dtheta)
         return min(developed, self.cfl_target / max(rate, 1e-12))
 
     def set_time_step(self, dt: float) -> None:
@@ -268,7 +278,12 @@ class NavierStokes(FluidModelBase):
         dt * s to the predictor's explicit side. Give its value at the step's midpoint
         t + dt/2, where it is second order in time like the CN/AB2 terms (the manufactured
         solutions of tests/test_mms.py use it). None adds nothing.
+        Runs on self.threads threads (numba and scipy.fft), restored afterwards.
         """
+        with kernel_threads(self.threads):
+            return self._step(dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut, source)
+
+    def _step(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut, source) -> float:
         mesh, nu = self.mesh, self.nu
         vr_c = vx * self._cos_c + vy * self._sin_c
         vt_c = -vx * self._sin_c + vy * self._cos_c
@@ -333,7 +348,7 @@ class NavierStokes(FluidModelBase):
     def _unit_responses(self, dt: float) -> tuple[dict, dict]:
         """Fields of one step from rest to a unit wall velocity in x and in y (cached)."""
         if dt not in self._responses:
-            self._responses[dt] = tuple(_unit_wall_fields(self, dt, axis) for axis in (0, 1))
+            self._responses[dt] = tuple(unit_wall_fields(self, dt, axis) for axis in (0, 1))
             if len(self._responses) > 2:
                 self._responses.pop(next(iter(self._responses)))
         return self._responses[dt]
@@ -348,7 +363,7 @@ class NavierStokes(FluidModelBase):
         plus the impulsive viscous (Stokes-layer) part.
         """
         if dt not in self._added_mass:
-            self._added_mass[dt] = _unit_wall_response(self, dt)
+            self._added_mass[dt] = unit_wall_response(self, dt)
         return self._added_mass[dt]
 
 
@@ -360,37 +375,3 @@ def _flux_balanced(outer_ur, wall_ur, mesh):
     if out.any() and abs(net) > 0.0:
         outer_ur[out] -= net / (mesh.r_f[-1] * out.sum())
     return outer_ur
-
-
-def _unit_wall_step(model: NavierStokes, dt: float, vx: float, vy: float) -> NavierStokes:
-    """A copy of `model` after one step from rest (all fields zero) to the wall velocity
-    (vx, vy) at t + dt, all else zero: the step's linear part in V^(n+1)."""
-    probe = copy.copy(model)  # shares the grid and operators, read-only
-    probe._implicit = dict(model._implicit)  # its own caches: a probe never writes the model's
-    probe._responses, probe._added_mass = {}, {}
-    for key in ("ur", "ut", "p", "ut_wall", "ut_outer", "hr_prev", "ht_prev"):
-        setattr(probe, key, np.zeros_like(getattr(model, key)))
-    probe.dt_prev = 0.0
-    mesh = model.mesh
-    zero = np.zeros(mesh.n_theta)
-    wall_ur = vx * np.cos(mesh.theta_c) + vy * np.sin(mesh.theta_c)
-    wall_ut = -vx * np.sin(mesh.theta_f) + vy * np.cos(mesh.theta_f)
-    probe.step_with_boundary(dt, 0.0, 0.0, wall_ur, wall_ut, zero, zero)
-    return probe
-
-
-def _unit_wall_response(model: NavierStokes, dt: float) -> float:
-    """-F_x dt of a step from rest to wall velocity (1, 0) at t + dt, i.e. a_x = 1/dt."""
-    fx, _, sx, _ = _unit_wall_step(model, dt, 1.0, 0.0).force_parts(1.0, 0.0)
-    # advance() reports the viscous force averaged over the step's ends: half its response
-    return -(fx - 0.5 * sx) * dt
-
-
-def _unit_wall_fields(model: NavierStokes, dt: float, axis: int) -> dict[str, np.ndarray]:
-    """ur, ut, p, ut_wall and the viscous force of a step from rest to a unit wall velocity
-    along x (axis 0) or y (axis 1)."""
-    vx, vy = (1.0, 0.0) if axis == 0 else (0.0, 1.0)
-    probe = _unit_wall_step(model, dt, vx, vy)
-    _, _, sx, sy = probe.force_parts(vx, vy)
-    return {"ur": probe.ur, "ut": probe.ut, "p": probe.p, "ut_wall": probe.ut_wall,
-            "viscous": np.array([sx, sy])}

@@ -1,0 +1,55 @@
+"""The thread count of the Navier-Stokes kernels (numba prange loops, scipy.fft workers).
+
+`usable_threads` turns the `fluid.threads` key (None: the cores available to the process)
+into a count numba's pool can run; `kernel_threads` sets it around a step and restores the
+caller's afterwards, so that two models in one process, or the caller's own numba code,
+do not fight. The thread count never changes a result: every value is computed by the
+same arithmetic whatever the split (tests/test_threads.py).
+"""
+
+from __future__ import annotations
+
+import numbers
+import os
+import warnings
+from contextlib import contextmanager
+
+# Threads that wait at the end of a parallel loop sleep instead of spinning (GNU OpenMP,
+# numba's usual threading layer; read when numba starts its threads, so set before that;
+# an OMP_WAIT_POLICY of the user's is kept). Spinning threads on a busy machine cost ~11
+# ms per parallel loop (measured, 2 cores shared with other jobs: a 2-thread step 30x
+# slower than 1 thread); sleeping ones ~10 us.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+import numba  # noqa: E402 - after OMP_WAIT_POLICY
+import scipy.fft  # noqa: E402
+
+from .ns_parameters import available_cores  # noqa: E402
+
+
+def usable_threads(value: int | None) -> int:
+    """`value` (None: the available cores), at most the size of numba's thread pool
+    (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps a given value."""
+    if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)
+                              or value < 1):
+        raise ValueError(f"threads must be an integer >= 1 or None, got {value!r}")
+    limit = numba.config.NUMBA_NUM_THREADS
+    if value is None:  # as many as there are: the pool may be smaller (NUMBA_NUM_THREADS=1)
+        return min(available_cores(), limit)
+    wanted = int(value)
+    if wanted > limit:
+        warnings.warn(f"navier-stokes: {wanted} threads asked for, numba's pool has {limit} "
+                      f"(NUMBA_NUM_THREADS); using {limit}", stacklevel=3)  # fmt: skip
+    return min(wanted, limit)
+
+
+@contextmanager
+def kernel_threads(n: int):
+    """numba's thread count and scipy.fft's default workers set to n, then restored."""
+    before = numba.get_num_threads()
+    numba.set_num_threads(n)
+    try:
+        with scipy.fft.set_workers(n):
+            yield
+    finally:
+        numba.set_num_threads(before)
