@@ -9,6 +9,10 @@ Definitions (they differ between papers, so they are stated here and in the repo
   parabolic peak interpolation) over the natural frequency in vacuum sqrt(K/m)/(2 pi);
 - Cl amplitude: mean of the magnitudes of the lift coefficient's local extrema (about the
   mean), i.e. the amplitude, not the r.m.s.; St = f(Cl) D / U; Cd mean over the window;
+- forced (prescribed-motion) runs: the same quantities, plus the lift's r.m.s. about its
+  mean (Cl rms), over the window from the later of the end of the motion's ramp-up and
+  the first fifth of the run, and from the lift's saturation (95 % of its final envelope)
+  within it; cl_rms is given for every run (over its window);
 - controlled y_max: the largest |y| from 20 s after the controller starts to the end;
 - suppression = 100 (1 - y_max,controlled / y_max,free);
 - SSE, MSE, RMSE, MAE of y against y_d = 0 over [controller start, end] on the samples
@@ -54,6 +58,11 @@ def extrema_amplitude(signal: np.ndarray) -> float:
     return float(np.mean(np.abs(s[peaks])))
 
 
+def rms_about_mean(signal: np.ndarray) -> float:
+    """Root mean square of (signal - mean): the 'C_L rms' of forced-oscillation papers."""
+    return float(np.sqrt(np.mean((signal - signal.mean()) ** 2))) if len(signal) else math.nan
+
+
 def saturation_time(t: np.ndarray, y: np.ndarray, level: float = 0.95) -> float:
     """First time the envelope of |y| peaks reaches `level` of its level in the last third."""
     peaks, _ = find_peaks(np.abs(y))
@@ -84,6 +93,7 @@ def free_vibration_metrics(ts: dict, natural_frequency: float, free_end: float) 
         "x_amplitude": float(0.5 * (np.max(ts["x"][w]) - np.min(ts["x"][w]))),
         "cd_mean": float(np.mean(ts["cd"][w])),
         "cl_amplitude": extrema_amplitude(ts["cl"][w]),
+        "cl_rms": rms_about_mean(ts["cl"][w]),
         "strouhal": dominant_frequency(t[w], ts["cl"][w]),
         "f_y/f_n": math.nan,
     }
@@ -132,9 +142,36 @@ def controlled_metrics(ts: dict, start: float, y_max_free: float) -> dict:
     return out
 
 
-def summarize(ts: dict, natural_frequency: float, controller_start: float | None) -> dict:
-    """The /summary attributes of a run (SPEC section 4)."""
+def forced_metrics(ts: dict, steady_from: float) -> dict:
+    """y_max, x_amplitude, cd_mean, cl_amplitude, cl_rms, strouhal of a prescribed-motion
+    run, over its window from the lift's saturation after the ramp (module docstring)."""
     t = ts["t"]
+    t0 = max(steady_from, t[0] + 0.2 * (t[-1] - t[0]))
+    after = window(t, t0, t[-1])
+    if np.count_nonzero(after) < 8:  # the ramp lasts (almost) the whole run
+        after = window(t, t[0] + 0.5 * (t[-1] - t[0]), t[-1])
+    cl = ts["cl"][after]
+    t_sat = saturation_time(t[after], cl - cl.mean())
+    w = window(t, t_sat, t[-1])
+    return {
+        "saturation_time": t_sat,
+        "y_max": float(np.max(np.abs(ts["y"][w]))),
+        "x_amplitude": float(0.5 * (np.max(ts["x"][w]) - np.min(ts["x"][w]))),
+        "cd_mean": float(np.mean(ts["cd"][w])),
+        "cl_amplitude": extrema_amplitude(ts["cl"][w]),
+        "cl_rms": rms_about_mean(ts["cl"][w]),
+        "strouhal": dominant_frequency(t[w], ts["cl"][w]),
+        "f_y/f_n": math.nan,
+    }
+
+
+def summarize(ts: dict, natural_frequency: float, controller_start: float | None,
+              forced_from: float | None = None) -> dict:
+    """The /summary attributes of a run (SPEC section 4); `forced_from`: the end of a
+    prescribed motion's ramp-up (vivsim.motion), for a forced run."""
+    t = ts["t"]
+    if forced_from is not None:
+        return forced_metrics(ts, forced_from)
     free_end = controller_start if controller_start is not None else t[-1]
     summary = free_vibration_metrics(ts, natural_frequency, free_end)
     if controller_start is not None:

@@ -22,6 +22,7 @@ import numpy as np
 from . import __version__
 from .errors import DivergenceError, ScenarioError
 from .fluid import BodyMotion, FluidForces, make_fluid_model
+from .motion import PrescribedMotion
 from .scenario import Derived, LoadedScenario, derive
 from .schema import TIMESERIES
 from .structure import Axis, AxisValues, LinearForce, Structure
@@ -84,9 +85,16 @@ class Simulation:
         self.q = np.array(
             [ini.x * free[0], ini.y * free[1], ini.vx * free[0], ini.vy * free[1]], dtype=float
         )
+        self.values = AxisValues(0.0, 0.0, 0.0, 0.0, 0.0)
+        #: a prescribed motion (structure.motion), which then replaces the springs; or None
+        self.motion = None
+        if s.structure.motion is not None:
+            self.motion = PrescribedMotion.from_parameters(s.structure.motion, s.flow.reynolds)
+            self.structure = self.motion
+            self.q, ax, ay = self.motion.state(0.0)
+            self.values = AxisValues(0.0, 0.0, 0.0, ax, ay)
         self.z = np.zeros(self.controller.n_states if self.controller else 0)
         self.step_index = 0
-        self.values = AxisValues(0.0, 0.0, 0.0, 0.0, 0.0)
         self.forces = FluidForces(0.0, 0.0)
         #: what the controller records per sample, name -> width (vivsim.schema)
         self.recorded = self.controller.recorded_sizes() if self.controller else {}
@@ -135,7 +143,8 @@ class Simulation:
         2. fluid: the flow advances with the body's motion at t (acceleration assumed
            constant) and returns the force, its added-mass sensitivity and the CFL;
         3. force history: G = F + m_a a*, linear in time over the step;
-        4. structure and controller: RK4 over the step, the added mass implicit;
+        4. structure and controller: RK4 over the step, the added mass implicit (or a
+           prescribed motion's exact state at t + dt);
         5. fluid correction: the flow takes the body's true end-of-step motion;
         6. the end-of-step force at the true acceleration, then the NaN/Inf check.
         """
@@ -249,7 +258,8 @@ class Simulation:
         from .analysis import summarize
 
         start = self.controller.start if self.controller is not None else None
-        return summarize(self.timeseries(), self.derived.natural_frequency, start)
+        forced = self.motion.steady_from if self.motion is not None else None
+        return summarize(self.timeseries(), self.derived.natural_frequency, start, forced)
 
     # ------------------------------------------------------------------ checkpoints
 

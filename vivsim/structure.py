@@ -27,6 +27,7 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from .control.base import Controller
+from .motion import MotionParameters
 from .parameters import Positive, Strict
 
 
@@ -37,10 +38,18 @@ class Initial(Strict):
     vy: float = Field(0.0, description="initial cross-flow velocity (m/s)")
 
 
-class StructureParameters(Strict):
-    """`structure`: the spring-mounted cylinder (per metre of span; vivsim.units)."""
+#: the keys of the spring-mass system, which a prescribed motion leaves without meaning
+SPRING_KEYS = ("mass", "mass_ratio", "stiffness", "reduced_velocity", "damping_ratio",
+               "frequency_ratio", "initial", "substeps")  # fmt: skip
 
-    dof: list[Literal["x", "y"]] = Field(description="free degrees of freedom: [x, y], [y] or []")
+
+class StructureParameters(Strict):
+    """`structure`: the spring-mounted cylinder (per metre of span; vivsim.units), or its
+    prescribed motion (`motion`, vivsim.motion): then dof is [] or absent."""
+
+    dof: list[Literal["x", "y"]] = Field(
+        description="free degrees of freedom: [x, y], [y] or []; [] or absent with motion"
+    )
     mass: Positive | None = Field(None, description="mass m, per metre of span (kg/m)")
     mass_ratio: Positive | None = Field(None, description="m* = m / (rho pi D^2 / 4) (-)")
     stiffness: Positive | None = Field(
@@ -55,9 +64,28 @@ class StructureParameters(Strict):
     substeps: Annotated[int, Field(ge=1, le=1000)] = Field(
         4, description="RK4 sub-steps of the structure per fluid step (-)"
     )
+    motion: MotionParameters | None = Field(
+        None, description="prescribed motion in place of the springs (absent: none)"
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _motion_without_dof(cls, data):
+        """With a motion, an absent dof means []: nothing is integrated."""
+        if isinstance(data, dict) and data.get("motion") is not None and "dof" not in data:
+            data = {**data, "dof": []}
+        return data
 
     @model_validator(mode="after")
     def _mass_and_stiffness(self) -> StructureParameters:
+        if self.motion is not None:
+            if self.dof:
+                raise ValueError(f"structure.motion: prescribes the motion, so dof must be [] "
+                                 f"or absent, not {self.dof}")  # fmt: skip
+            spring = [k for k in SPRING_KEYS if k in self.model_fields_set]
+            if spring:
+                raise ValueError(f"structure.motion: prescribes the motion; remove "
+                                 f"'{spring[0]}' (a spring-mass key, it would be ignored)")
         if len(set(self.dof)) != len(self.dof):
             raise ValueError(f"structure.dof: {self.dof} repeats an axis; allowed: [x, y], [y], []")
         for a, b in (("mass", "mass_ratio"), ("stiffness", "reduced_velocity")):

@@ -57,3 +57,57 @@ sweep:
     ur: [4.0, 5.0, 6.0, 7.0]
     y_max_low: [0.53, 0.49, 0.435, 0.37]
     y_max_high: [0.56, 0.52, 0.451, 0.38]
+strouhal_fit:
+  # Williamson's fit of parallel (not oblique) laminar shedding from a fixed cylinder,
+  # St = a / Re + b + c Re, measured for 49 < Re < 178 (outside: an extrapolation).
+  # vivsim.motion uses it for f_s = St U / D when structure.motion.strouhal is not given.
+  citation: >-
+    C.H.K. Williamson, Vortex dynamics in the cylinder wake, Annu. Rev. Fluid Mech. 28 (1996)
+    477-539
+  coefficients: [-3.3265, 0.1816, 1.6e-4]
+  reynolds_range: [49.0, 178.0]
+fixed_low_re:
+  # Mean drag of the fixed cylinder (2D, laminar periodic shedding) at Re 60 and 80, where
+  # the `fixed` entry (Qu et al. 2013, their values for Re 100/150/200 only are stored
+  # there) has none. APPROXIMATE: the bands were read off the 2D drag curves of Henderson
+  # (1995, fig. of C_D against Re) and Posdziech & Grundmann (2007, their large-domain
+  # values) from memory, not re-read for this entry; they are wide on purpose (about
+  # +-3 %) and bracket the drag falling from ~1.40 at Re 60 towards Qu et al.'s 1.31-1.35
+  # at Re 100. Use them as a plausibility band, not as a precise reference.
+  citation: >-
+    R.D. Henderson, Details of the drag curve near the onset of vortex shedding, Phys.
+    Fluids 7 (1995) 2102-2104; O. Posdziech, R. Grundmann, A systematic approach to the
+    numerical calculation of fundamental quantities of the two-dimensional flow over a
+    circular cylinder, J. Fluids Struct. 23 (2007) 479-499
+  approximate: true
+  re60: {cd_mean: [1.36, 1.45]}
+  re80: {cd_mean: [1.33, 1.41]}
+forced:
+  # Forced transverse oscillation y(t) = A sin(2 pi f t) of a circular cylinder in uniform
+  # 2D laminar flow (no in-line motion), fully developed (after transients).
+  guilmineau2002:
+    citation: >-
+      E. Guilmineau, P. Queutey, A numerical simulation of vortex shedding from an
+      oscillating circular cylinder, J. Fluids Struct. 16 (2002) 773-794 (who compare with
+      the simulations of X.Y. Lu, C. Dalton, J. Fluids Struct. 10 (1996) 527-549, and the
+      experiments of Gu, Chyu & Rockwell 1994)
+    reynolds: 185
+    amplitude: 0.2            # A / D
+    # f_0: the fixed cylinder's shedding frequency, f_0 D / U = St_0; St_0 = 0.195 is
+    # taken for it (Williamson's fit, extrapolated to Re 185, gives 0.193)
+    strouhal_fixed: 0.195
+    definitions: >-
+      cd_mean: time-mean drag coefficient F_x / (rho U^2 D / 2); cl_rms: root mean square
+      of the lift coefficient about its mean; frequency_ratio: f / f_0
+    # APPROXIMATE, AND UNCERTAIN: these bands bracket the values of the paper's table and
+    # figures (mean C_D and C_L rms against f / f_0) as recalled, not re-read for this
+    # entry, and the spread between it and Lu & Dalton (1996). What is certain is the
+    # trend: the mean drag rises with f / f_0 from below the fixed cylinder's (~1.33) at
+    # 0.8 to ~1.4-1.5 near 1.1, and C_L rms grows several-fold across the range, with the
+    # switch of the vortex-shedding timing (the 'phase jump') near f / f_0 = 1.1. The bands
+    # are wide on purpose; a value inside one is consistent, not precise.
+    cases:
+      - {frequency_ratio: 0.8, cd_mean: [1.10, 1.35], cl_rms: [0.05, 0.40]}
+      - {frequency_ratio: 1.0, cd_mean: [1.25, 1.55], cl_rms: [0.20, 0.65]}
+      - {frequency_ratio: 1.1, cd_mean: [1.30, 1.60], cl_rms: [0.35, 1.00]}
+      - {frequency_ratio: 1.2, cd_mean: [1.25, 1.60], cl_rms: [0.50, 1.20]}

@@ -80,6 +80,15 @@ class Scenario(Strict):
             raise ValueError(
                 f"time.sample_every: {self.time.sample_every} must be < time.end ({self.time.end})"
             )
+        if self.structure.motion is not None:
+            for part in ("controller", "uncertainty"):
+                c = getattr(self, part)
+                if c is not None and getattr(c, "kind", "") != "none":
+                    raise ValueError(f"{part}: not allowed with structure.motion (the motion "
+                                     f"is prescribed; nothing responds to a force)")
+            if self.structure.motion.start >= self.time.end:
+                raise ValueError(f"structure.motion.start: {self.structure.motion.start} must be "
+                                 f"< time.end ({self.time.end})")
         if self.controller is not None and self.controller.kind != "none":
             if self.controller.start >= self.time.end:
                 raise ValueError(
