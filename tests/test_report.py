@@ -26,16 +26,20 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 URS = [4.0, 5.0]
 N_PLAIN = 3 + 8 + 2 * len(URS)  # three grids, the eight paper runs, two sweeps
+# forced oscillation, the fixed cylinder at four more Re, the moving-body study (2 x 6)
+N_PLAIN += len(report_runs.FORCED_RATIOS) + len(report_runs.REYNOLDS) - 1 + 2 * 6
 # forked: the four network cases at one more seed (quick mode), the eight at half the CFL
 N_FORKED = 4 * (len(report_runs.QUICK_SEEDS) - 1) + 8
 N_RUNS = N_PLAIN + N_FORKED
 HAS_BENCHMARK = (ROOT / "benchmarks" / "robustness_draws.csv").is_file()
 TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "table3_free",
           "table4_estimation", "table5_suppression", "table6_cost", "table7_controllability",
-          "table8_timing", "table8_machine", "table9_timestep")  # fmt: skip
+          "table8_timing", "table8_machine", "table9_timestep", "table11_forced",
+          "table12_reynolds", "table13_study")  # fmt: skip
 TABLES += ("table10_robustness",) if HAS_BENCHMARK else ()
 FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
-           "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc")  # fmt: skip
+           "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
+           "fig13_study")  # fmt: skip
 
 
 def _build(out: Path, progress=None) -> Path:
@@ -176,6 +180,26 @@ def test_convergence_table_flags_grid_free_values(report):
         assert row["convergence"] == "round-off", row
         assert row["order"] == row["richardson"] == row["gci_fine_percent"] == "nan"
     assert "No order, Richardson value or GCI is given for" in (out / "REPORT.md").read_text()
+
+
+def test_validation_sections_render_and_say_the_wake_model_has_no_grid(report):
+    """Sections 11-13 (forced oscillation, the Re table, the moving-body study) render on
+    the wake model; the study's grid rows are flagged and the captions say 'no grid'."""
+    out = report[0]
+    text = (out / "REPORT.md").read_text()
+    forced = _csv(out, "table11_forced")
+    assert [float(r["ratio"]) for r in forced] == list(report_runs.FORCED_RATIOS)
+    for row in forced:
+        s = _summary(out, row["run"])
+        assert float(row["cd_mean"]) == pytest.approx(s["cd_mean"], rel=1e-5)
+        assert float(row["cl_rms"]) == pytest.approx(s["cl_rms"], rel=1e-5)
+        assert row["cd_status"] in ("inside", "outside")
+    assert [float(r["re"]) for r in _csv(out, "table12_reynolds")] == list(report_runs.REYNOLDS)
+    study = _csv(out, "table13_study")
+    grid_rows = [r for r in study if r["study"].startswith("grid")]
+    assert len(grid_rows) == 6 and all(r["order"] == "nan" for r in grid_rows)
+    section13 = text.split("## 13.")[1]
+    assert "no grid" in section13 and "within 1 %" in section13
 
 
 def test_sse_resampled_at_the_papers_time_step():

@@ -163,3 +163,29 @@ def vorticity(panels: list[tuple[str, object, int]], path: Path, label: str = ""
     fig.colorbar(cs, ax=list(axes), label="$\\omega_z$ D / U", shrink=0.8, ticks=[-3, 0, 3])
     fig.suptitle("Vorticity, body-fixed frame (cylinder centre at the origin)")
     return save(fig, path, label)
+
+
+@styled()
+def study(levels: dict[str, dict], path: Path, label: str = "") -> Path:
+    """y_max/D against h, dt and r_outer (relative to the default run's), per dof."""
+    fig, axes = figure(5.2, 3, 1)
+    styles = {"2dof": ("ko-", "2-DOF [x, y]"), "1dof": ("bs--", "1-DOF [y]")}
+    for dof, lv in levels.items():
+        d = lv["default"]
+        for ax, spacing, keys in (
+            (axes[0], "h", ("coarse", "default", "fine")),
+            (axes[1], "dt", tuple(k for k in lv if k.startswith("cfl")) + ("default",)),
+            (axes[2], "r_outer", ("default",) + tuple(k for k in lv if k.startswith("r"))),
+        ):
+            x = [lv[k][spacing] / d[spacing] for k in keys]
+            y = [lv[k]["values"]["y_max"] for k in keys]
+            order = np.argsort(x)
+            ax.plot(np.array(x)[order], np.array(y)[order], styles[dof][0], ms=3,
+                    label=styles[dof][1] if spacing == "h" else None)  # fmt: skip
+    for ax, xlabel in zip(axes, ("grid spacing h / h_default", "dt / dt_default",
+                                 "r_outer / r_outer,default")):  # fmt: skip
+        ax.set(xlabel=xlabel, ylabel="y_max / D")
+        ax.grid(True)
+    fig.suptitle("Moving body, Re 150, Ur = 5: convergence")
+    legend_below(fig, axes, ncols=2)
+    return save(fig, path, label)

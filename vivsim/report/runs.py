@@ -19,6 +19,7 @@ from pathlib import Path
 from ..io import Result
 from ..scenario import LoadedScenario, Scenario, load, with_overrides
 from ..sweep import PointResult, parse_range, run_forked, run_many, sweep_points
+from .runs_validation import FORCED_RATIOS, REYNOLDS, plan_validation  # noqa: F401
 
 QUICK_END = 60.0
 QUICK_CONTROLLER_START = 30.0
@@ -127,6 +128,11 @@ class Plan:
     seeds: dict[str, list[str]] = field(default_factory=dict)
     #: 'free', 'smc', ... -> the run name of that paper case at CFL_STUDY
     cfl: dict[str, str] = field(default_factory=dict)
+    #: f / f_0 -> forced-oscillation run; Re -> fixed-cylinder run (vivsim.report.runs_validation)
+    forced: dict[float, str] = field(default_factory=dict)
+    reynolds: dict[float, str] = field(default_factory=dict)
+    #: '2dof'/'1dof' -> {'coarse', 'default', 'fine', 'cfl0.35', ..., 'r60', ...: run name}
+    study: dict[str, dict[str, str]] = field(default_factory=dict)
     #: (parent, t_fork, children): runs forked from a shared free-vibration state
     forks: list[tuple[LoadedScenario, float, list[LoadedScenario]]] = field(default_factory=list)
 
@@ -156,6 +162,7 @@ def plan_runs(scenarios: Path, mode: Mode) -> Plan:
         renamed = prepare(base, mode, name=f"{base.scenario.name}-{label}")
         names = [plan.add(p) for p in sweep_points(renamed, list(mode.urs), dof)]
         plan.sweep[label] = names
+    plan_validation(plan, scenarios, mode)
     return plan
 
 

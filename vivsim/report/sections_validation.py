@@ -1,0 +1,227 @@
+"""Report sections 11-13: forced oscillation, the fixed cylinder over Re, and the
+moving-body convergence study (runs: vivsim.report.runs_validation)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..analysis import dominant_frequency, window
+from ..motion import williamson_strouhal
+from ..scenario import derive
+from . import figures
+from .context import Context
+from .metrics import FLAGS, grid_spacing, observed_order, percent_difference
+from .runs_validation import STUDY_RADII
+from .tables import Table, fmt, pct
+
+#: a fixed cylinder's St is 'inside' when within this fraction of Williamson's fit
+ST_TOLERANCE = 0.02
+#: the default grid's amplitude 'agrees' with the best estimate within this fraction
+STUDY_AGREEMENT = 0.01
+#: the study's quantities: summary key -> label
+STUDY_KEYS = {"y_max": "y_max/D", "x_amplitude": "x'/D", "f_y/f_n": "f_y/f_n"}
+
+
+def _inside(value: float, lo: float, hi: float) -> str:
+    if not math.isfinite(value):
+        return "n/a"
+    return "inside" if lo <= value <= hi else "outside"
+
+
+def _no_grid(run) -> bool:
+    return run.result.attrs.get("fluid_model") == "wake-oscillator"
+
+
+def section11(ctx: Context) -> str:
+    out = ["## 11. Forced oscillation\n"]
+    names = list(ctx.plan.forced.values())
+    runs = {ratio: ctx.run(name) for ratio, name in ctx.plan.forced.items()}
+    if any(r is None for r in runs.values()):
+        return "\n".join(out + [ctx.missing(*names)])
+    ref = ctx.ref["forced"]["guilmineau2002"]
+    cases = {c["frequency_ratio"]: c for c in ref["cases"]}
+    t = Table("table11_forced", f"Forced transverse oscillation, Re {ref['reynolds']:g}, "
+              f"A/D = {ref['amplitude']:g}: vivsim against Guilmineau & Queutey (2002)",
+              {"ratio": "f/f_0", "run": "run", "cd_mean": "mean C_D", "cd_low": "lit. low",
+               "cd_high": "lit. high", "cd_status": "C_D", "cl_rms": "C_L rms",
+               "cl_low": "lit. low", "cl_high": "lit. high", "cl_status": "C_L rms",
+               "lock_in": "f_L/f"})  # fmt: skip
+    inside, total = 0, 0
+    ramp = runs[next(iter(runs))].scenario.structure.motion.ramp_periods
+    for ratio, run in runs.items():
+        case = cases.get(ratio, {"cd_mean": [math.nan] * 2, "cl_rms": [math.nan] * 2})
+        f = ratio * ref["strouhal_fixed"]
+        status = {k: _inside(run.value(k), *case[k]) for k in ("cd_mean", "cl_rms")}
+        inside += sum(v == "inside" for v in status.values())
+        total += sum(v != "n/a" for v in status.values())
+        t.add(ratio=ratio, run=run.name, cd_mean=run.value("cd_mean"), cd_low=case["cd_mean"][0],
+              cd_high=case["cd_mean"][1], cd_status=status["cd_mean"],
+              cl_rms=run.value("cl_rms"), cl_low=case["cl_rms"][0], cl_high=case["cl_rms"][1],
+              cl_status=status["cl_rms"], lock_in=run.value("strouhal") / f)  # fmt: skip
+    caption = (
+        f"The cylinder's motion is prescribed, y = A sin(2 pi f t) after a {ramp:g}-period C2 "
+        f"ramp (structure.motion); f_0 = St_0 U / D with the source's St_0 = "
+        f"{ref['strouhal_fixed']:g}. Mean C_D and the r.m.s. of C_L about its mean are taken "
+        f"after the lift saturates (vivsim.analysis); f_L/f is the lift's frequency over the "
+        f"forcing's (1 = locked on). {inside} of {total} values lie inside the literature's "
+        f"bands. The bands are APPROXIMATE and wide (recalled from the paper's table and "
+        f"figures, with the spread to Lu & Dalton 1996; vivsim/data/reference.yaml 'forced' "
+        f"says what is certain): a value inside is consistent with the literature, not a "
+        f"precise match."
+        + (" These runs use the wake-oscillator model, which has no wake to lock: the table "
+           "only checks that the section renders." if _no_grid(runs[next(iter(runs))]) else "")
+    )  # fmt: skip
+    out.append(ctx.table(t, caption))
+    return "\n".join(out)
+
+
+def _fixed_references(ctx: Context, re: float) -> tuple[list, str, bool]:
+    """(drag band, its source, approximate?) of the fixed cylinder at Re."""
+    key = f"re{re:.0f}"
+    if key in ctx.ref["fixed"]:
+        return ctx.ref["fixed"][key]["cd_mean"], "Qu et al. (2013)", False
+    low = ctx.ref["fixed_low_re"]
+    return low[key]["cd_mean"], "Henderson (1995); Posdziech & Grundmann (2007)", True
+
+
+def section12(ctx: Context) -> str:
+    out = ["## 12. Fixed cylinder over Re = 60-200\n"]
+    runs = {re: ctx.run(name) for re, name in ctx.plan.reynolds.items()}
+    if any(r is None for r in runs.values()):
+        return "\n".join(out + [ctx.missing(*ctx.plan.reynolds.values())])
+    lo_re, hi_re = ctx.ref["strouhal_fit"]["reynolds_range"]
+    t = Table("table12_reynolds", "Fixed cylinder: St and mean C_D against Re",
+              {"re": "Re", "run": "run", "strouhal": "St vivsim", "st_fit": "St Williamson fit",
+               "st_diff": "St vs fit (%)", "st_status": "St", "cd_mean": "mean C_D",
+               "cd_low": "C_D lit. low", "cd_high": "C_D lit. high", "cd_source": "C_D source",
+               "cd_status": "C_D"})  # fmt: skip
+    notes = []
+    for re, run in runs.items():
+        st, fit = run.value("strouhal"), williamson_strouhal(re)
+        diff = percent_difference(st, fit)
+        if lo_re < re < hi_re:
+            st_status = "n/a" if not math.isfinite(diff) else (
+                "inside" if abs(diff) <= 100 * ST_TOLERANCE else "outside")
+        else:  # outside the fit's range: the Qu et al. band decides
+            band = ctx.ref["fixed"].get(f"re{re:.0f}", {}).get("strouhal", [math.nan] * 2)
+            st_status = f"{_inside(st, *band)} Qu et al. {band[0]:g}-{band[1]:g}"
+            notes.append(f"Re {re:g} lies outside the fit's {lo_re:g} < Re < {hi_re:g}: its St "
+                         f"is judged against Qu et al.'s band, the fit's value is shown only "
+                         f"for comparison")  # fmt: skip
+        band, source, approx = _fixed_references(ctx, re)
+        t.add(re=re, run=run.name, strouhal=st, st_fit=fit, st_diff=diff, st_status=st_status,
+              cd_mean=run.value("cd_mean"), cd_low=band[0], cd_high=band[1],
+              cd_source=source + (" (approximate)" if approx else ""),
+              cd_status=_inside(run.value("cd_mean"), *band))  # fmt: skip
+    caption = (
+        f"St is the lift's frequency D/U, mean C_D over the run's window (vivsim.analysis). "
+        f"Rule: St is 'inside' when within {100 * ST_TOLERANCE:g} % of Williamson's (1996) "
+        f"parallel-shedding fit St = -3.3265/Re + 0.1816 + 1.6e-4 Re (for "
+        f"{lo_re:g} < Re < {hi_re:g}); mean C_D is 'inside' when within the literature's band "
+        f"(Qu et al. 2013 at Re 100-200; at Re 60 and 80 an approximate band read off "
+        f"Henderson's and Posdziech & Grundmann's drag curves). {'; '.join(notes)}."
+        + (" These runs use the wake-oscillator model, whose St and C_D are inputs: no "
+           "prediction is checked." if _no_grid(runs[next(iter(runs))]) else "")
+    )  # fmt: skip
+    out.append(ctx.table(t, caption))
+    return "\n".join(out)
+
+
+def moving_values(ts: dict, start: float, natural_frequency: float) -> dict:
+    """y_max/D, x'/D and f_y/f_n over [start, end] (vivsim.analysis definitions)."""
+    w = window(ts["t"], start, ts["t"][-1])
+    f = dominant_frequency(ts["t"][w], ts["y"][w]) / natural_frequency
+    return {"y_max": float(np.max(np.abs(ts["y"][w]))),
+            "x_amplitude": float(0.5 * (np.max(ts["x"][w]) - np.min(ts["x"][w]))),
+            "f_y/f_n": f}  # fmt: skip
+
+
+def _study_level(run) -> dict:
+    """The run's values over its saturated window, and their window uncertainty (the
+    change when only the window's second half is used)."""
+    ts, f_n = run.result.timeseries, derive(run.scenario).natural_frequency
+    start = run.value("saturation_time")
+    values = moving_values(ts, start, f_n)
+    half = moving_values(ts, 0.5 * (start + ts["t"][-1]), f_n)
+    g = run.scenario.fluid.grid
+    return {"values": values, "noise": {k: abs(values[k] - half[k]) for k in values},
+            "h": grid_spacing(g.n_theta, g.n_r), "dt": float(run.result.attrs["dt"]),
+            "r_outer": g.r_outer, "grid": f"{g.n_theta} x {g.n_r}"}
+
+
+def _three(levels: dict, keys: tuple, spacing: str, key: str):
+    """observed_order over three levels (fine first) of one quantity."""
+    f = [levels[k]["values"][key] for k in keys]
+    h = [levels[k][spacing] for k in keys]
+    noise = max(levels[k]["noise"][key] for k in keys)
+    return observed_order(*f, *h, uncertainty=noise)
+
+
+def section13(ctx: Context) -> str:
+    out = ["## 13. Moving-body convergence study (Re 150, m* = 2.56, Ur = 5)\n"]
+    names = [n for study in ctx.plan.study.values() for n in study.values()]
+    if any(ctx.run(n) is None for n in names):
+        return "\n".join(out + [ctx.missing(*names)])
+    t = Table("table13_study", "Moving-body study: grid, time step and outer radius",
+              {"dof": "dof", "study": "study", "quantity": "quantity", "low": "coarsest/1st",
+               "mid": "default/2nd", "high": "finest/3rd", "convergence": "convergence",
+               "order": "observed order p", "richardson": "Richardson value",
+               "gci": "GCI fine (%)"})  # fmt: skip
+    verdicts, all_levels, no_grid = [], {}, False
+    for dof, study in ctx.plan.study.items():
+        runs = {lv: ctx.run(n) for lv, n in study.items()}
+        no_grid |= _no_grid(runs["default"])
+        levels = {lv: _study_level(r) for lv, r in runs.items()}
+        all_levels[dof] = levels
+        cfls = sorted((lv for lv in levels if lv.startswith("cfl")), key=lambda k: -float(k[3:]))
+        radii = sorted((lv for lv in levels if lv.startswith("r")), key=lambda k: float(k[1:]))
+        groups = {"grid": (("fine", "default", "coarse"), "h"),
+                  "time step": ((cfls[-1], cfls[0], "default"), "dt")}
+        best = {}
+        for name, (keys, spacing) in groups.items():
+            for key, label in STUDY_KEYS.items():
+                c = _three(levels, keys, spacing, key)
+                vals = [levels[k]["values"][key] for k in reversed(keys)]
+                t.add(dof=dof, study=f"{name}: {', '.join(reversed(keys))}", quantity=label,
+                      low=vals[0], mid=vals[1], high=vals[2], convergence=c.kind,
+                      order=c.order, richardson=c.extrapolated, gci=c.gci_fine_percent)
+                if name == "grid" and key == "y_max":
+                    best = {"value": c.extrapolated if not c.flagged else vals[2],
+                            "kind": "Richardson" if not c.flagged else "finest-grid"}
+        for key, label in STUDY_KEYS.items():
+            vals = [levels[k]["values"][key] for k in ("default", *radii)]
+            t.add(dof=dof, study=f"outer radius: {', '.join(['default', *radii])}",
+                  quantity=label, low=vals[0], mid=vals[1], high=vals[2],
+                  convergence=f"{pct(percent_difference(vals[0], vals[2]))} vs largest",
+                  order=math.nan, richardson=math.nan, gci=math.nan)  # fmt: skip
+        y0 = levels["default"]["values"]["y_max"]
+        off = abs(y0 - best["value"]) / abs(best["value"]) if best["value"] else math.nan
+        within = math.isfinite(off) and off <= STUDY_AGREEMENT
+        verdicts.append(f"{dof}: the default grid's y_max/D = {fmt(y0)} is "
+                        f"{'within' if within else 'not within'} {100 * STUDY_AGREEMENT:g} % "
+                        f"of the {best['kind']} value {fmt(best['value'])} "
+                        f"({100 * off:.2f} %)")  # fmt: skip
+    flags = "; ".join(f"{k}: {v}" for k, v in FLAGS.items() if k != "n/a")
+    radii_text = ", ".join(f"{f:g}" for f in STUDY_RADII)
+    caption = (
+        f"Each value is over its run's saturated free-vibration window (vivsim.analysis; the "
+        f"window uncertainty is the change over the window's second half). Grids scale n_theta "
+        f"and n_r by 2/3, 1, 3/2 (r_outer kept); time steps are CFL 0.5 (default), "
+        f"{', '.join(c[3:] for c in cfls)}; outer radii are 1, {radii_text} "
+        f"times the default with n_r scaled by ln(2 r_outer) (the log-polar cells keep their "
+        f"shape); the outer-radius rows give the change of the default-radius value against the "
+        f"largest radius, no order. An order, Richardson value and GCI are printed only for "
+        f"monotone, asymptotic data (vivsim.report.metrics.observed_order; flags: {flags}). "
+        f"{'. '.join(verdicts)}."
+        + (" These runs use the wake-oscillator model, which has no grid: the grid and radius "
+           "rows are the same by construction (no grid), and are flagged." if no_grid else "")
+    )  # fmt: skip
+    out.append(ctx.table(t, caption))
+    path = figures.study(all_levels, ctx.figure_path("fig13_study"), ctx.mode.label)
+    cap = ("y_max/D of the 1-DOF and 2-DOF cylinders at Ur = 5 against the grid's cell size, "
+           "the time step and the outer radius (each relative to the default run's)."
+           + (" Wake-oscillator model: no grid." if no_grid else ""))
+    out.append(ctx.figure(path, "Moving-body convergence study", cap))
+    return "\n".join(out)
