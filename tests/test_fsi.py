@@ -75,7 +75,7 @@ def _y_from(start_state: Simulation, t0: float, end: float, dt: float) -> np.nda
     sim = Simulation(scenario(FLOW_CASE, end=end, dt=dt, sample=0.04))
     sim.fluid.restore(start_state.fluid.state())
     sim.q, sim.values, sim.forces = start_state.q.copy(), start_state.values, start_state.forces
-    sim.g_prev = start_state.g_prev.copy()
+    sim.history_prev = start_state.history_prev.copy()
     sim.step_index = round(t0 / dt)
     ys = []
     while sim.step_index < sim.n_steps:
