@@ -60,7 +60,8 @@ SUMMARY = {
     "strouhal": ("1", "Strouhal number f D / U of the lift (fixed cylinder; moving runs: "
                  "= cl_frequency, kept for 0.1 files)"),
     "warnings": ("", "why the free-vibration metrics are indicative only ('' = none)"),
-    "saturation_time": ("s", "time the free amplitude saturates"),
+    "cl_rms": ("1", "lift coefficient r.m.s. about its mean"),
+    "saturation_time": ("s", "time the free amplitude (forced run: the lift) saturates"),
     "y_max_controlled": ("m", "max |y| from 20 s after the controller starts"),
     "suppression_percent": ("%", "100 (1 - y_max_controlled / y_max)"),
     "settling_time": ("s", "time after switch-on until |y| < 2 % of y_max"),
