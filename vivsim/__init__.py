@@ -14,6 +14,9 @@ NUMERICS = (
     "simulation.py",
     "scenario",
     "parameters.py",
+    "motion.py",
+    "sampling.py",
+    "continuation.py",
     "analysis.py",
     "units.py",
 )
