@@ -6,11 +6,9 @@ import subprocess
 import sys
 import warnings
 
+import gymnasium as gym  # the rl extra, in dev: installed by make test (fail, never skip)
 import numpy as np
 import pytest
-
-gym = pytest.importorskip("gymnasium")
-
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 from vivsim.control.base import PAPER_PLANT  # noqa: E402
@@ -46,7 +44,9 @@ def test_check_env_passes_and_spaces_are_documented():
         check_env(env, skip_render_check=True)
     assert env.action_space.shape == (1,) and env.action_space.high[0] == 2.0
     assert env.observation_space.shape == (3,)
-    assert env.steps_per_action * env.dt == pytest.approx(0.05)
+    # default decision interval: the whole number of fluid steps nearest sample_every
+    assert env.steps_per_action == max(1, round(0.05 / env.dt))
+    assert env.control_every == pytest.approx(env.steps_per_action * env.dt)
     env.reset(seed=0)
     assert env.sim.t == pytest.approx(30.0) and env.sim.controller.kind == "external"
 
@@ -69,14 +69,15 @@ def test_reset_with_a_seed_reproduces_a_randomised_episode():
 
 
 def test_zero_action_is_the_free_vibration_and_feedback_suppresses_it():
-    env = make(control_every=1 / 60)
-    rows = _rollout(env, 0, lambda o: np.zeros(1, np.float32), n=600)
+    env = make()
+    n = round((SHORT["time.end"] - SHORT["controller.start"]) / env.control_every)
+    rows = _rollout(env, 0, lambda o: np.zeros(1, np.float32), n=n)
     free = Simulation(with_overrides(load("scenarios/wake/wake-free.yaml"), **{"time.end": 40.0}))
     free.run()
     np.testing.assert_allclose(free.q[1], rows[-1][0], rtol=0, atol=1e-12)
     k = lqr_gain(PAPER_PLANT)[0]
-    env = make(control_every=1 / 60)
-    controlled = _rollout(env, 0, lambda o: (-k @ o[:2]).astype(np.float32).reshape(1), n=600)
+    env = make()
+    controlled = _rollout(env, 0, lambda o: (-k @ o[:2]).astype(np.float32).reshape(1), n=n)
     tail = lambda rows: np.max(np.abs(np.array(rows[-120:])[:, 0]))  # noqa: E731
     assert tail(controlled) < 0.1 * tail(rows)
     assert np.mean(np.array(controlled[1:])[:, 3]) > np.mean(np.array(rows[1:])[:, 3])
@@ -112,12 +113,13 @@ def test_a_few_steps_on_the_navier_stokes_model():
             "uncertainty.start": 0.3, "time.end": 0.5, "time.sample_every": 0.1}  # fmt: skip
     env = VIVEnv("ns-demo", overrides=keys, max_force=1.0)
     obs, _ = env.reset(seed=0)
-    assert env.sim.t == pytest.approx(0.2) and np.all(np.isfinite(obs))
+    assert env.sim.t == pytest.approx(0.2, abs=env.dt) and np.all(np.isfinite(obs))
     obs, reward, term, trunc, info = env.step(np.array([5.0], np.float32))
     assert info["u"] == 1.0 and np.isfinite(reward) and not term  # clipped at max_force
     while not (term or trunc):
         obs, reward, term, trunc, info = env.step(np.array([0.5], np.float32))
-    assert trunc and info["t"] == pytest.approx(0.5) and np.all(np.isfinite(obs))
+    assert trunc and info["t"] == pytest.approx(0.5, abs=env.control_every)
+    assert np.all(np.isfinite(obs))
 
 
 def test_import_vivsim_does_not_import_gymnasium():

@@ -15,8 +15,8 @@ over the decision interval, so the physics path is that of every other controlle
   callable given per fluid step, averaged the same way.
 - episode: from the scenario's `controller.start` (the saturated free vibration there,
   computed once and cached, each episode a `Simulation.fork` of it) to `time.end`; a
-  decision every `control_every` seconds, a whole number of fluid steps (default: one
-  `time.sample_every`). Truncated at time.end; terminated (reward -100) if it diverges.
+  decision every `control_every` seconds, a whole number of fluid steps (default: the
+  whole number of steps nearest `time.sample_every`). Truncated at time.end; terminated (reward -100) if it diverges.
 - domain randomisation: `randomize={"stiffness_fraction": (lo, hi), "actuator_fraction":
   (lo, hi), "disturbance.amplitude": (lo, hi)}` draws Delta1-Delta3 per episode from the
   env's np_random (reset(seed=...) reproducible); the uncertainty then acts from the
@@ -95,7 +95,10 @@ class VIVEnv(gym.Env):
         self.reward_fn = reward
         probe = Simulation(self.episode)
         self.dt = probe.dt
-        every = s.time.sample_every if control_every is None else float(control_every)
+        if control_every is None:  # the whole number of steps nearest the sampling interval
+            every = max(1, round(s.time.sample_every / self.dt)) * self.dt
+        else:
+            every = float(control_every)
         self.steps_per_action = round(every / self.dt)
         if self.steps_per_action < 1 or not math.isclose(self.steps_per_action * self.dt, every,
                                                          rel_tol=1e-9):  # fmt: skip
