@@ -163,7 +163,8 @@ def test_builtin_named_and_markup_keys_are_reported_literally(runner, tmp_path, 
     node[key] = value
     out = _validate_line(runner, tmp_path, yaml.safe_dump(doc, allow_unicode=True))
     if "unknown key" in out:
-        assert f"'{'.'.join(map(str, (*path, key)))}'" in " ".join(out.split()), out
+        shown = f"'{'.'.join(map(str, (*path, key)))}'"
+        assert " ".join(shown.split()) in " ".join(out.split()), out  # both whitespace-folded
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=FIXTURES)

@@ -216,8 +216,11 @@ def _format_error(err: dict, keys: tuple[str, ...], owner, alternatives: list[st
         return _unknown_key(keys, owner)
     if kind == "missing":
         return f"missing required key '{key}'"
-    if kind == "value_error":
-        return msg.removeprefix("Value error, ")
+    if kind == "value_error":  # a model's own message: it may quote the value, bound it
+        text = msg.removeprefix("Value error, ")
+        if isinstance(value, str) and len(value) > SHOWN_CHARS:
+            text = text.replace(value, short(value).strip("'\""))
+        return text
     if kind == "finite_number":
         return f"{key}: {short(value)} is not allowed: must be a finite number"
     return f"{key}: {short(value)} is not allowed: {msg[0].lower() + msg[1:]}"
