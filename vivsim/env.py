@@ -16,7 +16,8 @@ over the decision interval, so the physics path is that of every other controlle
 - episode: from the scenario's `controller.start` (the saturated free vibration there,
   computed once and cached, each episode a `Simulation.fork` of it) to `time.end`; a
   decision every `control_every` seconds, a whole number of fluid steps (default: the
-  whole number of steps nearest `time.sample_every`). Truncated at time.end; terminated (reward -100) if it diverges.
+  whole number of steps nearest `time.sample_every`). Truncated at time.end; terminated
+  (reward -100) if it diverges.
 - domain randomisation: `randomize={"stiffness_fraction": (lo, hi), "actuator_fraction":
   (lo, hi), "disturbance.amplitude": (lo, hi)}` draws Delta1-Delta3 per episode from the
   env's np_random (reset(seed=...) reproducible); the uncertainty then acts from the

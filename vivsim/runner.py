@@ -26,7 +26,7 @@ import numpy as np
 from . import __version__, io, resources, schema, solver_revision
 from .errors import DivergenceError, OutputError, ScenarioError, VivsimError
 from .loading import one_line
-from .scenario import LoadedScenario
+from .scenario import DERIVED_QUANTITIES, LoadedScenario
 from .simulation import Simulation
 
 
@@ -57,6 +57,7 @@ def root_attributes(sim: Simulation) -> dict:
         "reynolds": s.flow.reynolds,
         "controller": s.controller_kind,
         "derived": json.dumps({k: v for k, v in vars(d).items()}, default=str),
+        "derived_units": json.dumps({k: unit for k, (_, unit) in DERIVED_QUANTITIES.items()}),
         **schema.provenance(),
     }
     for k, v in sim.fluid.settings().items():
