@@ -136,8 +136,9 @@ def section10(ctx: Context, benchmarks: Path) -> str:
               composite=r["nn-composite_suppression"], smc_rms=r["smc_rms"],
               composite_rms=r["nn-composite_rms"])  # fmt: skip
     caption = (
-        f"From `make robustness` ({path.name}, copied here as it was measured; see "
-        f"benchmarks/ROBUSTNESS.md for the definitions, the fixed cases and the wall time). "
+        f"From `make robustness` ({path.name}, copied here as it was measured and not rerun "
+        f"by `vivsim report`: its date, and so the solver version it ran, are those in "
+        f"benchmarks/ROBUSTNESS.md, with the definitions, the fixed cases and the wall time). "
         + robustness_sentences(s)
     )
     out.append(ctx.table(t, caption))
