@@ -24,18 +24,17 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 import numba  # noqa: E402 - after OMP_WAIT_POLICY
 import scipy.fft  # noqa: E402
 
-from .ns_parameters import available_cores  # noqa: E402
-
 
 def usable_threads(value: int | None) -> int:
-    """`value` (None: the available cores), at most the size of numba's thread pool
-    (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps a given value."""
+    """`value` (None: one thread, the measured best on a 2-core machine, where 2 threads
+    took 2.2x as long a step: benchmarks/bench_threads.py), at most the size of numba's
+    thread pool (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps it."""
     if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)
                               or value < 1):
         raise ValueError(f"threads must be an integer >= 1 or None, got {value!r}")
     limit = numba.config.NUMBA_NUM_THREADS
-    if value is None:  # as many as there are: the pool may be smaller (NUMBA_NUM_THREADS=1)
-        return min(available_cores(), limit)
+    if value is None:  # opt-in parallelism: the per-loop overhead outweighs 2 cores' gain
+        return 1
     wanted = int(value)
     if wanted > limit:
         warnings.warn(f"navier-stokes: {wanted} threads asked for, numba's pool has {limit} "
