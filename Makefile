@@ -31,8 +31,9 @@ scenarios:
 lint: $(STAMP)
 	$(BIN)/ruff check vivsim tests benchmarks
 
+# one pytest worker per core (pytest-xdist); the slowest tests are listed at the end
 test: $(STAMP) lint
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -8,7 +8,9 @@ step, ns per cell and step, dt, wall s per simulated s and the process's peak RS
 (least squares in log-log): the exponent of ms/step against cells, and of wall s per
 simulated s (dt shrinks with the cell size too); memory per cell is the slope of peak RSS
 against cells. Last, the peak RSS of a whole `vivsim run` on the default grid (the
-validation base, 2-DOF, 10 s, checkpoints and output on), the issue's 250 MB budget.
+validation base, 2-DOF, 10 s, checkpoints and output on), the issue's 250 MB budget:
+twice in a fresh Numba cache, so that the first run includes compiling the kernels
+(once per install and solver revision) and the second is what every later run costs.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -41,14 +42,23 @@ def one_grid(n_theta: int, n_r: int) -> dict:
     return {**json.loads(res.stdout.strip().splitlines()[-1]), "steps": steps}
 
 
-def run_rss_mb() -> float:
-    """Peak RSS (MB) of `vivsim run` on the default grid, 10 s, in a child process."""
+def run_rss_mb() -> tuple[float, float]:
+    """Peak RSS (MB) of `vivsim run` on the default grid, 10 s, in a child process with a
+    fresh Numba cache: (first run, compiling; second run, cached kernels)."""
+    peaks = []
     with tempfile.TemporaryDirectory() as tmp:
         vivsim = str(Path(sys.executable).with_name("vivsim"))
-        cmd = [vivsim, "run", "validation-sweep-base", "--end", "10",
-               "--out", str(Path(tmp) / "run.h5"), "--threads", "1", "-q"]  # fmt: skip
-        subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
-    return resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024 / 1e6  # KiB -> MB
+        env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "numba"))
+        for k in range(2):
+            cmd = [vivsim, "run", "validation-sweep-base", "--end", "10",
+                   "--out", str(Path(tmp) / f"run{k}.h5"), "--threads", "1", "-q"]  # fmt: skip
+            code = ("import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True, "
+                    "capture_output=True); print(resource.getrusage("
+                    "resource.RUSAGE_CHILDREN).ru_maxrss)")  # one child each: its own peak
+            res = subprocess.run([sys.executable, "-c", code, *cmd], cwd=ROOT, env=env,
+                                 check=True, capture_output=True, text=True)  # fmt: skip
+            peaks.append(int(res.stdout.split()[-1]) * 1024 / 1e6)  # KiB -> MB
+    return peaks[0], peaks[1]
 
 
 def slope(x, y) -> float:
@@ -60,7 +70,7 @@ def main(argv=None) -> None:
     ap.add_argument("--quick", action="store_true", help="the three smallest grids only")
     a = ap.parse_args(argv)
     grids = GRIDS[:3] if a.quick else GRIDS
-    whole = run_rss_mb()  # first: RUSAGE_CHILDREN keeps the largest child's peak
+    first, whole = run_rss_mb()
     rows = [one_grid(*g) for g in grids]
     print("| grid | cells | dt | ms/step | ns/cell/step | wall s per simulated s "
           "| peak RSS (MB) |")
@@ -80,8 +90,10 @@ def main(argv=None) -> None:
           )  # fmt: skip
     verdict = "within" if whole <= RSS_BUDGET_MB else "above"
     print(f"\n`vivsim run validation-sweep-base --end 10` (default grid, 2-DOF, output and "
-          f"checkpoints on): peak RSS {whole:.0f} MB, {verdict} the {RSS_BUDGET_MB:.0f} MB "
-          "budget.")
+          f"checkpoints on): peak RSS {whole:.0f} MB with the kernels cached (every run after "
+          f"the first), {verdict} the {RSS_BUDGET_MB:.0f} MB budget; {first:.0f} MB for the "
+          "first run in a fresh Numba cache, which compiles them (once per install and "
+          "solver revision).")
 
 
 if __name__ == "__main__":

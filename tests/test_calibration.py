@@ -30,6 +30,7 @@ from vivsim.calibration import (
     leave_one_out,
     lock_in_band,
     model_response,
+    refinement_points,
 )
 from vivsim.cli import app
 from vivsim.errors import ScenarioError
@@ -149,6 +150,50 @@ def test_scenario_coupling_keeps_the_calibration_table_out(tmp_path):
 EDGE = 0.2
 
 
+def test_refinement_bisects_only_steep_neighbours():
+    """Midpoints where neighbouring amplitudes differ by more than the tolerance (relative
+    to the smaller, either direction), none where the halves would be below min_spacing."""
+    urs = [3.0, 4.0, 5.0, 6.0, 7.0, 8.0]
+    y = [0.10, 0.60, 0.62, 0.64, 0.30, 0.29]  # steep 3-4 and 6-7, flat (< 5 %) elsewhere
+    assert refinement_points(urs, y, 0.10, min_spacing=0.25) == [3.5, 6.5]
+    assert refinement_points(urs[::-1], y[::-1], 0.10, min_spacing=0.25) == [3.5, 6.5]
+    assert refinement_points(urs, y, 0.01, min_spacing=0.25) == [3.5, 4.5, 5.5, 6.5, 7.5]
+    assert refinement_points(urs, y, 0.10, min_spacing=0.6) == []
+
+
+def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
+    """`vivsim calibrate --refine`: rounds of midpoints until every neighbouring pair is
+    within the tolerance or min_spacing apart; a hold-out it needs is fitted, not rerun."""
+    from vivsim import calibration_runs
+    from vivsim.examples import path_of
+    from vivsim.scenario import load
+    from vivsim.sweep import PointResult
+
+    def response(ur):  # a lock-in edge: y_max rises sixfold around Ur 4.3
+        return 0.1 + 0.5 / (1 + math.exp(-8 * (ur - 4.3)))
+
+    ran = []
+
+    def fake_run_all(loaded, runs_dir, jobs, reuse, progress=None):
+        urs = [item.scenario.structure.reduced_velocity for item in loaded]
+        ran.extend(urs)
+        return [PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in urs]
+
+    monkeypatch.setattr(calibration_runs, "run_all", fake_run_all)
+    fitted = {u: PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in (3.0, 5.0, 7.0)}
+    held = {4.0: PointResult("p4", "", True, {"y_max": response(4.0)}),
+            6.5: PointResult("p6.5", "", True, {"y_max": response(6.5)})}  # fmt: skip
+    added = calibration_runs.refine_sweep(fitted, held, load(path_of("validation-sweep-base")),
+                                          tmp_path, 0.1, 0.25)  # fmt: skip
+    assert 4.0 in fitted and 4.0 not in ran and list(held) == [6.5]
+    assert sorted(added) == sorted(set(fitted) - {3.0, 5.0, 7.0})
+    u = sorted(fitted)
+    y = [response(v) for v in u]
+    for a, b, ya, yb in zip(u, u[1:], y, y[1:]):
+        assert abs(math.log(yb / ya)) <= math.log1p(0.1) or b - a < 0.5 - 1e-9, (a, b)
+    assert min(np.diff(u)) >= 0.25 - 1e-9 and 4.25 in fitted and 6.0 not in fitted
+
+
 def test_packaged_calibration_meets_the_acceptance():
     """Issue 16 against the Navier-Stokes data the file records (m* = 2.56, Re 150, 2-DOF),
     recomputed here from the coefficients, not read back:
@@ -161,9 +206,7 @@ def test_packaged_calibration_meets_the_acceptance():
       oscillator'); Ur 8.25 and 8.75, beyond the band, are within 0.4 % but unasserted;
     - the lock-in band (from all 25 points) within 0.5 Ur of the solver's."""
     doc = read_calibration("paper-re150")
-    t = doc["targets"]
-    targets = Targets(**{**t, "dof": tuple(t["dof"]),
-                         **{k: tuple(t[k]) for k in ("ur", "y_max", "f_ratio", "x_amplitude")}})
+    targets = Targets.from_document(doc)
     coefficients = doc["coefficients"]
     assert targets.ur == tuple(3.0 + 0.5 * k for k in range(13))
     assert evaluate(coefficients, targets)["max_abs_error"] <= AMPLITUDE_TOLERANCE
@@ -183,8 +226,8 @@ def test_packaged_calibration_meets_the_acceptance():
 
 
 def test_calibrate_command_end_to_end(tmp_path, runner):
-    """Coarse grid, 12 s runs: the plumbing (runs, fit, file, figure, reuse, no overwrite);
-    the numbers of so short a run are not a calibration."""
+    """Coarse grid, 12 s runs: the plumbing (runs, fit, file, figure, reuse, no overwrite,
+    --refine); the numbers of so short a run are not a calibration."""
     out = tmp_path / "cal.yaml"
     args = ["calibrate", "--ur", "4:6:1", "--end", "12", "--runs", str(tmp_path / "runs"),
             "--out", str(out), "--set", "fluid.grid.n_theta=32", "--set", "fluid.grid.n_r=16",
@@ -201,3 +244,8 @@ def test_calibrate_command_end_to_end(tmp_path, runner):
     assert again.exit_code == 2 and "exists" in again.output
     bad = runner.invoke(app, [*args, "--force", "--coupling", "spline"])
     assert bad.exit_code == 2 and "--coupling: 'spline' is not allowed" in bad.output
+    refined = runner.invoke(app, [*args, "--force", "--refine", "0", "--min-spacing", "0.5"])
+    assert refined.exit_code == 0, refined.output  # tolerance 0: every interval, once
+    doc = yaml.safe_load(out.read_text())
+    assert doc["targets"]["ur"] == [4.0, 4.5, 5.0, 5.5, 6.0]
+    assert doc["provenance"]["refinement"]["added_ur"] == [4.5, 5.5]

@@ -22,7 +22,9 @@ def test_parse_range():
     assert parse_range("3:9") == [3.0 + 0.5 * k for k in range(13)]
     assert parse_range("3:9:2") == [3.0, 5.0, 7.0, 9.0]
     assert parse_range("5") == [5.0]
-    for bad in ("a:b", "9:3", "3:9:0", "0:2", "1:2:3:4", "1:1e9:1e-3"):
+    assert parse_range("7.25, 3:5:1,4,3.5") == [3.0, 3.5, 4.0, 5.0, 7.25]  # merged, sorted
+    for bad in ("a:b", "9:3", "3:9:0", "0:2", "1:2:3:4", "1:1e9:1e-3", "3:9,", "3:9,x",
+                "1:500:1,600:1100:1"):
         with pytest.raises(ScenarioError, match="--ur"):
             parse_range(bad)
 

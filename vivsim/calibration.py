@@ -55,6 +55,8 @@ TABLE_BISECTIONS = 48
 #: edges within this many Ur (issue 16's acceptance)
 AMPLITUDE_TOLERANCE = 0.10
 BAND_TOLERANCE = 0.5
+#: `--refine`: the finest spacing (Ur) refinement may reach
+MIN_SPACING = 0.125
 
 
 @dataclass(frozen=True)
@@ -73,6 +75,13 @@ class Targets:
     f_ratio: tuple[float, ...]
     x_amplitude: tuple[float, ...]
     runs: dict = field(default_factory=dict)  # name -> {solver_revision, path}
+
+    @classmethod
+    def from_document(cls, doc: dict) -> Targets:
+        """The targets a calibration file records (its `targets` section)."""
+        t = doc["targets"]
+        return cls(**{**t, **{k: tuple(t[k]) for k in ("dof", "ur", "y_max", "f_ratio",
+                                                       "x_amplitude")}})  # fmt: skip
 
 
 def model_response(coefficients: dict, mass_ratio: float, damping_ratio: float, dof,
@@ -184,6 +193,19 @@ def _fit_power_law(targets: Targets, starts: int, seed: int) -> dict:
         if best is None or r.cost < best.cost:
             best = r
     return {**_coefficients(best.x), "cd0": float(targets.cd0)}
+
+
+def refinement_points(urs, y_max, tolerance: float, min_spacing: float = MIN_SPACING
+                      ) -> list[float]:  # fmt: skip
+    """Where the Navier-Stokes sweep is too coarse for the table to follow it: the
+    midpoints of neighbouring Ur whose y_max differ by more than `tolerance` (relative to
+    the smaller; a table interpolated between two such points cannot be trusted to
+    `tolerance` in between), as long as the halves stay at least `min_spacing` wide."""
+    order = np.argsort(urs)
+    u, y = np.asarray(urs, dtype=float)[order], np.asarray(y_max, dtype=float)[order]
+    steep = np.abs(np.log(y[1:] / y[:-1])) > math.log1p(tolerance)
+    wide = np.diff(u) / 2 >= min_spacing - 1e-9
+    return [round(float(m), 10) for m in (0.5 * (u[1:] + u[:-1]))[steep & wide]]
 
 
 def lock_in_band(urs, y_max) -> tuple[float, float]:

@@ -47,12 +47,13 @@ def plan(fixed, base, reynolds: float | None, mass_ratio: float | None, dof, end
 def run_all(loaded: list, runs_dir: Path, jobs, reuse_any_revision: bool, progress=None):
     """Each scenario's PointResult, in order; reused where a completed result exists."""
     from . import sweep as sw
+    from .runner import completed_summary
 
     runs_dir = sw.prepare_out_dir(runs_dir)
     results, todo = [None] * len(loaded), []
     for i, item in enumerate(loaded):
         path = runs_dir / f"{item.scenario.name}.h5"
-        old = _completed_any_revision(path, item) if reuse_any_revision else None
+        old = completed_summary(path, item, any_revision=True) if reuse_any_revision else None
         if old is None:
             todo.append(i)
         else:
@@ -66,25 +67,6 @@ def run_all(loaded: list, runs_dir: Path, jobs, reuse_any_revision: bool, progre
     if failed:
         raise OutputError(f"calibrate: run {failed[0].name} failed: {failed[0].error[:200]}")
     return results
-
-
-def _completed_any_revision(path: Path, loaded) -> dict | None:
-    """The summary of a completed run of the same scenario, whatever vivsim wrote it: the
-    file's scenario text, resolved by today's schema (whose new keys take their defaults),
-    must equal `loaded`."""
-    from . import io
-    from .scenario import load_text
-
-    if not path.is_file():
-        return None
-    try:
-        res = io.Result(path)
-        same = load_text(str(res.attrs["scenario"])).content_hash == loaded.content_hash
-    except Exception:  # noqa: BLE001 - unreadable or no longer valid: run it again
-        return None
-    if not same or not res.summary:
-        return None
-    return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
 
 
 def revision_of(path: str) -> str:
@@ -178,12 +160,13 @@ def plot_calibration(doc: dict, path: Path) -> Path:
 
 def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=None,
               reuse_any_revision=False, force=False, starts=None, coupling="table",
-              command="", progress=None) -> dict:  # fmt: skip
-    """Run (or reuse) the Navier-Stokes runs, fit, write `out` and its figure; the doc."""
+              refine=None, min_spacing=None, command="", progress=None) -> dict:  # fmt: skip
+    """Run (or reuse) the Navier-Stokes runs, refine the sweep where it is steep (`refine`,
+    a tolerance; `refine_sweep`), fit, write `out` and its figure; the doc."""
     import time
 
     from . import sweep as sw
-    from .calibration import STARTS, document, fit
+    from .calibration import MIN_SPACING, STARTS, document, fit
 
     if out.exists() and not force:  # before hours of runs, not after
         raise ScenarioError(f"--out: {out} exists; nothing was run (--force replaces it)")
@@ -192,18 +175,59 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
         raise ScenarioError(f"--holdout: Ur {clash[0]:g} is also fitted (--ur); use other values")
     points = sw.sweep_points(base, [*urs, *holdout_urs])
     results = run_all([fixed, *points], runs_dir, jobs, reuse_any_revision, progress)
-    fixed_result, fitted, held = results[0], results[1:1 + len(urs)], results[1 + len(urs):]
-    targets = targets_from(fixed_result, fitted, base, urs)
+    fixed_result = results[0]
+    fitted = dict(zip(urs, results[1:1 + len(urs)]))
+    held = dict(zip(holdout_urs, results[1 + len(urs):]))
+    added = []
+    if refine is not None:
+        added = refine_sweep(fitted, held, base, runs_dir, refine, min_spacing or MIN_SPACING,
+                             jobs=jobs, reuse_any_revision=reuse_any_revision,
+                             progress=progress, done=len(results))  # fmt: skip
+    urs = sorted(fitted)
+    targets = targets_from(fixed_result, [fitted[u] for u in urs], base, urs)
     start = time.perf_counter()
     coefficients = fit(targets, starts=starts or STARTS, coupling=coupling)
     holdout = None
     if held:
-        holdout = {"ur": list(holdout_urs), "y_max": [float(r.summary["y_max"]) for r in held],
-                   "runs": {r.name: revision_of(r.path) for r in held}}  # fmt: skip
-    doc = document(coefficients, targets, holdout, provenance(command, time.perf_counter() - start))
+        hu = sorted(held)
+        holdout = {"ur": hu, "y_max": [float(held[u].summary["y_max"]) for u in hu],
+                   "runs": {held[u].name: revision_of(held[u].path) for u in hu}}  # fmt: skip
+    prov = provenance(command, time.perf_counter() - start)
+    if refine is not None:
+        prov["refinement"] = {"tolerance": refine, "min_spacing": min_spacing or MIN_SPACING,
+                              "added_ur": added}  # fmt: skip
+    doc = document(coefficients, targets, holdout, prov)
     write_calibration(out, doc, force)
     plot_calibration(doc, out.with_suffix(".png"))
     return doc
+
+
+def refine_sweep(fitted: dict, held: dict, base, runs_dir: Path, tolerance: float,
+                 min_spacing: float, *, jobs=None, reuse_any_revision=False, progress=None,
+                 done: int = 0) -> list[float]:  # fmt: skip
+    """Bisect the sweep where neighbouring amplitudes differ by more than `tolerance`
+    (calibration.refinement_points), round by round, until none do or the spacing
+    reaches `min_spacing`. `fitted` and `held` ({Ur: PointResult}) are updated in place;
+    a hold-out Ur that refinement needs is fitted instead. Returns the Ur added."""
+    from . import sweep as sw
+    from .calibration import refinement_points
+
+    added = []
+    while True:
+        urs = sorted(fitted)
+        new = refinement_points(urs, [fitted[u].summary["y_max"] for u in urs], tolerance,
+                                min_spacing)  # fmt: skip
+        if not new:
+            return added
+        for u in [u for u in new if u in held]:
+            fitted[u] = held.pop(u)
+        todo = [u for u in new if u not in fitted]
+        if todo:
+            step = (lambda d, n, off=done: progress(off + d, off + n)) if progress else None
+            ran = run_all(sw.sweep_points(base, todo), runs_dir, jobs, reuse_any_revision, step)
+            fitted.update(zip(todo, ran))
+            done += len(todo)
+        added += new
 
 
 def check_coupling(coupling: str) -> None:
@@ -219,7 +243,10 @@ def fit_summary(doc: dict) -> str:
     """One line: the fit's and the hold-out's largest error, and the lock-in bands."""
     f, h, band = doc["fit"], doc["holdout"], doc["lock_in"]
     cv = doc.get("leave_one_out")
-    return (f"fit: max |error| of y_max {100 * f['max_abs_error']:.1f} % at the fitted Ur"
+    refined = doc["provenance"].get("refinement")
+    return ((f"refined: Ur {', '.join(f'{u:g}' for u in refined['added_ur'])} added; "
+             if refined and refined["added_ur"] else "")
+            + f"fit: max |error| of y_max {100 * f['max_abs_error']:.1f} % at the fitted Ur"
             + (f", {100 * h['max_abs_error']:.1f} % at the hold-out Ur" if h else "")
             + (f", {100 * cv['max_abs_error']:.1f} % left out one at a time" if cv else "")
             + f"; lock-in band (y_max >= half its peak) Ur {band['model'][0]:.2f}-"

@@ -271,6 +271,12 @@ def calibrate(
     ),
     coupling: str = typer.Option("table", "--coupling", help="'table' (A matched to y_max at "
                                  "each fitted Ur) or 'power' (powers of Ur only)"),  # fmt: skip
+    refine: Optional[float] = typer.Option(
+        None, "--refine", min=0.0, help="add Navier-Stokes points midway between neighbours "
+        "whose y_max differ by more than this fraction (e.g. 0.1), round by round"),
+    min_spacing: Optional[float] = typer.Option(
+        None, "--min-spacing", min=1e-3,
+        help="--refine stops at this Ur spacing (default: calibration.MIN_SPACING, 0.125)"),
     jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes"),
     sets: Optional[list[str]] = SetOption,
     quiet: bool = typer.Option(False, "--quiet", "-q"),
@@ -296,7 +302,7 @@ def calibrate(
             doc = run_calibration(
                 fixed_s, base_s, urs, held, runs, out, jobs=jobs, starts=starts,
                 coupling=coupling, reuse_any_revision=reuse_any_revision, force=force,
-                command=" ".join(sys.argv), progress=bar,
+                refine=refine, min_spacing=min_spacing, command=" ".join(sys.argv), progress=bar,
             )  # fmt: skip
         say(fit_summary(doc))
         say(f"wrote {out} and {out.with_suffix('.png')}")
@@ -337,7 +343,7 @@ def report(
 
         urs = parse_range(ur, default_step=1.0) if ur is not None else None
         numbers = parse_sections(sections) if sections is not None else None
-        with count_progress("report", "run batches", 1, quiet) as bar:
+        with count_progress("report", "runs", 0, quiet) as bar:
             path = build_report(
                 target, quick=quick, jobs=jobs, scheduler=scheduler, scenarios=scenarios,
                 progress=bar, models=model, urs=urs, sections=numbers,

@@ -145,17 +145,27 @@ def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
         )
 
 
-def completed_summary(final: Path, loaded: LoadedScenario) -> dict | None:
-    """The summary of `final` if it is a completed run of this very scenario and solver."""
+def completed_summary(final: Path, loaded: LoadedScenario, any_revision: bool = False
+                      ) -> dict | None:  # fmt: skip
+    """The summary of `final` if it is a completed run of this very scenario and solver.
+    any_revision: of this scenario by whatever vivsim wrote it (`calibrate
+    --reuse-any-revision`): the file's scenario text, resolved by today's schema (whose new
+    keys take their defaults), must equal `loaded`."""
     if not final.is_file():
         return None
     try:
         res = io.Result(final)
-    except Exception:  # noqa: BLE001 - unreadable: not reusable
+        if any_revision:
+            from .scenario import load_text
+
+            same = load_text(str(res.attrs["scenario"])).content_hash == loaded.content_hash
+        else:
+            same = res.attrs.get("scenario_hash") == loaded.content_hash
+            same = same and res.attrs.get("solver_revision") == solver_revision()
+            same = same and res.attrs.get("vivsim_version") == __version__
+    except Exception:  # noqa: BLE001 - unreadable, or no longer a valid scenario: rerun
         return None
-    same = res.attrs.get("scenario_hash") == loaded.content_hash
-    same = same and res.attrs.get("solver_revision") == solver_revision()
-    if same and res.attrs.get("vivsim_version") == __version__ and res.summary:
+    if same and res.summary:
         return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
     return None
 

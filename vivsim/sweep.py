@@ -47,19 +47,30 @@ class PointResult:
 
 
 def parse_range(spec: str, default_step: float = 0.5, option: str = "--ur") -> list[float]:
-    """'3:9' -> 3, 3.5, ..., 9; '3:9:1' -> 3, 4, ..., 9; '5' -> [5]; errors name `option`."""
+    """'3:9' -> 3, 3.5, ..., 9; '3:9:1' -> 3, 4, ..., 9; '5' -> [5]; several, comma-separated,
+    are merged in increasing order ('3:9:1,3.5,7.25'); errors name `option`."""
+    values = set()
+    for part in spec.split(","):
+        values.update(_parse_one_range(part.strip(), spec, default_step, option))
+    if len(values) > 1000:
+        raise ScenarioError(f"{option}: '{spec}' gives {len(values)} points; at most 1000 are "
+                            "allowed")  # fmt: skip
+    return sorted(values)
+
+
+def _parse_one_range(part: str, spec: str, default_step: float, option: str) -> list[float]:
+    usage = (f"{option}: '{spec}' is not allowed: use START:END[:STEP], e.g. 3:9, or several, "
+             "comma-separated")  # fmt: skip
     try:
-        parts = [float(p) for p in spec.split(":")]
+        parts = [float(p) for p in part.split(":")]
     except ValueError:
-        raise ScenarioError(
-            f"{option}: '{spec}' is not allowed: use START:END[:STEP], e.g. 3:9"
-        ) from None
+        raise ScenarioError(usage) from None
     if len(parts) == 1:
         parts = [parts[0], parts[0], default_step]
     elif len(parts) == 2:
         parts.append(default_step)
     if len(parts) != 3:
-        raise ScenarioError(f"{option}: '{spec}' is not allowed: use START:END[:STEP], e.g. 3:9")
+        raise ScenarioError(usage)
     start, end, step = parts
     if not all(math.isfinite(p) for p in parts) or start <= 0 or end < start or step <= 0:
         raise ScenarioError(

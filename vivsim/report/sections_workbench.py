@@ -24,16 +24,10 @@ from .tables import Table
 CALIBRATION = "paper-re150"
 
 
-def targets_of(doc: dict) -> Targets:
-    t = doc["targets"]
-    tuples = {k: tuple(t[k]) for k in ("dof", "ur", "y_max", "f_ratio", "x_amplitude")}
-    return Targets(**{**t, **tuples})
-
-
 def section14(ctx: Context) -> str:
     out = ["## 14. Calibrated wake oscillator (`vivsim calibrate`)\n"]
     doc = read_calibration(CALIBRATION)
-    targets = targets_of(doc)
+    targets = Targets.from_document(doc)
     hold = doc.get("holdout") or {"ur": [], "navier_stokes_y_max": []}
     urs = np.array([*targets.ur, *hold["ur"]])
     y_ns = np.array([*targets.y_max, *hold["navier_stokes_y_max"]])
