@@ -6,8 +6,10 @@
 - the fit reproduces a response it is given (synthetic targets from known coefficients),
   and the amplitude-matched coupling table (stage 2) meets its targets and interpolates;
 - the packaged calibration against the Navier-Stokes data it records: y_max/D within 10 %
-  at the sweep's 13 Ur and at the hold-out Ur inside the lock-in band (not on its two
-  steep edges), lock-in band edges within 0.5 Ur;
+  at its fitted Ur (the sweep, refined at the lock-in edges) and at the hold-out Ur (but
+  one between the model's and the solver's lock-in edge), band edges within 0.5 Ur;
+- `--refine`: midpoints where neighbours differ by more than the tolerance, round by
+  round, and the intervals it leaves unresolved;
 - the command runs end to end on a coarse grid and never overwrites its output.
 """
 
@@ -31,6 +33,7 @@ from vivsim.calibration import (
     lock_in_band,
     model_response,
     refinement_points,
+    unresolved_intervals,
 )
 from vivsim.cli import app
 from vivsim.errors import ScenarioError
@@ -105,10 +108,12 @@ def test_fit_reproduces_a_known_response():
     2 % (the coefficients need not be unique; the response must be)."""
     urs = [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
     y, x, f = model_response(COEFFICIENTS, 2.56, 0.0, ("x", "y"), urs)
-    targets = Targets(150.0, 2.56, 0.0, ("x", "y"), 1.315, 0.19, 0.4, tuple(urs), tuple(y),
+    # the fixed cylinder's St and C_L amplitude are the model's (C_L0, St are taken from it)
+    targets = Targets(150.0, 2.56, 0.0, ("x", "y"), 1.315, 0.2, 0.32, tuple(urs), tuple(y),
                       tuple(f), tuple(x))  # fmt: skip
     fitted = fit(targets, starts=1, coupling="power")
     assert "coupling_by_ur" not in fitted
+    assert (fitted["cl0"], fitted["strouhal"], fitted["cd0"]) == (0.32, 0.2, 1.315)
     assert evaluate(fitted, targets)["max_abs_error"] < 0.02
 
 
@@ -118,7 +123,8 @@ def test_coupling_table_matches_its_targets_and_interpolates():
     (within 0.5 %), and between two points the table's A is their geometric mean."""
     urs = [4.0, 5.0, 6.0, 7.0]
     y, x, f = model_response(COEFFICIENTS, 2.56, 0.0, ("x", "y"), urs)
-    targets = Targets(150.0, 2.56, 0.0, ("x", "y"), 1.315, 0.19, 0.4, tuple(urs), tuple(y),
+    # the fixed cylinder's St and C_L amplitude are the model's (C_L0, St are taken from it)
+    targets = Targets(150.0, 2.56, 0.0, ("x", "y"), 1.315, 0.2, 0.32, tuple(urs), tuple(y),
                       tuple(f), tuple(x))  # fmt: skip
     start = {**COEFFICIENTS, "A": COEFFICIENTS["A"] * 0.67, "A_exponent": 0.0}
     table = coupling_table(start, targets)
@@ -146,10 +152,6 @@ def test_scenario_coupling_keeps_the_calibration_table_out(tmp_path):
     assert own.coupling_by_ur is None and own.A == 8.0
 
 
-#: hold-out points this close to an edge of the lock-in band are not held to 10 % (Ur)
-EDGE = 0.2
-
-
 def test_refinement_bisects_only_steep_neighbours():
     """Midpoints where neighbouring amplitudes differ by more than the tolerance (relative
     to the smaller, either direction), none where the halves would be below min_spacing."""
@@ -159,6 +161,9 @@ def test_refinement_bisects_only_steep_neighbours():
     assert refinement_points(urs[::-1], y[::-1], 0.10, min_spacing=0.25) == [3.5, 6.5]
     assert refinement_points(urs, y, 0.01, min_spacing=0.25) == [3.5, 4.5, 5.5, 6.5, 7.5]
     assert refinement_points(urs, y, 0.10, min_spacing=0.6) == []
+    gaps = unresolved_intervals(urs, y, 0.10, min_spacing=0.6)  # where refinement stopped
+    assert [(a, b) for a, b, _ in gaps] == [(3.0, 4.0), (6.0, 7.0)]
+    assert gaps[0][2] == pytest.approx(5.0) and unresolved_intervals(urs, y, 0.1, 0.25) == []
 
 
 def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
@@ -197,32 +202,50 @@ def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
 def test_packaged_calibration_meets_the_acceptance():
     """Issue 16 against the Navier-Stokes data the file records (m* = 2.56, Re 150, 2-DOF),
     recomputed here from the coefficients, not read back:
-    - the 13 points of the report's sweep (Ur 3-9 step 0.5): within 10 %; the coupling
+    - the fitted points, the report's sweep (Ur 3-9 step 0.5) and the points `--refine 0.1`
+      added where neighbouring y_max differed by more than 10 %: within 10 %; the coupling
       table is solved there, so this checks that the table and the model agree;
-    - the 12 hold-out points between them (Ur 3.25-8.75, never fitted) that lie at least
-      EDGE inside the solver's lock-in band (Ur 3.75-7.25): within 10 %. The others are
-      not asserted: next to the band's steep edges (Ur 3.25 and 7.75, where y_max doubles
-      within 0.25-0.5 Ur) the model is 98 % and 20 % off (README, 'Calibrated wake
-      oscillator'); Ur 8.25 and 8.75, beyond the band, are within 0.4 % but unasserted;
-    - the lock-in band (from all 25 points) within 0.5 Ur of the solver's."""
+    - the lock-in band (from all points) within 0.5 Ur of the solver's;
+    - every hold-out point (run, never fitted) within 10 %, except one that lies between
+      the model's band edge and the solver's: there one is locked in and the other not,
+      so the amplitudes differ by the jump, and the band-edge assertion covers it (README,
+      'Calibrated wake oscillator', gives its error). At least 12 hold-outs are asserted."""
     doc = read_calibration("paper-re150")
     targets = Targets.from_document(doc)
     coefficients = doc["coefficients"]
-    assert targets.ur == tuple(3.0 + 0.5 * k for k in range(13))
+    assert set(3.0 + 0.5 * k for k in range(13)) <= set(targets.ur)
+    assert doc["provenance"]["refinement"]["tolerance"] == AMPLITUDE_TOLERANCE
     assert evaluate(coefficients, targets)["max_abs_error"] <= AMPLITUDE_TOLERANCE
     hold = doc["holdout"]
-    assert len(hold["ur"]) >= 10
     urs = np.array([*targets.ur, *hold["ur"]])
     y_ns = np.array([*targets.y_max, *hold["navier_stokes_y_max"]])
     order = np.argsort(urs)
     band = band_check(coefficients, targets, urs[order], y_ns[order])
-    lo, hi = band["navier_stokes"]
-    inside = [(u, y) for u, y in zip(hold["ur"], hold["navier_stokes_y_max"])
-              if lo + EDGE <= u <= hi - EDGE]  # fmt: skip
-    check = evaluate(coefficients, targets, [u for u, _ in inside], [y for _, y in inside])
-    assert len(inside) >= 8 and check["max_abs_error"] <= AMPLITUDE_TOLERANCE, check["error"]
-    assert abs(band["model"][0] - band["navier_stokes"][0]) <= BAND_TOLERANCE
-    assert abs(band["model"][1] - band["navier_stokes"][1]) <= BAND_TOLERANCE
+    edges = list(zip(band["model"], band["navier_stokes"]))
+    for model_edge, ns_edge in edges:
+        assert abs(model_edge - ns_edge) <= BAND_TOLERANCE
+    trusted = [(u, y) for u, y in zip(hold["ur"], hold["navier_stokes_y_max"])
+               if not any(min(e) < u < max(e) for e in edges)]  # fmt: skip
+    check = evaluate(coefficients, targets, [u for u, _ in trusted], [y for _, y in trusted])
+    assert len(trusted) >= 12 and check["max_abs_error"] <= AMPLITUDE_TOLERANCE, check["error"]
+
+
+def test_packaged_calibration_keeps_the_fixed_cylinders_wake():
+    """C_L0 and St are the fixed-cylinder run's (calibration stage 0): the calibrated model
+    behind a cylinder held still, the state a controller drives to, gives the solver's lift
+    amplitude within 2 % and Strouhal number within 1 % (the van der Pol limit cycle's
+    amplitude and frequency depart from 2 and omega_f at O(epsilon^2))."""
+    doc = read_calibration("paper-re150")
+    assert doc["coefficients"]["cl0"] == doc["targets"]["cl_amplitude"]
+    assert doc["coefficients"]["strouhal"] == doc["targets"]["strouhal"]
+    fixed = WAKE.replace("{model: wake-oscillator}",
+                         "{model: wake-oscillator, wake: {calibration: paper-re150}}")
+    fixed = fixed.replace("{dof: [x, y], mass_ratio: 2.56, reduced_velocity: 5.0}", "{dof: []}")
+    sim = Simulation(load_text(fixed))
+    sim.run()
+    s = sim.summary()
+    assert s["cl_amplitude"] == pytest.approx(doc["targets"]["cl_amplitude"], rel=0.02)
+    assert s["strouhal"] == pytest.approx(doc["targets"]["strouhal"], rel=0.01)
 
 
 def test_calibrate_command_end_to_end(tmp_path, runner):

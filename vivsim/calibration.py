@@ -4,8 +4,11 @@ Data: a fixed-cylinder run at the user's Re (C_D0, the starting St and C_L0) and
 free-vibration sweep at their m*, Re and dof (y_max/D and f_y/f_n against Ur).
 
 Fit, in two stages:
-1. the seven coefficients `FITTED` of vivsim.fluid.wake_oscillator (epsilon, A, C_L0, St,
-   the stall parameter and the two Ur-exponents of the coupling) by least squares on
+0. C_L0, St and C_D0 are the fixed cylinder's own lift amplitude, Strouhal number and mean
+   drag (`FROM_FIXED_CYLINDER`): the model's wake behind a cylinder held still (or
+   controlled to rest) is then the solver's, which is the state a controller drives to;
+1. the five coefficients `FITTED` of vivsim.fluid.wake_oscillator (epsilon, A, the stall
+   parameter and the two Ur-exponents of the coupling) by least squares on
    log y_max and, weighted by FREQUENCY_WEIGHT, log f_y/f_n (scipy.optimize.least_squares
    from STARTS seeded random starts; the best is kept). This power-law coupling cannot
    follow the steep edges of lock-in (y_max doubles within 0.5 Ur there);
@@ -33,7 +36,9 @@ import numpy as np
 from .units import DISPLACED_MASS
 
 #: the coefficients the fit sets (keys of fluid.wake); the others keep their defaults
-FITTED = ("epsilon", "A", "cl0", "strouhal", "stall", "A_exponent", "epsilon_exponent")
+FITTED = ("epsilon", "A", "stall", "A_exponent", "epsilon_exponent")
+#: keys of fluid.wake taken from the fixed-cylinder run: Targets field -> coefficient
+FROM_FIXED_CYLINDER = {"cl_amplitude": "cl0", "strouhal": "strouhal", "cd0": "cd0"}
 #: bounds of the fit, (low, high); positive ones are fitted in log space
 BOUNDS = {"epsilon": (1e-3, 10.0), "A": (0.1, 200.0), "cl0": (0.01, 3.0),
           "strouhal": (0.1, 0.3), "stall": (1e-3, 5.0), "A_exponent": (-6.0, 6.0),
@@ -146,12 +151,14 @@ def leave_one_out(coefficients: dict, targets: Targets) -> dict | None:
             "max_abs_error": float(np.nanmax(np.abs(errors)))}  # fmt: skip
 
 
-def _coefficients(vector) -> dict:
-    return {name: float(v if name in SIGNED else math.exp(v)) for name, v in zip(FITTED, vector)}
+def _coefficients(vector, targets: Targets) -> dict:
+    fitted = {name: float(v if name in SIGNED else math.exp(v)) for name, v in zip(FITTED, vector)}
+    return {**fitted, **{key: float(getattr(targets, field))
+                         for field, key in FROM_FIXED_CYLINDER.items()}}  # fmt: skip
 
 
 def _residuals(vector, targets: Targets) -> np.ndarray:
-    coefficients = {**_coefficients(vector), "cd0": targets.cd0}
+    coefficients = _coefficients(vector, targets)
     y, _, f = model_response(coefficients, targets.mass_ratio, targets.damping_ratio,
                              targets.dof, targets.ur)  # fmt: skip
     floor = 1e-6  # a diverged or silent trial is a large, finite residual
@@ -180,9 +187,9 @@ def _fit_power_law(targets: Targets, starts: int, seed: int) -> dict:
         raise ValueError("a calibration needs at least 3 reduced velocities")
     low = np.array([BOUNDS[n][0] if n in SIGNED else math.log(BOUNDS[n][0]) for n in FITTED])
     high = np.array([BOUNDS[n][1] if n in SIGNED else math.log(BOUNDS[n][1]) for n in FITTED])
-    # the first start is the fixed cylinder's St and C_L0 with Facchinetti's epsilon, A, gamma
-    first = {"epsilon": 0.3, "A": 12.0, "cl0": targets.cl_amplitude, "strouhal": targets.strouhal,
-             "stall": 0.8, "A_exponent": 0.0, "epsilon_exponent": 0.0}  # fmt: skip
+    # the first start is Facchinetti's epsilon, A and gamma with constant coupling
+    first = {"epsilon": 0.3, "A": 12.0, "stall": 0.8, "A_exponent": 0.0,
+             "epsilon_exponent": 0.0}  # fmt: skip
     x0 = [np.clip([first[n] if n in SIGNED else math.log(first[n]) for n in FITTED], low, high)]
     rng = np.random.default_rng(seed)
     x0 += [rng.uniform(low, high) for _ in range(starts - 1)]
@@ -192,7 +199,7 @@ def _fit_power_law(targets: Targets, starts: int, seed: int) -> dict:
                           diff_step=1e-4, max_nfev=200)  # fmt: skip
         if best is None or r.cost < best.cost:
             best = r
-    return {**_coefficients(best.x), "cd0": float(targets.cd0)}
+    return _coefficients(best.x, targets)
 
 
 def refinement_points(urs, y_max, tolerance: float, min_spacing: float = MIN_SPACING
@@ -206,6 +213,17 @@ def refinement_points(urs, y_max, tolerance: float, min_spacing: float = MIN_SPA
     steep = np.abs(np.log(y[1:] / y[:-1])) > math.log1p(tolerance)
     wide = np.diff(u) / 2 >= min_spacing - 1e-9
     return [round(float(m), 10) for m in (0.5 * (u[1:] + u[:-1]))[steep & wide]]
+
+
+def unresolved_intervals(urs, y_max, tolerance: float, min_spacing: float = MIN_SPACING
+                         ) -> list[tuple[float, float, float]]:  # fmt: skip
+    """Where refinement stopped at `min_spacing` with neighbours still differing by more
+    than `tolerance`: (Ur low, Ur high, relative change), the places to distrust most."""
+    order = np.argsort(urs)
+    u, y = np.asarray(urs, dtype=float)[order], np.asarray(y_max, dtype=float)[order]
+    change = np.exp(np.abs(np.log(y[1:] / y[:-1]))) - 1
+    return [(float(a), float(b), float(c)) for a, b, c in zip(u, u[1:], change)
+            if c > tolerance and (b - a) / 2 < min_spacing - 1e-9]  # fmt: skip
 
 
 def lock_in_band(urs, y_max) -> tuple[float, float]:

@@ -58,9 +58,13 @@ def run_all(loaded: list, runs_dir: Path, jobs, reuse_any_revision: bool, progre
             todo.append(i)
         else:
             results[i] = sw.PointResult(item.scenario.name, str(path), True, old, reused=True)
+    reused = len(loaded) - len(todo)
+    if progress:  # reused runs count as done, so the count is right from the start
+        progress(reused, len(loaded))
+    step = (lambda d, n: progress(reused + d, reused + n)) if progress else None
     ran = []
     if todo:
-        ran = sw.run_many([loaded[i] for i in todo], runs_dir, jobs=jobs, progress=progress)
+        ran = sw.run_many([loaded[i] for i in todo], runs_dir, jobs=jobs, progress=step)
     for i, r in zip(todo, ran):
         results[i] = r
     failed = [r for r in results if not r.ok]
@@ -160,7 +164,8 @@ def plot_calibration(doc: dict, path: Path) -> Path:
 
 def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=None,
               reuse_any_revision=False, force=False, starts=None, coupling="table",
-              refine=None, min_spacing=None, command="", progress=None) -> dict:  # fmt: skip
+              refine=None, min_spacing=None, command="", progress=None, log=None
+              ) -> dict:  # fmt: skip
     """Run (or reuse) the Navier-Stokes runs, refine the sweep where it is steep (`refine`,
     a tolerance; `refine_sweep`), fit, write `out` and its figure; the doc."""
     import time
@@ -185,6 +190,9 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
                              progress=progress, done=len(results))  # fmt: skip
     urs = sorted(fitted)
     targets = targets_from(fixed_result, [fitted[u] for u in urs], base, urs)
+    if log:
+        log(f"calibrate: fitting {len(urs)} points ({starts or STARTS} starts of stage 1; "
+            "minutes)")  # fmt: skip
     start = time.perf_counter()
     coefficients = fit(targets, starts=starts or STARTS, coupling=coupling)
     holdout = None
@@ -244,11 +252,29 @@ def fit_summary(doc: dict) -> str:
     f, h, band = doc["fit"], doc["holdout"], doc["lock_in"]
     cv = doc.get("leave_one_out")
     refined = doc["provenance"].get("refinement")
-    return ((f"refined: Ur {', '.join(f'{u:g}' for u in refined['added_ur'])} added; "
-             if refined and refined["added_ur"] else "")
+    return ((f"refined: Ur {', '.join(f'{u:g}' for u in refined['added_ur'])} added"
+             + _unresolved_text(doc) + "; " if refined and refined["added_ur"] else "")
             + f"fit: max |error| of y_max {100 * f['max_abs_error']:.1f} % at the fitted Ur"
             + (f", {100 * h['max_abs_error']:.1f} % at the hold-out Ur" if h else "")
             + (f", {100 * cv['max_abs_error']:.1f} % left out one at a time" if cv else "")
             + f"; lock-in band (y_max >= half its peak) Ur {band['model'][0]:.2f}-"
             f"{band['model'][1]:.2f} against Navier-Stokes {band['navier_stokes'][0]:.2f}-"
             f"{band['navier_stokes'][1]:.2f}")  # fmt: skip
+
+
+def unresolved(doc: dict) -> list[tuple[float, float, float]]:
+    """calibration.unresolved_intervals of a calibration file made with --refine."""
+    from .calibration import unresolved_intervals
+
+    refined, t = doc["provenance"].get("refinement"), doc["targets"]
+    if not refined:
+        return []
+    return unresolved_intervals(t["ur"], t["y_max"], refined["tolerance"],
+                                refined["min_spacing"])  # fmt: skip
+
+
+def _unresolved_text(doc: dict) -> str:
+    gaps = unresolved(doc)
+    return (f" ({len(gaps)} intervals still change by more than the tolerance at the "
+            f"minimum spacing: " + ", ".join(f"Ur {a:g}-{b:g} {100 * c:.0f} %" for a, b, c in gaps)
+            + ")") if gaps else ""  # fmt: skip

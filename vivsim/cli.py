@@ -20,7 +20,9 @@ try:  # Ctrl-C while the libraries load: no traceback
 
     from . import __version__
     from .cli_common import (
+        MinSpacingOption,
         OneLineErrors,
+        RefineOption,
         apply_sets,
         console,
         dump_json,
@@ -242,9 +244,7 @@ def sweep(
 @app.command()
 def calibrate(
     ur: str = typer.Option("3:9:1", "--ur", help="reduced velocities fitted, START:END[:STEP]"),
-    holdout: Optional[str] = typer.Option(
-        None, "--holdout", help="reduced velocities run but not fitted (the model's check)"
-    ),
+    holdout: Optional[str] = typer.Option(None, "--holdout", help="Ur run, never fitted"),
     reynolds: Optional[float] = typer.Option(None, "--reynolds", help="override flow.reynolds"),
     mass_ratio: Optional[float] = typer.Option(
         None, "--mass-ratio", help="override structure.mass_ratio of the sweep"
@@ -271,12 +271,8 @@ def calibrate(
     ),
     coupling: str = typer.Option("table", "--coupling", help="'table' (A matched to y_max at "
                                  "each fitted Ur) or 'power' (powers of Ur only)"),  # fmt: skip
-    refine: Optional[float] = typer.Option(
-        None, "--refine", min=0.0, help="add Navier-Stokes points midway between neighbours "
-        "whose y_max differ by more than this fraction (e.g. 0.1), round by round"),
-    min_spacing: Optional[float] = typer.Option(
-        None, "--min-spacing", min=1e-3,
-        help="--refine stops at this Ur spacing (default: calibration.MIN_SPACING, 0.125)"),
+    refine: Optional[float] = RefineOption,
+    min_spacing: Optional[float] = MinSpacingOption,
     jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes"),
     sets: Optional[list[str]] = SetOption,
     quiet: bool = typer.Option(False, "--quiet", "-q"),
@@ -284,27 +280,25 @@ def calibrate(
     """Fit the wake oscillator to Navier-Stokes runs of vivsim itself: a fixed cylinder and
     a free-vibration sweep at your Re, m* and dof. Writes a coefficient file and a figure."""
     with exit_codes():
-        from .calibration_runs import calibrate as run_calibration
-        from .calibration_runs import check_coupling, fit_summary, plan
+        from . import calibration_runs as cr
         from .progress import count_progress
         from .sweep import parse_range
 
-        check_coupling(coupling)
+        cr.check_coupling(coupling)
         urs = parse_range(ur, default_step=1.0)
         held = parse_range(holdout, 1.0, "--holdout") if holdout else []
-        axes = parse_dof(dof)
         overrides = parse_sets(sets)
-        fixed_s, base_s = plan(_load(Path(fixed), overrides), _load(Path(base), overrides),
-                               reynolds, mass_ratio, axes, end)  # fmt: skip
+        fixed_s, base_s = cr.plan(_load(Path(fixed), overrides), _load(Path(base), overrides),
+                                  reynolds, mass_ratio, parse_dof(dof), end)  # fmt: skip
         say(f"calibrate: {len(urs)} fitted and {len(held)} hold-out points, Re "
             f"{base_s.scenario.flow.reynolds:g}, base {base}; runs in {runs}")  # fmt: skip
         with count_progress("calibrate", "runs", 1 + len(urs) + len(held), quiet) as bar:
-            doc = run_calibration(
+            doc = cr.calibrate(
                 fixed_s, base_s, urs, held, runs, out, jobs=jobs, starts=starts,
-                coupling=coupling, reuse_any_revision=reuse_any_revision, force=force,
+                coupling=coupling, reuse_any_revision=reuse_any_revision, force=force, log=say,
                 refine=refine, min_spacing=min_spacing, command=" ".join(sys.argv), progress=bar,
             )  # fmt: skip
-        say(fit_summary(doc))
+        say(cr.fit_summary(doc))
         say(f"wrote {out} and {out.with_suffix('.png')}")
 
 

@@ -225,3 +225,12 @@ def parse_sections(text: str) -> list[int]:
         raise ScenarioError(f"--sections: '{text}' is not allowed: give section numbers "
                             f"separated by commas, e.g. 2,11,14")  # fmt: skip
     return numbers
+
+
+#: `vivsim calibrate --refine/--min-spacing` (calibration_runs.refine_sweep)
+RefineOption = typer.Option(
+    None, "--refine", min=0.0, help="add Navier-Stokes points midway between neighbours "
+    "whose y_max differ by more than this fraction (e.g. 0.1), round by round")  # fmt: skip
+MinSpacingOption = typer.Option(
+    None, "--min-spacing", min=1e-3,
+    help="--refine stops at this Ur spacing (default: calibration.MIN_SPACING, 0.125)")  # fmt: skip

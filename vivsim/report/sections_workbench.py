@@ -16,7 +16,7 @@ from ..calibration import (
     band_check,
     model_response,
 )
-from ..calibration_runs import plot_calibration
+from ..calibration_runs import plot_calibration, unresolved
 from ..fluid.wake_calibration import read_calibration
 from .context import Context
 from .tables import Table
@@ -74,11 +74,24 @@ def _caption(doc: dict, targets: Targets, urs, y_ns, y_cal, cv: dict, fitted: se
         "fitted) and the leave-one-out errors (each interior fitted point predicted from "
         "the table without it, over twice the spacing) are the test. "
         if table else "")
+    refined, refinement = doc["provenance"].get("refinement"), ""
+    if refined and refined["added_ur"]:
+        refinement = (f"The sweep was refined (`--refine {refined['tolerance']:g}`) where "
+                   f"neighbouring Navier-Stokes y_max differed by more than "
+                   f"{100 * refined['tolerance']:g} %, down to {refined['min_spacing']:g} Ur "
+                   f"apart: Ur {', '.join(f'{u:g}' for u in sorted(refined['added_ur']))} "
+                   "were added to the fit. ")  # fmt: skip
+        gaps = unresolved(doc)
+        refinement += (f"At that spacing y_max still changes by more than "
+                       f"{100 * refined['tolerance']:g} % in {len(gaps)} intervals ("
+                       + ", ".join(f"Ur {a:g}-{b:g}: {100 * c:.0f} %" for a, b, c in gaps)
+                       + "), where the model is least certain. ") if gaps else ""  # fmt: skip
     cv_max = f"largest leave-one-out error {100 * cv['max_abs_error']:.1f} %" if table and \
         cv.get("max_abs_error") is not None else ""  # fmt: skip
     caption = (
         f"{doc['description']}; coefficients fitted by `vivsim calibrate` to the fitted "
         f"points (y_max/D and f_y/f_n), {method or 'the hold-out points run but not fitted. '}"
+        f"{refinement}"
         f"{n_ok} of {len(urs)} points lie within {100 * AMPLITUDE_TOLERANCE:g} % "
         + (f"(largest hold-out error {100 * max(held):.1f} %"
            + (f"; {cv_max}" if cv_max else "") + "). " if held else ". ")
