@@ -129,9 +129,8 @@ def _header(ctx: Context, scenarios: Path, now: str, updated: list[int] | None =
     ]
     if updated is not None:
         lines.append(
-            f"> **Partly regenerated** (`vivsim report --sections`): sections "
-            f"{_numbers(updated)} were generated now; sections {_numbers(kept or [])} were "
-            "kept as they were. Each section's last line gives the date and solver revision "
+            f"> **Partly regenerated** (`vivsim report --sections`): {_sections(updated)} "
+            f"generated now; {_sections(kept or [])} kept as they were. Each section's last line gives the date and solver revision "
             "that produced it; `vivsim report` without --sections regenerates all of them.\n"
         )
     if ctx.mode.label:
@@ -157,5 +156,9 @@ def _header(ctx: Context, scenarios: Path, now: str, updated: list[int] | None =
     return "\n".join(lines) + "\n"
 
 
-def _numbers(numbers: list[int]) -> str:
-    return ", ".join(str(n) for n in numbers) or "none"
+def _sections(numbers: list[int]) -> str:
+    """'section 2 was', 'sections 1, 3 were', 'no section was'."""
+    if not numbers:
+        return "no section was"
+    return (f"section {numbers[0]} was" if len(numbers) == 1 else
+            f"sections {', '.join(str(n) for n in numbers)} were")  # fmt: skip
