@@ -130,8 +130,9 @@ def _header(ctx: Context, scenarios: Path, now: str, updated: list[int] | None =
     if updated is not None:
         lines.append(
             f"> **Partly regenerated** (`vivsim report --sections`): {_sections(updated)} "
-            f"generated now; {_sections(kept or [])} kept as they were. Each section's last line gives the date and solver revision "
-            "that produced it; `vivsim report` without --sections regenerates all of them.\n"
+            f"generated now; {_sections(kept or [])} kept as they were. Each section's last "
+            "line gives the date and solver revision that produced it; `vivsim report` "
+            "without --sections regenerates all of them.\n"
         )
     if ctx.mode.label:
         lines.append(
