@@ -40,9 +40,8 @@ FITTED = ("epsilon", "A", "stall", "A_exponent", "epsilon_exponent")
 #: keys of fluid.wake taken from the fixed-cylinder run: Targets field -> coefficient
 FROM_FIXED_CYLINDER = {"cl_amplitude": "cl0", "strouhal": "strouhal", "cd0": "cd0"}
 #: bounds of the fit, (low, high); positive ones are fitted in log space
-BOUNDS = {"epsilon": (1e-3, 10.0), "A": (0.1, 200.0), "cl0": (0.01, 3.0),
-          "strouhal": (0.1, 0.3), "stall": (1e-3, 5.0), "A_exponent": (-6.0, 6.0),
-          "epsilon_exponent": (-6.0, 6.0)}  # fmt: skip
+BOUNDS = {"epsilon": (1e-3, 10.0), "A": (0.1, 200.0), "stall": (1e-3, 5.0),
+          "A_exponent": (-6.0, 6.0), "epsilon_exponent": (-6.0, 6.0)}  # fmt: skip
 SIGNED = {"A_exponent", "epsilon_exponent"}
 #: weight of the frequency residuals against the amplitude ones
 FREQUENCY_WEIGHT = 0.5
@@ -202,26 +201,30 @@ def _fit_power_law(targets: Targets, starts: int, seed: int) -> dict:
     return _coefficients(best.x, targets)
 
 
+def _neighbour_changes(urs, y_max) -> tuple[np.ndarray, np.ndarray]:
+    """Ur in increasing order and the relative change of y_max between neighbours (relative
+    to the smaller of the two)."""
+    order = np.argsort(urs)
+    u, y = np.asarray(urs, dtype=float)[order], np.asarray(y_max, dtype=float)[order]
+    return u, np.exp(np.abs(np.log(y[1:] / y[:-1]))) - 1
+
+
 def refinement_points(urs, y_max, tolerance: float, min_spacing: float = MIN_SPACING
                       ) -> list[float]:  # fmt: skip
     """Where the Navier-Stokes sweep is too coarse for the table to follow it: the
-    midpoints of neighbouring Ur whose y_max differ by more than `tolerance` (relative to
-    the smaller; a table interpolated between two such points cannot be trusted to
-    `tolerance` in between), as long as the halves stay at least `min_spacing` wide."""
-    order = np.argsort(urs)
-    u, y = np.asarray(urs, dtype=float)[order], np.asarray(y_max, dtype=float)[order]
-    steep = np.abs(np.log(y[1:] / y[:-1])) > math.log1p(tolerance)
+    midpoints of neighbouring Ur whose y_max differ by more than `tolerance` (a table
+    interpolated between two such points cannot be trusted to `tolerance` in between), as
+    long as the halves stay at least `min_spacing` wide."""
+    u, change = _neighbour_changes(urs, y_max)
     wide = np.diff(u) / 2 >= min_spacing - 1e-9
-    return [round(float(m), 10) for m in (0.5 * (u[1:] + u[:-1]))[steep & wide]]
+    return [round(float(m), 10) for m in (0.5 * (u[1:] + u[:-1]))[(change > tolerance) & wide]]
 
 
 def unresolved_intervals(urs, y_max, tolerance: float, min_spacing: float = MIN_SPACING
                          ) -> list[tuple[float, float, float]]:  # fmt: skip
     """Where refinement stopped at `min_spacing` with neighbours still differing by more
     than `tolerance`: (Ur low, Ur high, relative change), the places to distrust most."""
-    order = np.argsort(urs)
-    u, y = np.asarray(urs, dtype=float)[order], np.asarray(y_max, dtype=float)[order]
-    change = np.exp(np.abs(np.log(y[1:] / y[:-1]))) - 1
+    u, change = _neighbour_changes(urs, y_max)
     return [(float(a), float(b), float(c)) for a, b, c in zip(u, u[1:], change)
             if c > tolerance and (b - a) / 2 < min_spacing - 1e-9]  # fmt: skip
 

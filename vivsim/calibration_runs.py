@@ -183,9 +183,9 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
     fixed_result = results[0]
     fitted = dict(zip(urs, results[1:1 + len(urs)]))
     held = dict(zip(holdout_urs, results[1 + len(urs):]))
-    added = []
+    added, min_spacing = [], min_spacing or MIN_SPACING
     if refine is not None:
-        added = refine_sweep(fitted, held, base, runs_dir, refine, min_spacing or MIN_SPACING,
+        added = refine_sweep(fitted, held, base, runs_dir, refine, min_spacing,
                              jobs=jobs, reuse_any_revision=reuse_any_revision,
                              progress=progress, done=len(results))  # fmt: skip
     urs = sorted(fitted)
@@ -202,7 +202,7 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
                    "runs": {held[u].name: revision_of(held[u].path) for u in hu}}  # fmt: skip
     prov = provenance(command, time.perf_counter() - start)
     if refine is not None:
-        prov["refinement"] = {"tolerance": refine, "min_spacing": min_spacing or MIN_SPACING,
+        prov["refinement"] = {"tolerance": refine, "min_spacing": min_spacing,
                               "added_ur": added}  # fmt: skip
     doc = document(coefficients, targets, holdout, prov)
     write_calibration(out, doc, force)
