@@ -34,9 +34,14 @@ def test_estimated_dt_and_steps_are_the_simulations(text):
 
 
 def test_memory_estimate_covers_what_a_run_allocates():
-    Simulation(load_text(NS)).run(end=0.05)  # imports and compilation are not the run's
     loaded = load_text(GRID.replace("NT", "128").replace("NR", "96")
                        .replace("end: 40.0", "end: 1.0"))  # fmt: skip
+    # imports, compilation and per-process caches (FFT plans, whichever FFT module this
+    # worker's thread count selects) are not the run's: one warm-up of the same run first
+    warm = Simulation(loaded)
+    warm.run(end=2 * warm.dt)
+    warm.state(), warm.fluid.fields()
+    del warm
     tracemalloc.start()
     sim = Simulation(loaded)
     sim.run(end=10 * sim.dt)
