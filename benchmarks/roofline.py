@@ -69,19 +69,20 @@ def _kernel_calls(args):
     from vivsim.fluid import ns_predictor as pred
     from vivsim.fluid import poisson
 
-    fields, boundary, mv, geometry, laps, solvers, scalars, quick, threads, source, out = args
+    fields, boundary, mv, geometry, laps, solvers, scalars, quick, threads, source, work, out = args
     ur, ut, p, hr_prev, ht_prev = fields
     nu, c1, c2, dt, a = scalars
     r_f, r_c, r_m, dr, delta, dth = geometry
     nr, n = ut.shape
     hr, ht = np.zeros_like(ur), np.empty_like(ut)
-    padded = (conv.pad_theta(ur), conv.pad_theta(ut))
+    padded = (conv.pad_theta_into(ur, work[0]), conv.pad_theta_into(ut, work[1]))
     velocity = tuple(conv.pad_theta_1d(v) for v in mv)
     rhs_r, rhs_t, new_r, new_t = (np.empty((m, n)) for m in (nr - 1, nr, nr - 1, nr))
     div, phi = np.empty((nr, n)), np.empty((nr, n))
     return {
         "max_cfl_rate": lambda: conv.max_cfl_rate(ur, ut, mv[0], mv[1], dr, r_c, dth),
-        "pad_theta (periodic copies)": lambda: (conv.pad_theta(ur), conv.pad_theta(ut)),
+        "pad_theta (periodic copies)": lambda: (conv.pad_theta_into(ur, work[0]),
+                                                conv.pad_theta_into(ut, work[1])),
         "momentum_terms (explicit convection + viscous coupling)": lambda: conv.momentum_terms(
             padded, boundary[:2], velocity, geometry, nu, quick, hr, ht),
         "predictor_rhs_ur": lambda: pred.predictor_rhs_ur(
@@ -90,10 +91,10 @@ def _kernel_calls(args):
             ut, ht, ht_prev, p, c1, c2, dt, a, *laps[4:], r_c, dth, *boundary[:2],
             boundary[4], boundary[5], rhs_t),
         "viscous solves (solve_two: u_r, u_theta)": lambda: poisson.solve_two(
-            (rhs_r, *solvers[0:3]), (rhs_t, *solvers[3:6]), new_r, new_t),
+            (rhs_r, *solvers[0:3], work[6]), (rhs_t, *solvers[3:6], work[7]), new_r, new_t),
         "divergence": lambda: conv.divergence(ur, ut, r_f, r_c, dr, dth, div),
-        "poisson solve": lambda: poisson.fourier_tridiagonal_solve(
-            div, *solvers[6:9], True, threads, phi),
+        "poisson solve": lambda: poisson.fourier_tridiagonal_solve_into(
+            div, *solvers[6:9], True, threads, work[8], phi),
         "project": lambda: conv.project(new_r, new_t, phi, delta, r_c, dth, 0.0),
     }
 

@@ -248,7 +248,9 @@ def test_kernel_fft_solves_equal_numpys_on_any_thread_count():
                                                     np.empty_like(rhs))  # fmt: skip
             assert np.array_equal(out, by_numpy(rhs, inv, cp, True))
             first, second = np.empty_like(rhs), np.empty_like(rhs)
-            poisson.solve_two((rhs2, lo, inv2, cp2), (rhs, lo, inv2, cp2), first, second)
+            spectra = poisson.spectrum_space(rhs), poisson.spectrum_space(rhs)
+            poisson.solve_two((rhs2, lo, inv2, cp2, spectra[0]), (rhs, lo, inv2, cp2, spectra[1]),
+                              first, second)  # fmt: skip
             assert np.array_equal(first, by_numpy(rhs2, inv2, cp2, False))
             assert np.array_equal(second, by_numpy(rhs, inv2, cp2, False))
     finally:

@@ -248,7 +248,9 @@ class Structure:
             self.controller.begin_step(t, q[1], q[3], lift, z)
         n = self.substeps
         h = dt / n
-        if self.controller_active or self.uncertainty is not None:
+        if not (self.x_axis.free or self.y_axis.free):  # held: RK4's slopes are all zero
+            q, z = q + 0.0, z + 0.0  # what its substeps do (they turn -0.0 into 0.0)
+        elif self.controller_active or self.uncertainty is not None:
             for k in range(n):
                 q, z = _rk4(self._rhs, t + k * h, h, k / n, 1.0 / n, q, z, force)
         else:  # free vibration: the same RK4 on floats (70 us a step against numpy's 340 us)

@@ -56,7 +56,7 @@ from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID 
 )
 from vivsim.fluid.ns_predictor import laplacian_ur_coefficients, laplacian_ut_coefficients
 from vivsim.fluid.ns_response import add_responses, unit_wall_fields, unit_wall_response
-from vivsim.fluid.ns_step import projection_step
+from vivsim.fluid.ns_step import projection_step, work_space
 from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
 from vivsim.fluid.threads import kernel_threads, usable_threads
 
@@ -94,6 +94,9 @@ class NavierStokes(FluidModelBase):
                                                  singular=True)
         self._lap_r = laplacian_ur_coefficients(mesh)
         self._lap_t = laplacian_ut_coefficients(mesh)
+        self._laplacians = self._lap_r + self._lap_t
+        self._geometry = (mesh.r_f, mesh.r_c, mesh.r_m, mesh.dr, mesh.delta, mesh.dtheta)
+        self._outflow = self._cos_c > 0.0  # the cells whose outer face lets flow out
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
         self._init_fields()
@@ -178,8 +181,8 @@ class NavierStokes(FluidModelBase):
         wall_ut = -vx1 * self._sin_f + vy1 * self._cos_f
         outer_ur, outer_ut = self._outer_boundary(dt)
         cfl = self.step_with_boundary(dt, body.vx, body.vy, wall_ur, wall_ut, outer_ur, outer_ut)
-        self._check(t + dt, cfl)
         fx, fy, sx, sy = self.force_parts(vx1, vy1)
+        self._check(t + dt, cfl, fx + fy)
         sx0, sy0 = self.previous_viscous if math.isfinite(self.previous_viscous[0]) else (sx, sy)
         self.previous_viscous = np.array([sx, sy])
         fx, fy = fx - 0.5 * (sx - sx0), fy - 0.5 * (sy - sy0)
@@ -285,20 +288,19 @@ class NavierStokes(FluidModelBase):
         solve_r, solve_t = self._implicit_solvers(dt)
         wall_ur, wall_ut, outer_ut = (np.asarray(v, dtype=float)
                                       for v in (wall_ur, wall_ut, outer_ut))
-        outer_ur = _flux_balanced(outer_ur, wall_ur, mesh)
-        out = (np.zeros_like(self.ur), np.empty_like(self.ut), np.empty_like(self.ur),
-               np.empty_like(self.ut), np.empty_like(self.p))  # rows 0, n_r of hr stay 0
+        outer_ur = _flux_balanced(outer_ur, wall_ur, mesh, self._outflow)
+        out = (np.empty_like(self.ur), np.empty_like(self.ut), np.empty_like(self.ur),
+               np.empty_like(self.ut), np.empty_like(self.p))
         rate = projection_step(
             (self.ur, self.ut, self.p, self.hr_prev, self.ht_prev),
             (self.ut_wall, self.ut_outer, wall_ur, outer_ur, wall_ut, outer_ut), mesh_velocity,
-            (mesh.r_f, mesh.r_c, mesh.r_m, mesh.dr, mesh.delta, mesh.dtheta),
-            self._lap_r + self._lap_t,
+            self._geometry, self._laplacians,
             tuple(getattr(s, k) for s in (solve_r, solve_t, self._poisson)
                   for k in ("lo", "inv", "cp")),
             (self.nu, c1, c2, dt, 0.5 * dt * self.nu), self.convection == "quick",
             self.threads,
             _NO_SOURCE if source is None else tuple(np.asarray(s, dtype=float) for s in source),
-            out)
+            self._work_space(), out)
         self.hr_prev, self.ht_prev, self.ur, self.ut, self.p = out
         self.ut_wall, self.ut_outer = wall_ut.copy(), outer_ut.copy()
         self.dt_prev = dt
@@ -306,8 +308,18 @@ class NavierStokes(FluidModelBase):
         self.last_dt = dt
         return dt * rate
 
-    def _check(self, t: float, cfl: float) -> None:
-        finite = math.isfinite(float(self.ut.sum()) + float(self.p.sum()))
+    def _work_space(self) -> tuple:
+        """projection_step's intermediate arrays, made once (scratch: a unit-response probe,
+        a shallow copy, may share them, as steps never run at once)."""
+        if getattr(self, "_work", None) is None:
+            self._work = work_space(self.ur, self.ut)
+        return self._work
+
+    def _check(self, t: float, cfl: float, force: float) -> None:
+        """Stop at a non-finite field or a CFL above the limit. The force stands for the
+        fields: a NaN or Inf anywhere reaches every cell in the step that makes it (the
+        direct solves' FFTs couple a row, their sweeps all rows), the wall included."""
+        finite = math.isfinite(force)
         if not finite or cfl > CFL_LIMIT:
             what = "non-finite velocity/pressure" if not finite else f"CFL {cfl:.3g} > {CFL_LIMIT}"
             raise DivergenceError(f"Navier-Stokes diverged at t = {t:.6g} s, step "
@@ -348,10 +360,10 @@ class NavierStokes(FluidModelBase):
 _NO_SOURCE = (np.zeros((0, 0)), np.zeros((0, 0)))  # the source arrays' type where none is given
 
 
-def _flux_balanced(outer_ur, wall_ur, mesh):
-    """Shift the outflow normal velocities so that the net volume flux is zero."""
+def _flux_balanced(outer_ur, wall_ur, mesh, out):
+    """Shift the outflow normal velocities (where `out`) so that the net volume flux is
+    zero."""
     outer_ur = np.array(outer_ur, dtype=float)
-    out = np.cos(mesh.theta_c) > 0.0
     net = mesh.r_f[-1] * outer_ur.sum() - mesh.r_f[0] * np.sum(wall_ur)
     if out.any() and abs(net) > 0.0:
         outer_ur[out] -= net / (mesh.r_f[-1] * out.sum())

@@ -5,7 +5,9 @@ maximum, explicit terms, predictor right-hand sides, the two Crank-Nicolson solv
 divergence, Poisson solve, projection. Called one by one from Python, each pays a
 dispatch and its temporaries an allocation, ~0.3 ms a step on the default grid, which no
 thread count shortens. `projection_step` calls the same kernels from compiled code: each
-still runs its own loops on the current threads, with the same arithmetic.
+still runs its own loops on the current threads, with the same arithmetic. The step's
+intermediate arrays live in a work space made once per grid (`work_space`), so a step
+allocates only its five new fields.
 """
 
 from __future__ import annotations
@@ -17,17 +19,17 @@ from .ns_convection import (
     divergence,
     max_cfl_rate,
     momentum_terms,
-    pad_theta,
     pad_theta_1d,
+    pad_theta_into,
     project,
 )
 from .ns_predictor import predictor_rhs_ur, predictor_rhs_ut
-from .poisson import fourier_tridiagonal_solve, solve_two
+from .poisson import fourier_tridiagonal_solve_into, solve_two, spectrum_space
 
 
 @njit(cache=True)
 def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solvers,
-                    scalars, quick, threads, source, out):
+                    scalars, quick, threads, source, work, out):
     """One step's fields; returns the CFL number per unit dt of the fields at t_n.
 
     fields = (ur, ut, p, hr_prev, ht_prev) at t_n; boundary = (ut_wall, ut_outer) of t_n,
@@ -36,7 +38,8 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
     of the u_r, then of the u_theta separable Laplacian; solvers = (lo, inv, cp) of the
     u_r, u_theta and Poisson solvers; scalars = (nu, c1, c2, dt, a = dt nu / 2);
     quick: QUICK (else central) convection; threads: the Poisson solve's blocks; source =
-    (s_r, s_t), added as dt * s where not empty. out = (hr, ht, ur_new, ut_new, p_new).
+    (s_r, s_t), added as dt * s where not empty; work = work_space(ur, ut), overwritten.
+    out = (hr, ht, ur_new, ut_new, p_new), overwritten (hr's rows 0 and n_r with 0).
     """
     ur, ut, p, hr_prev, ht_prev = fields
     ut_wall, ut_outer, wall_ur, outer_ur, wall_ut, outer_ut = boundary
@@ -44,28 +47,48 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
     r_f, r_c, r_m, dr, delta, dth = geometry
     nu, c1, c2, dt, a = scalars
     hr, ht, ur_new, ut_new, p_new = out
+    pad_ur, pad_ut, rhs_r, rhs_t, div, phi, hat_r, hat_t, hat_p = work
     nr, n = ut.shape
     rate = max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth)
-    momentum_terms((pad_theta(ur), pad_theta(ut)), (ut_wall, ut_outer),
+    hr[0] = 0.0  # the boundary rows of hr, which no term reaches: kept at 0
+    hr[nr] = 0.0
+    momentum_terms((pad_theta_into(ur, pad_ur), pad_theta_into(ut, pad_ut)),
+                   (ut_wall, ut_outer),
                    (pad_theta_1d(vr_c), pad_theta_1d(vt_c), pad_theta_1d(vt_f)), geometry,
                    nu, quick, hr, ht)
-    rhs_r = predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, laplacians[0], laplacians[1],
-                             laplacians[2], laplacians[3], delta, wall_ur, outer_ur,
-                             np.empty((nr - 1, n)))
-    rhs_t = predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, laplacians[4], laplacians[5],
-                             laplacians[6], laplacians[7], r_c, dth, ut_wall, ut_outer,
-                             wall_ut, outer_ut, np.empty((nr, n)))
+    predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, laplacians[0], laplacians[1],
+                     laplacians[2], laplacians[3], delta, wall_ur, outer_ur, rhs_r)
+    predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, laplacians[4], laplacians[5],
+                     laplacians[6], laplacians[7], r_c, dth, ut_wall, ut_outer, wall_ut,
+                     outer_ut, rhs_t)
     source_r, source_t = source
     if source_r.size:
         rhs_r += dt * source_r[1:nr]
         rhs_t += dt * source_t
-    solve_two((rhs_r, solvers[0], solvers[1], solvers[2]),
-              (rhs_t, solvers[3], solvers[4], solvers[5]), ur_new[1:nr], ut_new)
+    solve_two((rhs_r, solvers[0], solvers[1], solvers[2], hat_r),
+              (rhs_t, solvers[3], solvers[4], solvers[5], hat_t), ur_new[1:nr], ut_new)
     ur_new[0] = wall_ur
     ur_new[nr] = outer_ur
-    div = divergence(ur_new, ut_new, r_f, r_c, dr, dth, np.empty((nr, n)))
-    phi = fourier_tridiagonal_solve(div / dt, solvers[6], solvers[7], solvers[8], True,
-                                    threads, np.empty((nr, n)))
+    divergence(ur_new, ut_new, r_f, r_c, dr, dth, div)
+    for j in range(nr):
+        for i in range(n):
+            div[j, i] /= dt
+    fourier_tridiagonal_solve_into(div, solvers[6], solvers[7], solvers[8], True, threads,
+                                   hat_p, phi)
     project(ur_new, ut_new, phi, delta, r_c, dth, dt)
-    p_new[:] = p + phi
+    for j in range(nr):
+        for i in range(n):
+            p_new[j, i] = p[j, i] + phi[j, i]
     return rate
+
+
+@njit(cache=True)
+def work_space(ur, ut):
+    """The intermediate arrays of projection_step on the grid of (ur, ut): the periodic
+    copies, predictor right-hand sides, divergence, pressure correction and the three
+    solves' spectra."""
+    nr, n = ut.shape
+    rhs_r = np.empty((nr - 1, n))
+    return (np.empty((nr + 1, n + 4)), np.empty((nr, n + 4)), rhs_r, np.empty((nr, n)),
+            np.empty((nr, n)), np.empty((nr, n)), spectrum_space(rhs_r), spectrum_space(ut),
+            spectrum_space(ut))

@@ -92,14 +92,15 @@ def thomas_modes(rhs_hat, lo, inv, cp, k0, k1):
 
 
 @njit(cache=True)
-def solve_on_one_thread(rhs, lo, inv, cp, pin_mean_mode, out):
-    """fourier_tridiagonal_solve on the calling thread (for a task of a parallel kernel)."""
+def solve_on_one_thread(rhs, lo, inv, cp, pin_mean_mode, rhs_hat, out):
+    """fourier_tridiagonal_solve on the calling thread (for a task of a parallel kernel);
+    rhs_hat: (m, n // 2 + 1) complex work space."""
     n = rhs.shape[1]
-    rhs_hat = np.fft.rfft(rhs, axis=1)
+    np.fft.rfft(rhs, axis=1, out=rhs_hat)
     if pin_mean_mode:
         rhs_hat[0, 0] = 0.0
     thomas_modes(rhs_hat, lo, inv, cp, 0, rhs_hat.shape[1])
-    out[:] = np.fft.irfft(rhs_hat, n, axis=1)
+    np.fft.irfft(rhs_hat, n, axis=1, out=out)
     return out
 
 
@@ -107,33 +108,48 @@ def solve_on_one_thread(rhs, lo, inv, cp, pin_mean_mode, out):
 def solve_two(first, second, out_first, out_second):
     """Two direct solves at once, one per thread (each on one thread): the Crank-Nicolson
     predictor's u_r and u_theta systems are independent. first/second = (rhs, lo, inv,
-    cp) of each; on one thread they run one after the other, with the same result."""
+    cp, rhs_hat) of each (rhs_hat: complex work space, see spectrum_space); on one thread
+    they run one after the other, with the same result."""
     for which in prange(2):
         if which == 0:
-            solve_on_one_thread(first[0], first[1], first[2], first[3], False, out_first)
+            solve_on_one_thread(first[0], first[1], first[2], first[3], False, first[4],
+                                out_first)
         else:
             solve_on_one_thread(second[0], second[1], second[2], second[3], False,
-                                out_second)
+                                second[4], out_second)
+
+
+@njit(cache=True)
+def spectrum_space(rhs):
+    """The complex work space of a solve of `rhs`: its rows' real-FFT spectra."""
+    return np.empty((rhs.shape[0], rhs.shape[1] // 2 + 1), dtype=np.complex128)
+
+
+@njit(cache=True)
+def fourier_tridiagonal_solve(rhs, lo, inv, cp, pin_mean_mode, n_blocks, out):
+    """out <- A^-1 rhs (see fourier_tridiagonal_solve_into), with its own work space."""
+    return fourier_tridiagonal_solve_into(rhs, lo, inv, cp, pin_mean_mode, n_blocks,
+                                          spectrum_space(rhs), out)
 
 
 @njit(cache=True, parallel=True)
-def fourier_tridiagonal_solve(rhs, lo, inv, cp, pin_mean_mode, n_blocks, out):
+def fourier_tridiagonal_solve_into(rhs, lo, inv, cp, pin_mean_mode, n_blocks, rhs_hat, out):
     """out <- A^-1 rhs: real FFT of the rows, the modes' tridiagonal sweeps, inverse FFT.
 
     The FFTs are numpy's pocketfft called inside the kernel (rocket-fft), the rows split
     into `n_blocks` blocks (one per thread) that transform in parallel; a row's transform
     is the same whatever the split, so the result is bit-identical for any thread count.
-    One call, no Python between the three passes."""
+    One call, no Python between the three passes; the spectra go to the work space
+    rhs_hat (spectrum_space), so a step allocates nothing here."""
     m, n = rhs.shape
-    rhs_hat = np.empty((m, n // 2 + 1), dtype=np.complex128)
     width, count = _blocks(m, n_blocks, 1)
     for b in prange(count):
         j0, j1 = b * width, min(m, (b + 1) * width)
-        rhs_hat[j0:j1] = np.fft.rfft(rhs[j0:j1], axis=1)
+        np.fft.rfft(rhs[j0:j1], axis=1, out=rhs_hat[j0:j1])
     thomas_solve(rhs_hat, lo, inv, cp, pin_mean_mode, n_blocks)
     for b in prange(count):
         j0, j1 = b * width, min(m, (b + 1) * width)
-        out[j0:j1] = np.fft.irfft(rhs_hat[j0:j1], n, axis=1)
+        np.fft.irfft(rhs_hat[j0:j1], n, axis=1, out=out[j0:j1])
     return out
 
 

@@ -50,6 +50,9 @@ def usable_threads(value: int | None) -> int:
 def kernel_threads(n: int):
     """numba's thread count set to n, then restored."""
     before = numba.get_num_threads()
+    if before == n:  # nothing to set (most steps: the count of the last one)
+        yield
+        return
     numba.set_num_threads(n)
     try:
         yield
