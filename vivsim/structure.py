@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Annotated, Literal
 
 import numpy as np
+from numba import njit
 from pydantic import Field, model_validator
 
 from .control.base import Controller
@@ -253,7 +254,7 @@ class Structure:
         elif self.controller_active or self.uncertainty is not None:
             for k in range(n):
                 q, z = _rk4(self._rhs, t + k * h, h, k / n, 1.0 / n, q, z, force)
-        else:  # free vibration: the same RK4 on floats (70 us a step against numpy's 340 us)
+        else:  # free vibration: the same RK4, compiled (a few us a step, numpy's 340 us)
             q = self._free_rk4(h, n, q, force)
             z = z + 0.0  # what the RK4 of a frozen z does (it turns -0.0 into 0.0)
         _, _, values = self._rhs(t + dt, q, z, force, 1.0)
@@ -263,31 +264,54 @@ class Structure:
 
 
     def _free_rk4(self, h: float, n: int, q: np.ndarray, force: LinearForce) -> np.ndarray:
-        """The n RK4 substeps of `advance` without a controller or an uncertainty, on
-        Python floats: the arithmetic of `_rhs` and `_rk4` operation for operation (u = 0,
-        Delta = 0 included), so the result is theirs bit for bit (tests/test_structure.py)."""
-        m, m_a, xa, ya = self.mass, force.added_mass, self.x_axis, self.y_axis
+        """The n RK4 substeps of `advance` without a controller or an uncertainty, compiled
+        (free_vibration_rk4): the arithmetic of `_rhs` and `_rk4` operation for operation
+        (u = 0, Delta = 0 included), so the result is theirs bit for bit
+        (tests/test_structure.py)."""
+        xa, ya = self.x_axis, self.y_axis
+        return free_vibration_rk4(
+            np.asarray(q, dtype=float), h, n, self.mass, force.added_mass,
+            (xa.free, xa.stiffness, xa.damping), (ya.free, ya.stiffness, ya.damping),
+            (force.gx0, force.gy0, force.gx1, force.gy1))  # fmt: skip
 
-        def rhs(q, s):
-            x, y, vx, vy = q
-            gx, gy = force.at(s)
-            ax = ay = 0.0
-            if xa.free:
-                ax = (gx - xa.damping * vx - xa.stiffness * x) / (m + m_a)
-            if ya.free:
-                ay = (gy + 0.0 + m * 0.0 - ya.damping * vy - ya.stiffness * y) / (m + m_a)
-            return (vx if xa.free else 0.0, vy if ya.free else 0.0, ax, ay)
 
-        q = tuple(float(v) for v in q)
-        for k in range(n):
-            s, ds = k / n, 1.0 / n
-            k1 = rhs(q, s)
-            k2 = rhs(tuple(a + h / 2 * b for a, b in zip(q, k1)), s + ds / 2)
-            k3 = rhs(tuple(a + h / 2 * b for a, b in zip(q, k2)), s + ds / 2)
-            k4 = rhs(tuple(a + h * b for a, b in zip(q, k3)), s + ds)
-            q = tuple(a + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
-                      for a, b1, b2, b3, b4 in zip(q, k1, k2, k3, k4))
-        return np.array(q)
+@njit(cache=True, inline="always")
+def _free_rhs(x, y, vx, vy, s, m, m_a, x_axis, y_axis, g):
+    """Structure._rhs without a controller or an uncertainty (u = 0, Delta = 0 kept in its
+    sums, so the operations are the same): (x', y', x'', y'') at the fraction s."""
+    x_free, kx, cx = x_axis
+    y_free, ky, cy = y_axis
+    gx0, gy0, gx1, gy1 = g
+    gx, gy = gx0 + s * (gx1 - gx0), gy0 + s * (gy1 - gy0)
+    ax = ay = 0.0
+    if x_free:
+        ax = (gx - cx * vx - kx * x) / (m + m_a)
+    if y_free:
+        ay = (gy + 0.0 + m * 0.0 - cy * vy - ky * y) / (m + m_a)
+    return (vx if x_free else 0.0), (vy if y_free else 0.0), ax, ay
+
+
+@njit(cache=True)
+def free_vibration_rk4(q, h, n, m, m_a, x_axis, y_axis, g):
+    """n classical RK4 substeps of length h of the free spring-mass system (no controller,
+    no uncertainty) under the linear force g = (gx0, gy0, gx1, gy1) over the fluid step;
+    x_axis, y_axis = (free, stiffness, damping). The operations of `_rk4` over
+    Structure._rhs in their order (no fast-math: none is merged or reordered)."""
+    x, y, vx, vy = q[0], q[1], q[2], q[3]
+    for k in range(n):
+        s, ds = k / n, 1.0 / n
+        a1, b1, c1, d1 = _free_rhs(x, y, vx, vy, s, m, m_a, x_axis, y_axis, g)
+        a2, b2, c2, d2 = _free_rhs(x + h / 2 * a1, y + h / 2 * b1, vx + h / 2 * c1,
+                                   vy + h / 2 * d1, s + ds / 2, m, m_a, x_axis, y_axis, g)
+        a3, b3, c3, d3 = _free_rhs(x + h / 2 * a2, y + h / 2 * b2, vx + h / 2 * c2,
+                                   vy + h / 2 * d2, s + ds / 2, m, m_a, x_axis, y_axis, g)
+        a4, b4, c4, d4 = _free_rhs(x + h * a3, y + h * b3, vx + h * c3, vy + h * d3, s + ds,
+                                   m, m_a, x_axis, y_axis, g)
+        x = x + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4)
+        y = y + h / 6 * (b1 + 2 * b2 + 2 * b3 + b4)
+        vx = vx + h / 6 * (c1 + 2 * c2 + 2 * c3 + c4)
+        vy = vy + h / 6 * (d1 + 2 * d2 + 2 * d3 + d4)
+    return np.array([x, y, vx, vy])
 
 
 def _rk4(rhs, t, h, s, ds, q, z, force):

@@ -300,16 +300,26 @@ def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
-def divergence(ur, ut, r_f, r_c, dr, dth, out):
-    """Discrete divergence per unit area of every cell."""
+def divergence(ur, ut, r_f, r_c, dr, dth, out, per=1.0):
+    """Discrete divergence per unit area of every cell, divided by `per` (the projection
+    passes dt: the Poisson right-hand side in the same pass; 1 changes no bit)."""
     nr, n = ut.shape
     for j in prange(nr):
         a, b = 1.0 / (r_c[j] * dr[j]), 1.0 / (r_c[j] * dth)
-        for i in range(n):
-            out[j, i] = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a - ut[j, i] * b
         for i in range(n - 1):
-            out[j, i] += ut[j, i + 1] * b
-        out[j, n - 1] += ut[j, 0] * b
+            radial = (r_f[j + 1] * ur[j + 1, i] - r_f[j] * ur[j, i]) * a - ut[j, i] * b
+            out[j, i] = (radial + ut[j, i + 1] * b) / per
+        radial = (r_f[j + 1] * ur[j + 1, n - 1] - r_f[j] * ur[j, n - 1]) * a - ut[j, n - 1] * b
+        out[j, n - 1] = (radial + ut[j, 0] * b) / per
+    return out
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
+def add_into(a, b, out):
+    """out <- a + b (the pressure update p + phi), rows in parallel."""
+    for j in prange(a.shape[0]):
+        for i in range(a.shape[1]):
+            out[j, i] = a[j, i] + b[j, i]
     return out
 
 

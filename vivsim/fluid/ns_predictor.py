@@ -50,21 +50,33 @@ def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
     return out
 
 
+@njit(cache=True, inline="always")
+def _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth, below, above,
+              j, im, i, ip):
+    lap = (lo[j] * below[i] + mid[j] * ut[j, i] + hi[j] * above[i]
+           + eth[j] * (ut[j, ip] - 2.0 * ut[j, i] + ut[j, im]))
+    h = c1 * ht[j, i] - c2 * ht_prev[j, i]
+    grad_p = (p[j, i] - p[j, im]) / (r_c[j] * dth)
+    return ut[j, i] + dt * (-h - grad_p) + a * lap
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
                      wall_old, outer_old, wall_new, outer_new, out):
-    """out[j] for all u_theta rows; the first/last rows reach the wall/outer boundary."""
+    """out[j] for all u_theta rows; the first/last rows reach the wall/outer boundary. The
+    periodic ends are done apart so the inner loop vectorises."""
     nr, n = ut.shape
     for j in prange(nr):
-        for i in range(n):
-            ip = i + 1 if i < n - 1 else 0
-            below = ut[j - 1, i] if j > 0 else wall_old[i]
-            above = ut[j + 1, i] if j < nr - 1 else outer_old[i]
-            lap = (lo[j] * below + mid[j] * ut[j, i] + hi[j] * above
-                   + eth[j] * (ut[j, ip] - 2.0 * ut[j, i] + ut[j, i - 1]))
-            h = c1 * ht[j, i] - c2 * ht_prev[j, i]
-            grad_p = (p[j, i] - p[j, i - 1]) / (r_c[j] * dth)
-            out[j, i] = ut[j, i] + dt * (-h - grad_p) + a * lap
+        below = ut[j - 1] if j > 0 else wall_old
+        above = ut[j + 1] if j < nr - 1 else outer_old
+        row = out[j]
+        row[0] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
+                           below, above, j, n - 1, 0, 1)
+        for i in range(1, n - 1):
+            row[i] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
+                               dth, below, above, j, i - 1, i, i + 1)
+        row[n - 1] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
+                               dth, below, above, j, n - 2, n - 1, 0)
     for i in range(n):
         out[0, i] += a * lo[0] * wall_new[i]
         out[nr - 1, i] += a * hi[nr - 1] * outer_new[i]

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from .ns_convection import (
+    add_into,
     divergence,
     max_cfl_rate,
     momentum_terms,
@@ -69,16 +70,11 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
               (rhs_t, solvers[3], solvers[4], solvers[5], hat_t), ur_new[1:nr], ut_new)
     ur_new[0] = wall_ur
     ur_new[nr] = outer_ur
-    divergence(ur_new, ut_new, r_f, r_c, dr, dth, div)
-    for j in range(nr):
-        for i in range(n):
-            div[j, i] /= dt
+    divergence(ur_new, ut_new, r_f, r_c, dr, dth, div, dt)
     fourier_tridiagonal_solve_into(div, solvers[6], solvers[7], solvers[8], True, threads,
                                    hat_p, phi)
     project(ur_new, ut_new, phi, delta, r_c, dth, dt)
-    for j in range(nr):
-        for i in range(n):
-            p_new[j, i] = p[j, i] + phi[j, i]
+    add_into(p, phi, p_new)
     return rate
 
 

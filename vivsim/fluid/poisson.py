@@ -78,17 +78,21 @@ def thomas_solve(rhs_hat, lo, inv, cp, pin_mean_mode, n_blocks=1):
 
 @njit(cache=True)
 def thomas_modes(rhs_hat, lo, inv, cp, k0, k1):
-    """The sweeps of modes k0..k1-1 (the inner loop over modes: contiguous memory)."""
+    """The sweeps of modes k0..k1-1 (the inner loop over modes: contiguous memory). The
+    loops index views of the block from 0, so no index can be negative and numba adds no
+    wrap-around test: the sweeps vectorise (2x faster than indexing k0..k1 directly)."""
     m = rhs_hat.shape[0]
-    for k in range(k0, k1):
-        rhs_hat[0, k] = rhs_hat[0, k] * inv[0, k]
+    x, pivots, upper = rhs_hat[:, k0:k1], inv[:, k0:k1], cp[:, k0:k1]
+    width = k1 - k0
+    for k in range(width):
+        x[0, k] = x[0, k] * pivots[0, k]
     for j in range(1, m):
         a = lo[j]
-        for k in range(k0, k1):
-            rhs_hat[j, k] = (rhs_hat[j, k] - a * rhs_hat[j - 1, k]) * inv[j, k]
+        for k in range(width):
+            x[j, k] = (x[j, k] - a * x[j - 1, k]) * pivots[j, k]
     for j in range(m - 2, -1, -1):
-        for k in range(k0, k1):
-            rhs_hat[j, k] = rhs_hat[j, k] - cp[j, k] * rhs_hat[j + 1, k]
+        for k in range(width):
+            x[j, k] = x[j, k] - upper[j, k] * x[j + 1, k]
 
 
 @njit(cache=True)
