@@ -34,14 +34,14 @@ MEMORY_PER_CELL = 320.0
 MEMORY_PER_SAMPLE = 800.0
 #: wall time, measured on the 2-core development machine: seconds per coupled step of the
 #: loop itself (structure RK4, controller, sampling: the wake oscillator's cost) and per
-#: cell-step of the CFD with its coupling (the step and the wall-velocity correction: 3.61
+#: cell-step of the CFD with its coupling (the step and the wall-velocity correction: 1.73
 #: ms a coupled step of the 45,056-cell 2-DOF paper case on one thread,
-#: benchmarks/bench_coupled.py in `make bench`, AMD EPYC host, 2026-12-17)
+#: benchmarks/bench_coupled.py in `make bench`, AMD EPYC host, 2026-12-17 15:25)
 SECONDS_PER_STEP = 4.0e-4
-SECONDS_PER_CELL_STEP = 7.1e-8
+SECONDS_PER_CELL_STEP = 3.0e-8
 #: how much slower each run is when several worker processes share the cores (the 13-point
-#: sweep on 2 workers: 21.4 min against 13 x 146 s / 2 = 15.8 min)
-SHARED_CORES_SLOWDOWN = 1.35
+#: sweep on 2 workers in the same `make bench`: 11.8 min against 13 x 69.6 s / 2 = 7.5 min)
+SHARED_CORES_SLOWDOWN = 1.55
 #: time-series datasets of a result file
 SERIES = len(TIMESERIES)
 

@@ -4,23 +4,24 @@
         [--two-cores 0,1] [--out benchmarks/openfoam/FAIR.md]
 
 The fixed cylinder at Re 150 on this machine. Each code is run twice from rest, for two
-lengths, pinned to the same core set (`taskset -c` for OpenFOAM, the process affinity
-for vivsim): one core (vivsim on one thread, OpenFOAM serial), then two (vivsim on two
-threads, OpenFOAM on two MPI ranks, `decomposePar` with the case's simple 2 x 1 split,
-decomposition excluded from the time; `--two-cores ''` skips it); the cost of developed
-flow is the difference of the two wall times over the difference of the two lengths, so
-start-up, meshing, compilation and the impulsive start cancel. vivsim runs the whole
-coupled loop of a scenario with `sample_every: 0.02` (the output cadence of the issue),
-OpenFOAM its reference case (43,800 cells, dt = 0.008, `fixedRe150/`). The accuracy
-columns are each code's values against Qu et al. (2013) from vivsim/data/reference.yaml:
-vivsim's from the report's default-grid run (results/runs/fixed-re150.h5), OpenFOAM's
-from its reference case's 200 s run (reference.yaml `openfoam.re150`, measured on this
-machine kind).
+lengths, pinned to the same core set (`taskset -c`, each run a fresh process): one core
+(vivsim on one thread, OpenFOAM serial), then two (vivsim on two threads, OpenFOAM on
+two MPI ranks, `decomposePar` with the case's simple 2 x 1 split, decomposition excluded
+from the time; `--two-cores ''` skips it); the cost of developed flow is the difference
+of the two wall times over the difference of the two lengths, so start-up, meshing,
+compilation and the impulsive start cancel. vivsim runs the whole coupled loop of a
+scenario with `sample_every: 0.02` (the output cadence of the issue), OpenFOAM its
+reference case (43,800 cells, dt = 0.008, `fixedRe150/`). The accuracy columns are each
+code's values against Qu et al. (2013) from vivsim/data/reference.yaml: vivsim's from
+the report's default-grid run (results/runs/fixed-re150.h5), OpenFOAM's from its
+reference case's 200 s run (reference.yaml `openfoam.re150`, measured on this machine
+kind).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -69,16 +70,29 @@ def openfoam_wall(end: float, cores: list[int]) -> float:
                   "pimpleFoam -parallel > log.pimpleFoam 2>&1")
 
 
-def vivsim_wall(end: float, threads: int = 1) -> tuple[float, float]:
-    """(wall seconds of Simulation.run, dt) for `end` simulated seconds (this process)."""
+def vivsim_wall(end: float, cores: list[int]) -> tuple[float, float]:
+    """(wall seconds of Simulation.run, dt) for `end` simulated seconds on `cores`, one
+    thread per core, in a fresh process started by `taskset -c` like OpenFOAM's: numba
+    sizes its thread pool from the affinity at import and its threads keep the affinity
+    they were started with, so the core sets cannot share one process."""
+    cmd = ["taskset", "-c", ",".join(map(str, cores)), sys.executable, __file__,
+           "--child", repr(float(end)), str(len(cores))]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    wall, dt, threads = json.loads(out.strip().splitlines()[-1])
+    if threads != len(cores):
+        raise RuntimeError(f"vivsim ran {threads} threads on {len(cores)} cores")
+    return wall, dt
+
+
+def _child(end: float, threads: int) -> None:
     from vivsim.scenario import load_text
     from vivsim.simulation import Simulation
 
-    text = SCENARIO.replace("END", repr(float(end))).replace("THREADS", str(threads))
+    text = SCENARIO.replace("END", repr(end)).replace("THREADS", str(threads))
     sim = Simulation(load_text(text))
     t0 = time.perf_counter()
     sim.run()
-    return time.perf_counter() - t0, sim.dt
+    print(json.dumps([time.perf_counter() - t0, sim.dt, sim.fluid.threads]))
 
 
 def accuracy() -> dict:
@@ -102,7 +116,11 @@ def main(argv=None) -> int:
     ap.add_argument("--vivsim-ends", default="10,30")
     ap.add_argument("--two-cores", default="0,1", help="the 2-core set ('' to skip)")
     ap.add_argument("--out", type=Path, default=HERE / "FAIR.md")
+    ap.add_argument("--child", nargs=2, metavar=("END", "THREADS"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.child:
+        _child(float(args.child[0]), int(args.child[1]))
+        return 0
     probe = subprocess.run(["bash", "-c", ". ./ofenv.sh; command -v pimpleFoam"],
                            cwd=HERE / "fixedRe150", capture_output=True, text=True)
     if probe.returncode or not probe.stdout.strip():
@@ -113,10 +131,9 @@ def main(argv=None) -> int:
     core_sets = [[args.core]] + ([[int(c) for c in args.two_cores.split(",")]]
                                  if args.two_cores else [])
     rows = []
+    vivsim_wall(1.0, core_sets[0])  # compile the kernels into Numba's cache untimed
     for cores in core_sets:
-        os.sched_setaffinity(0, set(cores))
-        vivsim_wall(1.0, len(cores))  # compile or load the Numba cache outside the timing
-        (v0, dt), (v1, _) = (vivsim_wall(e, len(cores)) for e in v_ends)
+        (v0, dt), (v1, _) = (vivsim_wall(e, cores) for e in v_ends)
         o0, o1 = (openfoam_wall(e, cores) for e in o_ends)
         rows.append((cores, dt, (v1 - v0) / (v_ends[1] - v_ends[0]),
                      (o1 - o0) / (o_ends[1] - o_ends[0])))
