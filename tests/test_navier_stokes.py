@@ -166,6 +166,20 @@ def test_too_large_time_step_raises_divergence_error():
     assert err.value.step == 1 and err.value.cfl > 1.0
 
 
+@pytest.mark.parametrize("field", ["ur", "ut", "p"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_a_non_finite_value_far_from_the_wall_stops_the_next_step(field, bad):
+    """The check reads the wall force: a NaN or Inf in any one cell, here in the outer
+    half of the grid, must reach the wall within the step (the direct solves couple every
+    cell) and stop the run there with the non-finite message."""
+    m = NavierStokes(100.0, n_theta=32, n_r=20, r_outer=10.0)
+    run_steps(m, 3)
+    values = getattr(m, field)
+    values[3 * values.shape[0] // 4, 5] = bad
+    with pytest.raises(DivergenceError, match="non-finite velocity/pressure"):
+        run_steps(m, 1)
+
+
 def shedding_stats(t, cd, cl, tstart):
     """St from upward zero crossings of Cl, mean Cd and lift amplitude over whole cycles."""
     m = t >= tstart

@@ -111,3 +111,24 @@ def test_free_vibration_fast_path_equals_the_general_rk4_bit_for_bit():
             assert np.array_equal(fast_z, slow_z)
             assert np.signbit(fast_z[0]) == np.signbit(slow_z[0])
             assert fast_values == s.values(0.3 + dt, slow_q, slow_z, force, 1.0)
+
+
+def test_held_body_skips_rk4_with_the_general_rk4s_bits():
+    """A body with no free axis (`dof: []`) is not integrated; `advance` must still give
+    what the general RK4 (`_rk4` over `_rhs`) gives it, -0.0 turned into 0.0 included."""
+    from vivsim.structure import _rk4
+
+    rng = np.random.default_rng(11)
+    s = Structure(MASS, Axis(False, 3.1, 0.07), Axis(False, K, 0.03))
+    for _ in range(50):
+        q = np.concatenate([[-0.0], rng.standard_normal(3)])
+        force = LinearForce(*rng.standard_normal(4), added_mass=abs(rng.standard_normal()))
+        dt, z = 0.0049 + 0.01 * rng.random(), np.array([-0.0, 1.5])
+        held_q, held_z, held_values = s.advance(0.3, dt, q, z, force, 0.0)
+        slow_q, slow_z, h = q, z, dt / s.substeps
+        for k in range(s.substeps):
+            slow_q, slow_z = _rk4(s._rhs, 0.3 + k * h, h, k / s.substeps, 1.0 / s.substeps,
+                                  slow_q, slow_z, force)  # fmt: skip
+        assert np.array_equal(held_q, slow_q) and np.array_equal(held_z, slow_z)
+        assert np.signbit(held_q[0]) == np.signbit(slow_q[0]) == False  # noqa: E712
+        assert held_values == s.values(0.3 + dt, slow_q, slow_z, force, 1.0)
