@@ -93,9 +93,12 @@ def _kernel_outputs(k: dict, threads: int) -> dict[str, np.ndarray]:
     out["sum"] = p.copy()
     k["_add_responses"](out["sum"].reshape(-1), 0.3, ur[1:].reshape(-1), -0.7,
                         ut.reshape(-1))
-    out["padded"] = k["pad_theta"](ut)
+    out["padded"] = k["pad_theta_into"](ut, np.empty((nr, n + 4)))
+    out["p + phi"] = k["add_into"](p, ut, np.empty_like(p))
     out["cfl"] = np.array(k["max_cfl_rate"](ur, ut, vel[0], vel[1], g.dr, g.r_c, g.dtheta))
     out["div"] = k["divergence"](ur, ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(p))
+    out["div / dt"] = k["divergence"](ur, ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(p),
+                                      0.003)  # fmt: skip
     out["ur"], out["ut"] = ur.copy(), ut.copy()
     k["project"](out["ur"], out["ut"], p, g.delta, g.r_c, g.dtheta, 0.1)
     out["rhs_ur"] = k["predictor_rhs_ur"](ur, 0.3 * ur, 0.2 * ur, p, 1.5, 0.5, 0.01, 0.002,
@@ -112,7 +115,7 @@ KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_
            "max_cfl_rate": ns_convection, "divergence": ns_convection, "project": ns_convection,
            "predictor_rhs_ur": ns_predictor, "predictor_rhs_ut": ns_predictor,
            "momentum_terms": ns_convection, "_add_responses": ns_response,
-           "pad_theta": ns_convection,
+           "pad_theta_into": ns_convection, "add_into": ns_convection,
            "thomas_solve": poisson}  # fmt: skip
 
 
@@ -127,6 +130,8 @@ def test_each_parallel_kernel_equals_its_serial_compile():
     reference = _kernel_outputs(serial, 1)
     assert np.array_equal(reference["hr fused"], reference["hr True"])  # one pass = two
     assert np.array_equal(reference["ht fused"], reference["ht True"])
+    # the step's Poisson right-hand side: divided inside the pass = divided after it
+    assert np.array_equal(reference["div / dt"], reference["div"] / 0.003)
     before = numba.get_num_threads()
     try:
         for threads in (1, 2):
