@@ -262,7 +262,6 @@ class Structure:
             self.controller.end_step(values.u)
         return q, z, values
 
-
     def _free_rk4(self, h: float, n: int, q: np.ndarray, force: LinearForce) -> np.ndarray:
         """The n RK4 substeps of `advance` without a controller or an uncertainty, compiled
         (free_vibration_rk4): the arithmetic of `_rhs` and `_rk4` operation for operation

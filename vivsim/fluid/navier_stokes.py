@@ -99,6 +99,7 @@ class NavierStokes(FluidModelBase):
         self._outflow = self._cos_c > 0.0  # the cells whose outer face lets flow out
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
+        self._work: tuple | None = None  # projection_step's work space, made at the first step
         self._init_fields()
 
     # ------------------------------------------------------------------ set-up
@@ -311,7 +312,7 @@ class NavierStokes(FluidModelBase):
     def _work_space(self) -> tuple:
         """projection_step's intermediate arrays, made once (scratch: a unit-response probe,
         a shallow copy, may share them, as steps never run at once)."""
-        if getattr(self, "_work", None) is None:
+        if self._work is None:
             self._work = work_space(self.ur, self.ut)
         return self._work
 

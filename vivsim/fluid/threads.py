@@ -19,7 +19,7 @@ from contextlib import contextmanager
 # the user's own OMP_WAIT_POLICY or GOMP_SPINCOUNT is kept). Measured on 2 cores
 # (benchmarks/bench_threads.py): waking a sleeping thread costs ~20 us per parallel loop,
 # and a step has ~10; 1,000 spins bridge most gaps between a step's loops, and two 2-thread
-# runs sharing 2 cores are ~1.2x slower than two 1-thread runs (~3x with 10,000 spins:
+# runs sharing 2 cores are ~1.6x slower than two 1-thread runs (~3x with 10,000 spins:
 # `GOMP_SPINCOUNT=10000 python benchmarks/bench_threads.py --pair`).
 os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 os.environ.setdefault("GOMP_SPINCOUNT", "1000")
