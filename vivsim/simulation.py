@@ -210,7 +210,8 @@ class Simulation(Continuation):
 
     def _check_finite(self) -> None:
         f = self.forces
-        if not (np.all(np.isfinite(self.q)) and math.isfinite(f.fx) and math.isfinite(f.fy)):
+        x, y, vx, vy = self.q
+        if not all(map(math.isfinite, (x, y, vx, vy, f.fx, f.fy))):
             raise DivergenceError(
                 f"the solution diverged (NaN/Inf) at t = {self.t:.6g} s, step {self.step_index}, "
                 f"CFL = {f.cfl:.3g}",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -40,13 +41,25 @@ def wall_force(p, ut, vt_f, r_c, r_wall, theta_c, theta_f, dth, mu):
     along +e_theta = (-sin, cos).
     """
     n = theta_c.size
-    px = py = vx = vy = 0.0
+    trig = (np.empty(n), np.empty(n), np.empty(n), np.empty(n))
     for i in range(n):
+        trig[0][i], trig[1][i] = math.cos(theta_c[i]), math.sin(theta_c[i])
+        trig[2][i], trig[3][i] = math.cos(theta_f[i]), math.sin(theta_f[i])
+    return wall_force_tabulated(p, ut, vt_f, r_c, r_wall, trig, dth, mu)
+
+
+@njit(cache=True)
+def wall_force_tabulated(p, ut, vt_f, r_c, r_wall, trig, dth, mu):
+    """wall_force with trig = (cos theta_c, sin theta_c, cos theta_f, sin theta_f) given
+    (made by math.cos/math.sin, as wall_force makes them: the same bits)."""
+    cos_c, sin_c, cos_f, sin_f = trig
+    px = py = vx = vy = 0.0
+    for i in range(cos_c.size):
         pw = wall_pressure(p, r_c, r_wall, i)
-        px -= pw * math.cos(theta_c[i])
-        py -= pw * math.sin(theta_c[i])
+        px -= pw * cos_c[i]
+        py -= pw * sin_c[i]
         tau = wall_shear_stress(ut, vt_f, r_c, r_wall, mu, i)
-        vx -= tau * math.sin(theta_f[i])
-        vy += tau * math.cos(theta_f[i])
+        vx -= tau * sin_f[i]
+        vy += tau * cos_f[i]
     ds = r_wall * dth
     return px * ds, py * ds, vx * ds, vy * ds

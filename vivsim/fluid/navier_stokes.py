@@ -41,8 +41,14 @@ import numpy as np
 
 from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion, FluidForces, FluidModelBase
-from vivsim.fluid.forces import wall_force
+from vivsim.fluid.forces import wall_force_tabulated
 from vivsim.fluid.grid import PolarGrid
+from vivsim.fluid.ns_boundary import (
+    flux_balance,
+    rigid_velocity,
+    step_boundary,
+    trig_table,
+)
 from vivsim.fluid.ns_convection import max_cfl_rate, vorticity_centres
 from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID re-exported
     CFL_LIMIT,
@@ -90,13 +96,20 @@ class NavierStokes(FluidModelBase):
         self.mesh = mesh = PolarGrid(n_theta, n_r, r_outer, wall_spacing)
         self._cos_c, self._sin_c = np.cos(mesh.theta_c), np.sin(mesh.theta_c)
         self._cos_f, self._sin_f = np.cos(mesh.theta_f), np.sin(mesh.theta_f)
+        self._trig = (self._cos_c, self._sin_c, self._cos_f, self._sin_f)
         self._poisson = FourierTridiagonalSolver(*poisson_coefficients(mesh), n_theta,
                                                  singular=True)
         self._lap_r = laplacian_ur_coefficients(mesh)
         self._lap_t = laplacian_ut_coefficients(mesh)
         self._laplacians = self._lap_r + self._lap_t
         self._geometry = (mesh.r_f, mesh.r_c, mesh.r_m, mesh.dr, mesh.delta, mesh.dtheta)
-        self._outflow = self._cos_c > 0.0  # the cells whose outer face lets flow out
+        outflow = self._cos_c > 0.0  # the cells whose outer face lets flow out
+        self._flux_constants = (mesh.r_f[0], mesh.r_f[-1], outflow, int(outflow.sum()))
+        u = self.freestream  # outer_boundary's constants: outflow speed, inflow values
+        self._outer_constants = (np.maximum(u * self._cos_c, 0.0), np.maximum(u * self._cos_f, 0.0),
+                                 mesh.dr[-1], mesh.delta[-1], self._cos_c <= 0.0,
+                                 self._cos_f <= 0.0, u * self._cos_c, -u * self._sin_f)
+        self._force_trig = trig_table(mesh.theta_c) + trig_table(mesh.theta_f)
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
         self._work: tuple | None = None  # projection_step's work space, made at the first step
@@ -178,11 +191,12 @@ class NavierStokes(FluidModelBase):
         """
         vx1, vy1 = body.vx + dt * body.ax, body.vy + dt * body.ay
         self.assumed_wall_velocity = np.array([vx1, vy1])
-        wall_ur = vx1 * self._cos_c + vy1 * self._sin_c
-        wall_ut = -vx1 * self._sin_f + vy1 * self._cos_f
-        outer_ur, outer_ut = self._outer_boundary(dt)
-        cfl = self.step_with_boundary(dt, body.vx, body.vy, wall_ur, wall_ut, outer_ur, outer_ut)
-        fx, fy, sx, sy = self.force_parts(vx1, vy1)
+        mesh_velocity, wall_ur, wall_ut, outer_ur, outer_ut = step_boundary(
+            self.ur, self.ut, self.ut_outer, (body.vx, body.vy), (vx1, vy1), dt, self._trig,
+            self._outer_constants, self._flux_constants)
+        with kernel_threads(self.threads):
+            cfl = self._step(dt, mesh_velocity, wall_ur, wall_ut, outer_ur, outer_ut, None)
+        fx, fy, sx, sy = self._force_parts(wall_ut)  # wall_ut: the wall's u_theta at t + dt
         self._check(t + dt, cfl, fx + fy)
         sx0, sy0 = self.previous_viscous if math.isfinite(self.previous_viscous[0]) else (sx, sy)
         self.previous_viscous = np.array([sx, sy])
@@ -204,7 +218,7 @@ class NavierStokes(FluidModelBase):
         with kernel_threads(self.threads):
             for key in ("ur", "ut", "p", "ut_wall"):
                 add_responses(getattr(self, key), dvx, rx[key], dvy, ry[key])
-        self.ur[0] = body.vx * self._cos_c + body.vy * self._sin_c
+        self.ur[0] = rigid_velocity(body.vx, body.vy, *self._trig)[0]
         self.previous_viscous = self.previous_viscous + dvx * rx["viscous"] + dvy * ry["viscous"]
         self.assumed_wall_velocity = np.array([body.vx, body.vy])
 
@@ -250,18 +264,6 @@ class NavierStokes(FluidModelBase):
                 "perturbation": self.perturbation}
 
     # ------------------------------------------------------------------ the step
-    def _outer_boundary(self, dt: float):
-        """Free stream upstream; convective outflow downstream, flux-corrected."""
-        mesh, u = self.mesh, self.freestream
-        uc_c = np.maximum(u * self._cos_c, 0.0)
-        uc_f = np.maximum(u * self._cos_f, 0.0)
-        ur_b = self.ur[-1] - dt * uc_c * (self.ur[-1] - self.ur[-2]) / mesh.dr[-1]
-        ut_b = self.ut_outer - dt * uc_f * (self.ut_outer - self.ut[-1]) / mesh.delta[-1]
-        inflow_c, inflow_f = self._cos_c <= 0.0, self._cos_f <= 0.0
-        ur_b[inflow_c] = u * self._cos_c[inflow_c]
-        ut_b[inflow_f] = -u * self._sin_f[inflow_f]
-        return ur_b, ut_b
-
     def step_with_boundary(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut,
                            source=None) -> float:
         """Advance by dt with the boundary values at t + dt given; returns the step's CFL.
@@ -275,21 +277,22 @@ class NavierStokes(FluidModelBase):
         solutions of tests/test_mms.py use it). None adds nothing.
         Runs on self.threads threads (numba's), restored afterwards.
         """
+        wall_ur, wall_ut, outer_ut = (np.array(v, dtype=float)
+                                      for v in (wall_ur, wall_ut, outer_ut))
+        outer_ur = np.array(outer_ur, dtype=float)
+        flux_balance(outer_ur, wall_ur, *self._flux_constants)
         with kernel_threads(self.threads):
-            return self._step(dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut, source)
+            return self._step(dt, rigid_velocity(vx, vy, *self._trig), wall_ur, wall_ut,
+                              outer_ur, outer_ut, source)
 
-    def _step(self, dt, vx, vy, wall_ur, wall_ut, outer_ur, outer_ut, source) -> float:
-        mesh = self.mesh
-        mesh_velocity = (vx * self._cos_c + vy * self._sin_c, -vx * self._sin_c + vy * self._cos_c,
-                         -vx * self._sin_f + vy * self._cos_f)
+    def _step(self, dt, mesh_velocity, wall_ur, wall_ut, outer_ur, outer_ut, source) -> float:
+        """The step with its boundary values (outer_ur flux-balanced); wall_ut and outer_ut
+        become the model's (the caller's copies)."""
         c1, c2 = 1.0, 0.0  # first step: forward Euler
         if self.dt_prev > 0.0:  # variable-step Adams-Bashforth 2
             c2 = 0.5 * dt / self.dt_prev
             c1 = 1.0 + c2
         solve_r, solve_t = self._implicit_solvers(dt)
-        wall_ur, wall_ut, outer_ut = (np.asarray(v, dtype=float)
-                                      for v in (wall_ur, wall_ut, outer_ut))
-        outer_ur = _flux_balanced(outer_ur, wall_ur, mesh, self._outflow)
         out = (np.empty_like(self.ur), np.empty_like(self.ut), np.empty_like(self.ur),
                np.empty_like(self.ut), np.empty_like(self.p))
         rate = projection_step(
@@ -303,7 +306,7 @@ class NavierStokes(FluidModelBase):
             _NO_SOURCE if source is None else tuple(np.asarray(s, dtype=float) for s in source),
             self._work_space(), out)
         self.hr_prev, self.ht_prev, self.ur, self.ut, self.p = out
-        self.ut_wall, self.ut_outer = wall_ut.copy(), outer_ut.copy()
+        self.ut_wall, self.ut_outer = wall_ut, outer_ut
         self.dt_prev = dt
         self.step_count += 1
         self.last_dt = dt
@@ -329,11 +332,15 @@ class NavierStokes(FluidModelBase):
 
     # ------------------------------------------------------------------ forces
     def force_parts(self, vx: float, vy: float):
-        """(fx, fy, fx_viscous, fy_viscous): total force and its viscous part."""
+        """(fx, fy, fx_viscous, fy_viscous): total force and its viscous part, with the
+        wall moving at (vx, vy)."""
+        return self._force_parts(rigid_velocity(vx, vy, *self._trig)[2])
+
+    def _force_parts(self, vt_f):
+        """force_parts with the wall's u_theta (at theta_f) given."""
         mesh = self.mesh
-        vt_f = -vx * self._sin_f + vy * self._cos_f
-        px, py, sx, sy = wall_force(self.p, self.ut, vt_f, mesh.r_c, mesh.r_f[0], mesh.theta_c,
-                                    mesh.theta_f, mesh.dtheta, self.nu)
+        px, py, sx, sy = wall_force_tabulated(self.p, self.ut, vt_f, mesh.r_c, mesh.r_f[0],
+                                              self._force_trig, mesh.dtheta, self.nu)
         return px + sx, py + sy, sx, sy
 
     def _unit_responses(self, dt: float) -> tuple[dict, dict]:
@@ -359,13 +366,3 @@ class NavierStokes(FluidModelBase):
 
 
 _NO_SOURCE = (np.zeros((0, 0)), np.zeros((0, 0)))  # the source arrays' type where none is given
-
-
-def _flux_balanced(outer_ur, wall_ur, mesh, out):
-    """Shift the outflow normal velocities (where `out`) so that the net volume flux is
-    zero."""
-    outer_ur = np.array(outer_ur, dtype=float)
-    net = mesh.r_f[-1] * outer_ur.sum() - mesh.r_f[0] * np.sum(wall_ur)
-    if out.any() and abs(net) > 0.0:
-        outer_ur[out] -= net / (mesh.r_f[-1] * out.sum())
-    return outer_ur
