@@ -80,9 +80,8 @@ def _kernel_calls(args):
     rhs_r, rhs_t, new_r, new_t = (np.empty((m, n)) for m in (nr - 1, nr, nr - 1, nr))
     div, phi = np.empty((nr, n)), np.empty((nr, n))
     return {
-        "max_cfl_rate": lambda: conv.max_cfl_rate(ur, ut, mv[0], mv[1], dr, r_c, dth),
-        "pad_theta (periodic copies)": lambda: (conv.pad_theta_into(ur, work[0]),
-                                                conv.pad_theta_into(ut, work[1])),
+        "padded_with_cfl_rate (CFL maximum + periodic copies)": lambda: (
+            conv.padded_with_cfl_rate(ur, ut, mv[0], mv[1], dr, r_c, dth, work[0], work[1])),
         "momentum_terms (explicit convection + viscous coupling)": lambda: conv.momentum_terms(
             padded, boundary[:2], velocity, geometry, nu, quick, hr, ht),
         "predictor_rhs_ur": lambda: pred.predictor_rhs_ur(
@@ -104,7 +103,7 @@ def _bytes_moved(name: str, args) -> int:
     fields, boundary, mv, geometry, laps, solvers = args[:6]
     ur, ut, p, hr_prev, ht_prev = fields
     field = ut.nbytes
-    table = {"max_cfl_rate": 2 * field, "pad_theta (periodic copies)": 4 * field,
+    table = {"padded_with_cfl_rate (CFL maximum + periodic copies)": 4 * field,
              "momentum_terms (explicit convection + viscous coupling)": 4 * field,
              "predictor_rhs_ur": 5 * field, "predictor_rhs_ut": 5 * field,
              "viscous solves (solve_two: u_r, u_theta)": 4 * field + _nbytes(*solvers[:6]),

@@ -124,15 +124,21 @@ class Simulation(Continuation):
         x, y, vx, vy = self.q
         return BodyMotion(x, y, vx, vy, self.values.ax, self.values.ay)
 
-    def _row(self) -> dict:
-        v, f = self.values, self.forces
+    def _row(self, end: tuple | None = None) -> dict:
+        """The recorded row of a step's end (`_end()`; default: the current one)."""
+        t, q, v, f, _ = self._end() if end is None else end
         return {
-            "t": self.t, "x": self.q[0], "y": self.q[1], "vx": self.q[2], "vy": self.q[3],
+            "t": t, "x": q[0], "y": q[1], "vx": q[2], "vy": q[3],
             "ax": v.ax, "ay": v.ay, "fx": f.fx, "fy": f.fy,
             "cd": f.fx / FORCE_SCALE, "cl": f.fy / FORCE_SCALE,
             "u": v.u, "delta": v.delta, "delta_hat": v.delta_hat,
-            "controllability_det": self.controllability_det(self.t),
+            "controllability_det": self.controllability_det(t),
         }  # fmt: skip
+
+    def _end(self) -> tuple:
+        """What a sample needs of the current step's end: (t, q, values, forces, z). A step
+        replaces these objects and never changes them in place, so the tuple keeps them."""
+        return self.t, self.q, self.values, self.forces, self.z
 
     def samples_through(self, t: float) -> int:
         """How many samples a run holds once it has reached t (t = 0 is the first)."""
@@ -185,15 +191,15 @@ class Simulation(Continuation):
         m_a = raw.added_mass
         a_x = assumed.ax if raw.assumed_ax is None else raw.assumed_ax
         a_y = assumed.ay if raw.assumed_ay is None else raw.assumed_ay
-        g_new = np.array([raw.fx + m_a * a_x, raw.fy + m_a * a_y])
+        gx, gy = raw.fx + m_a * a_x, raw.fy + m_a * a_y
         if self.history_prev is None:  # first step of an impulsive start: no history, hold it
-            slope = np.zeros(2)
+            sx = sy = 0.0
         else:  # the last value lies one step before this one
-            slope = g_new - self.history_prev
-        self.history_prev = g_new
-        g0 = g_new - raw.time * slope
-        g1 = g_new + (1.0 - raw.time) * slope
-        return LinearForce(g0[0], g0[1], g1[0], g1[1], added_mass=m_a)
+            sx, sy = gx - self.history_prev[0], gy - self.history_prev[1]
+        self.history_prev = np.array([gx, gy])
+        before, after = raw.time, 1.0 - raw.time
+        return LinearForce(gx - before * sx, gy - before * sy, gx + after * sx, gy + after * sy,
+                           added_mass=m_a)
 
     def _initial_acceleration(self) -> None:
         """Consistent a(0) and F(0) where the model knows its force at t = 0 (the wake
@@ -220,10 +226,11 @@ class Simulation(Continuation):
 
     # ------------------------------------------------------------------ the loop
 
-    def _point(self) -> tuple[dict, dict]:
-        """The recorded row and controller states at the end of the current step."""
-        states = self.controller.recorded(self.z) if self.recorded else {}
-        return self._row(), {k: np.array(v) for k, v in states.items()}
+    def _point(self, end: tuple | None = None) -> tuple[dict, dict]:
+        """The recorded row and controller states of a step's end (default: the current)."""
+        end = self._end() if end is None else end
+        states = self.controller.recorded(end[4]) if self.recorded else {}
+        return self._row(end), {k: np.array(v) for k, v in states.items()}
 
     def _emit(self, row: dict, states: dict, writer) -> None:
         self.sampler.rows.append(tuple(row[n] for n in self.sampler.names))
@@ -236,13 +243,18 @@ class Simulation(Continuation):
         """A sample of the current state (t = 0)."""
         self._emit(*self._point(), writer)
 
-    def _record_step(self, before: tuple[dict, dict], writer) -> tuple[dict, dict]:
+    def _record_step(self, start: tuple, writer) -> tuple:
         """The samples t_k = k sample_every that the step just taken completes, interpolated
-        between its two ends; returns the step's end point (the next step's start)."""
-        after = self._point()
-        t0, t1 = before[0]["t"], after[0]["t"]
-        for k in sampling.due(len(self.sampler.rows), self.sample_every, t1, self.dt,
-                              self.scenario.time.end):  # fmt: skip
+        between its two ends (`start`, the `_end()` before the step, and now); returns the
+        step's end (the next step's start). Rows are built only for a step with samples."""
+        end = self._end()
+        due = sampling.due(len(self.sampler.rows), self.sample_every, end[0], self.dt,
+                           self.scenario.time.end)  # fmt: skip
+        if not due:
+            return end
+        before, after = self._point(start), self._point(end)
+        t0, t1 = start[0], end[0]
+        for k in due:
             t_k = k * self.sample_every
             s = (t_k - t0) / (t1 - t0)
             row = sampling.interpolate(before[0], after[0], s, self.dt)
@@ -251,7 +263,7 @@ class Simulation(Continuation):
                 q, row["ax"], row["ay"] = self.motion.state(t_k)
                 row["x"], row["y"], row["vx"], row["vy"] = q
             self._emit(row, sampling.interpolate_states(before[1], after[1], s), writer)
-        return after
+        return end
 
     def run(
         self,
@@ -267,7 +279,7 @@ class Simulation(Continuation):
             self.record(writer)
             self._snapshot(writer)
         start = _time.perf_counter()
-        point = self._point()
+        point = self._end()
         try:
             while self.step_index < n_end:
                 self.step()

@@ -275,28 +275,59 @@ def _angular_row_interior(padded, velocity, geometry, nu, ht, j):
 # in parallel (prange; the thread count is NavierStokes `threads`).
 
 
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", inline="always")
+def _cfl_row_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, j):
+    """Row j's max of |w_r|/dr + |w_th|/(r dth) (max_cfl_rate)."""
+    n = ut.shape[1]
+    a, b = 1.0 / dr[j], 1.0 / (r_c[j] * dth)
+    worst = 0.0
+    for i in range(n - 1):
+        wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
+        wt = 0.5 * (ut[j, i] + ut[j, i + 1]) - vt_c[i]
+        worst = max(worst, abs(wr) * a + abs(wt) * b)
+    wr = 0.5 * (ur[j, n - 1] + ur[j + 1, n - 1]) - vr_c[n - 1]
+    wt = 0.5 * (ut[j, n - 1] + ut[j, 0]) - vt_c[n - 1]
+    return max(worst, abs(wr) * a + abs(wt) * b)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy")
+def _max_of_rows(row_worst):
+    """The rows' maxima, in order (a max is exact: no thread count changes it)."""
+    worst = 0.0
+    for j in range(row_worst.size):
+        worst = max(worst, row_worst[j])
+    return worst
+
+
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
     """max over cells of |w_r|/dr + |w_th|/(r dth): the CFL number per unit time step.
 
     Each row's maximum is taken apart (rows in parallel), then the rows' in order: a max
     is exact, so the result does not depend on the thread count."""
-    nr, n = ut.shape
+    nr = ut.shape[0]
     row_worst = np.zeros(nr)
     for j in prange(nr):
-        a, b = 1.0 / dr[j], 1.0 / (r_c[j] * dth)
-        worst = 0.0
-        for i in range(n - 1):
-            wr = 0.5 * (ur[j, i] + ur[j + 1, i]) - vr_c[i]
-            wt = 0.5 * (ut[j, i] + ut[j, i + 1]) - vt_c[i]
-            worst = max(worst, abs(wr) * a + abs(wt) * b)
-        wr = 0.5 * (ur[j, n - 1] + ur[j + 1, n - 1]) - vr_c[n - 1]
-        wt = 0.5 * (ut[j, n - 1] + ut[j, 0]) - vt_c[n - 1]
-        row_worst[j] = max(worst, abs(wr) * a + abs(wt) * b)
-    worst = 0.0
-    for j in range(nr):
-        worst = max(worst, row_worst[j])
-    return worst
+        row_worst[j] = _cfl_row_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, j)
+    return _max_of_rows(row_worst)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
+def padded_with_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, pad_ur, pad_ut):
+    """max_cfl_rate, and pad_theta_into(ur, pad_ur), pad_theta_into(ut, pad_ut), in one
+    pass over the rows (the step reads ur and ut once for the three)."""
+    nr, n = ut.shape
+    row_worst = np.zeros(nr)
+    for j in prange(nr + 1):
+        pad_ur[j, 2:n + 2] = ur[j]
+        pad_ur[j, :2] = ur[j, n - 2:]
+        pad_ur[j, n + 2:] = ur[j, :2]
+        if j < nr:
+            pad_ut[j, 2:n + 2] = ut[j]
+            pad_ut[j, :2] = ut[j, n - 2:]
+            pad_ut[j, n + 2:] = ut[j, :2]
+            row_worst[j] = _cfl_row_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, j)
+    return _max_of_rows(row_worst)
 
 
 @njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)

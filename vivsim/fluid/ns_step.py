@@ -18,10 +18,9 @@ from numba import njit
 from .ns_convection import (
     add_into,
     divergence,
-    max_cfl_rate,
     momentum_terms,
     pad_theta_1d,
-    pad_theta_into,
+    padded_with_cfl_rate,
     project,
 )
 from .ns_predictor import predictor_rhs_ur, predictor_rhs_ut
@@ -50,10 +49,10 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
     hr, ht, ur_new, ut_new, p_new = out
     pad_ur, pad_ut, rhs_r, rhs_t, div, phi, hat_r, hat_t, hat_p = work
     nr, n = ut.shape
-    rate = max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth)
+    rate = padded_with_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, pad_ur, pad_ut)
     hr[0] = 0.0  # the boundary rows of hr, which no term reaches: kept at 0
     hr[nr] = 0.0
-    momentum_terms((pad_theta_into(ur, pad_ur), pad_theta_into(ut, pad_ut)),
+    momentum_terms((pad_ur, pad_ut),
                    (ut_wall, ut_outer),
                    (pad_theta_1d(vr_c), pad_theta_1d(vt_c), pad_theta_1d(vt_f)), geometry,
                    nu, quick, hr, ht)
