@@ -108,7 +108,7 @@ def main(argv=None) -> None:
         run(threads + ["--pair"], 1800),
     ]
     fair = [py, "benchmarks/openfoam/fair.py"] + (["--of-ends", "0.5,1", "--vivsim-ends",
-                                                   "2,4"] if args.quick else [])
+                                                   "2,4", "--repeats", "1"] if args.quick else [])
     parts += [
         "\n## Side by side with OpenFOAM, developed flow, same cores (the fair way)\n",
         f"`{' '.join(fair[1:])}` (also written to `benchmarks/openfoam/FAIR.md`)\n\n",

@@ -1,7 +1,7 @@
 """The side-by-side the fair way (issue 13): developed flow, both pinned to the same cores.
 
     python benchmarks/openfoam/fair.py [--core 0] [--of-ends 1,4] [--vivsim-ends 10,30]
-        [--two-cores 0,1] [--out benchmarks/openfoam/FAIR.md]
+        [--two-cores 0,1] [--repeats 3] [--out benchmarks/openfoam/FAIR.md]
 
 The fixed cylinder at Re 150 on this machine. Each code is run twice from rest, for two
 lengths, pinned to the same core set (`taskset -c`, each run a fresh process): one core
@@ -16,6 +16,12 @@ code's values against Qu et al. (2013) from vivsim/data/reference.yaml: vivsim's
 the report's default-grid run (results/runs/fixed-re150.h5), OpenFOAM's from its
 reference case's 200 s run (reference.yaml `openfoam.re150`, measured on this machine
 kind).
+
+The host's speed drifts by tens of per cent within minutes, and drift only ever adds
+time, so the measurement is repeated `--repeats` times per core set, vivsim's pair of
+runs and OpenFOAM's taking turns: the ratio of the two codes' best rounds is the
+headline (each code's least-disturbed cost, as timeit takes a minimum), and the median
+of the rounds' own ratios is given beside it.
 """
 
 from __future__ import annotations
@@ -25,6 +31,7 @@ import json
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -95,6 +102,12 @@ def _child(end: float, threads: int) -> None:
     print(json.dumps([time.perf_counter() - t0, sim.dt, sim.fluid.threads]))
 
 
+def _cost(values: list[float], digits: int) -> str:
+    """The best of a code's rounds, the median in brackets where there are several."""
+    best = f"{min(values):.{digits}f}"
+    return best if len(values) == 1 else f"{best} ({statistics.median(values):.{digits}f})"
+
+
 def accuracy() -> dict:
     from vivsim.io import Result
     from vivsim.reference import load_reference
@@ -115,6 +128,7 @@ def main(argv=None) -> int:
     ap.add_argument("--of-ends", default="1,4")
     ap.add_argument("--vivsim-ends", default="10,30")
     ap.add_argument("--two-cores", default="0,1", help="the 2-core set ('' to skip)")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds per core set (>= 1)")
     ap.add_argument("--out", type=Path, default=HERE / "FAIR.md")
     ap.add_argument("--child", nargs=2, metavar=("END", "THREADS"), help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
@@ -133,10 +147,13 @@ def main(argv=None) -> int:
     rows = []
     vivsim_wall(1.0, core_sets[0])  # compile the kernels into Numba's cache untimed
     for cores in core_sets:
-        (v0, dt), (v1, _) = (vivsim_wall(e, cores) for e in v_ends)
-        o0, o1 = (openfoam_wall(e, cores) for e in o_ends)
-        rows.append((cores, dt, (v1 - v0) / (v_ends[1] - v_ends[0]),
-                     (o1 - o0) / (o_ends[1] - o_ends[0])))
+        v_costs, o_costs = [], []
+        for _ in range(max(1, args.repeats)):  # the two codes take turns
+            (v0, dt), (v1, _) = (vivsim_wall(e, cores) for e in v_ends)
+            o0, o1 = (openfoam_wall(e, cores) for e in o_ends)
+            v_costs.append((v1 - v0) / (v_ends[1] - v_ends[0]))
+            o_costs.append((o1 - o0) / (o_ends[1] - o_ends[0]))
+        rows.append((cores, dt, v_costs, o_costs))
     acc = accuracy()
 
     def cells(code):
@@ -158,18 +175,24 @@ def main(argv=None) -> int:
         "the middle of Qu et al. (2013)'s bands "
         f"(C_D {lit['cd_mean']:.4g}, C_L amplitude {lit['cl_amplitude']:.4g}, St "
         f"{lit['strouhal']:.4g}).", "",
+        f"Each cost is the best of {max(1, args.repeats)} rounds (the median in brackets); "
+        "the rounds alternate the two codes.", "",
         "| cores | code | cells | dt (s) | wall s per simulated s | mean C_D | C_L amplitude "
         "| St |",
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
         *(line for cores, dt, v, o in rows for line in (
             f"| {len(cores)} | vivsim (default grid, {len(cores)} thread"
-            f"{'s' if len(cores) > 1 else ''}) | 45,056 | {dt:.4g} | {v:.3f} | {cells('vivsim')} |",
+            f"{'s' if len(cores) > 1 else ''}) | 45,056 | {dt:.4g} | {_cost(v, 3)} | "
+            f"{cells('vivsim')} |",
             f"| {len(cores)} | OpenFOAM pimpleFoam v1912 ({len(cores)} rank"
-            f"{'s' if len(cores) > 1 else ''}) | 43,800 | 0.008 | {o:.2f} | "
+            f"{'s' if len(cores) > 1 else ''}) | 43,800 | 0.008 | {_cost(o, 2)} | "
             f"{cells('openfoam')} |")),
         "",
-        *(f"Ratio on {len(cores)} core{'s' if len(cores) > 1 else ''}: **{o / v:.1f}x** "
-          "(OpenFOAM / vivsim wall time per simulated second)." for cores, _, v, o in rows),
+        *(f"Ratio on {len(cores)} core{'s' if len(cores) > 1 else ''}: **{min(o) / min(v):.1f}x** "
+          "(OpenFOAM / vivsim wall time per simulated second, best rounds); the rounds' "
+          f"ratios {', '.join(f'{a / b:.1f}' for a, b in zip(o, v))}x, median "
+          f"{statistics.median(a / b for a, b in zip(o, v)):.1f}x."
+          for cores, _, v, o in rows),
         f"Measured {time.strftime('%Y-%m-%d %H:%M')} on {os.cpu_count()} cores.",
     ])
     args.out.write_text(text + "\n", encoding="utf-8")
