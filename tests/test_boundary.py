@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.fluid.forces import wall_force, wall_force_tabulated
+from vivsim.fluid.forces import trig_table, wall_force, wall_force_tabulated
 from vivsim.fluid.grid import PolarGrid
 from vivsim.fluid.navier_stokes import NavierStokes
 from vivsim.fluid.ns_boundary import (
@@ -20,7 +20,6 @@ from vivsim.fluid.ns_boundary import (
     pairwise_sum,
     rigid_velocity,
     step_boundary,
-    trig_table,
 )
 
 

@@ -40,18 +40,25 @@ def wall_force(p, ut, vt_f, r_c, r_wall, theta_c, theta_f, dth, mu):
     Pressure acts along -e_r on the body (n = e_r points into the fluid); the shear stress
     along +e_theta = (-sin, cos).
     """
-    n = theta_c.size
-    trig = (np.empty(n), np.empty(n), np.empty(n), np.empty(n))
-    for i in range(n):
-        trig[0][i], trig[1][i] = math.cos(theta_c[i]), math.sin(theta_c[i])
-        trig[2][i], trig[3][i] = math.cos(theta_f[i]), math.sin(theta_f[i])
+    trig = trig_table(theta_c) + trig_table(theta_f)
     return wall_force_tabulated(p, ut, vt_f, r_c, r_wall, trig, dth, mu)
+
+
+@njit(cache=True)
+def trig_table(theta):
+    """(cos theta, sin theta) by math.cos/math.sin (numpy's SIMD versions may differ in
+    the last bit), the tables of wall_force_tabulated."""
+    c, s = np.empty_like(theta), np.empty_like(theta)
+    for i in range(theta.size):
+        c[i] = math.cos(theta[i])
+        s[i] = math.sin(theta[i])
+    return c, s
 
 
 @njit(cache=True)
 def wall_force_tabulated(p, ut, vt_f, r_c, r_wall, trig, dth, mu):
     """wall_force with trig = (cos theta_c, sin theta_c, cos theta_f, sin theta_f) given
-    (made by math.cos/math.sin, as wall_force makes them: the same bits)."""
+    (trig_table's, as wall_force makes them: the same bits)."""
     cos_c, sin_c, cos_f, sin_f = trig
     px = py = vx = vy = 0.0
     for i in range(cos_c.size):

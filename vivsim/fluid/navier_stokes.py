@@ -41,13 +41,12 @@ import numpy as np
 
 from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion, FluidForces, FluidModelBase
-from vivsim.fluid.forces import wall_force_tabulated
+from vivsim.fluid.forces import trig_table, wall_force_tabulated
 from vivsim.fluid.grid import PolarGrid
 from vivsim.fluid.ns_boundary import (
     flux_balance,
     rigid_velocity,
     step_boundary,
-    trig_table,
 )
 from vivsim.fluid.ns_convection import max_cfl_rate, vorticity_centres
 from vivsim.fluid.ns_parameters import (  # noqa: F401 - DEFAULT_GRID, MIN_GRID re-exported

@@ -4,27 +4,13 @@ Each is a few operations on one row of n_theta values. As numpy expressions they
 ~20 calls of 1-15 us a step (~0.1 ms, 5-8 % of the default-grid step, serial on any
 thread count); `step_boundary` makes them all in one call, with numpy's expressions in
 numpy's order, so the same bits: the flux balance's sums are numpy's pairwise summation
-(`pairwise_sum`), and the trigonometric tables are made by the same math.cos/math.sin
-that the force integral used inline.
+(`pairwise_sum`).
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
-
-
-@njit(cache=True)
-def trig_table(theta):
-    """(cos theta, sin theta) by math.cos/math.sin (numpy's SIMD versions may differ in
-    the last bit)."""
-    c, s = np.empty_like(theta), np.empty_like(theta)
-    for i in range(theta.size):
-        c[i] = math.cos(theta[i])
-        s[i] = math.sin(theta[i])
-    return c, s
 
 
 @njit(cache=True)

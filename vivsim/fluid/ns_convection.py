@@ -53,12 +53,18 @@ def pad_theta(a):
 @njit(cache=True, parallel=True)
 def pad_theta_into(a, out):
     """out <- a (rows, n) with two periodic ghost columns on each side; returns out."""
-    m, n = a.shape
-    for j in prange(m):
-        out[j, 2:n + 2] = a[j]
-        out[j, :2] = a[j, n - 2:]
-        out[j, n + 2:] = a[j, :2]
+    for j in prange(a.shape[0]):
+        _pad_row(a, out, j)
     return out
+
+
+@njit(cache=True, inline="always")
+def _pad_row(a, out, j):
+    """Row j of pad_theta_into."""
+    n = a.shape[1]
+    out[j, 2:n + 2] = a[j]
+    out[j, :2] = a[j, n - 2:]
+    out[j, n + 2:] = a[j, :2]
 
 
 @njit(cache=True)
@@ -316,16 +322,12 @@ def max_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth):
 def padded_with_cfl_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, pad_ur, pad_ut):
     """max_cfl_rate, and pad_theta_into(ur, pad_ur), pad_theta_into(ut, pad_ut), in one
     pass over the rows (the step reads ur and ut once for the three)."""
-    nr, n = ut.shape
+    nr = ut.shape[0]
     row_worst = np.zeros(nr)
     for j in prange(nr + 1):
-        pad_ur[j, 2:n + 2] = ur[j]
-        pad_ur[j, :2] = ur[j, n - 2:]
-        pad_ur[j, n + 2:] = ur[j, :2]
+        _pad_row(ur, pad_ur, j)
         if j < nr:
-            pad_ut[j, 2:n + 2] = ut[j]
-            pad_ut[j, :2] = ut[j, n - 2:]
-            pad_ut[j, n + 2:] = ut[j, :2]
+            _pad_row(ut, pad_ut, j)
             row_worst[j] = _cfl_row_rate(ur, ut, vr_c, vt_c, dr, r_c, dth, j)
     return _max_of_rows(row_worst)
 
