@@ -7,9 +7,10 @@
   and the amplitude-matched coupling table (stage 2) meets its targets and interpolates;
 - the packaged calibration against the Navier-Stokes data it records: y_max/D within 10 %
   at its fitted Ur (the sweep, refined at the lock-in edges) and at the hold-out Ur (but
-  one between the model's and the solver's lock-in edge), band edges within 0.5 Ur;
+  one inside the 1/128-Ur bracket of a located jump, if any), band edges within 0.5 Ur;
 - `--refine`: midpoints where neighbours differ by more than the tolerance, round by
-  round, and the intervals it leaves unresolved;
+  round, and the intervals it leaves unresolved; then the jumps among them bisected down
+  to the edge spacing, a smooth steep rise left after one midpoint;
 - the command runs end to end on a coarse grid and never overwrites its output.
 """
 
@@ -24,17 +25,21 @@ import yaml
 from vivsim.calibration import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
+    EDGE_SPACING,
     Targets,
     band_check,
     coupling_table,
     evaluate,
     fit,
+    jump_candidates,
+    jump_half,
     leave_one_out,
     lock_in_band,
     model_response,
     refinement_points,
     unresolved_intervals,
 )
+from vivsim.calibration_runs import jumps
 from vivsim.cli import app
 from vivsim.errors import ScenarioError
 from vivsim.fluid.wake_calibration import read_calibration
@@ -166,6 +171,23 @@ def test_refinement_bisects_only_steep_neighbours():
     assert gaps[0][2] == pytest.approx(5.0) and unresolved_intervals(urs, y, 0.1, 0.25) == []
 
 
+def fake_solver(monkeypatch, response) -> list:
+    """calibration_runs.run_all replaced by y_max = response(Ur); returns the list of the
+    Ur it is asked to run."""
+    from vivsim import calibration_runs
+    from vivsim.sweep import PointResult
+
+    ran = []
+
+    def fake_run_all(loaded, runs_dir, jobs, reuse, progress=None):
+        urs = [item.scenario.structure.reduced_velocity for item in loaded]
+        ran.extend(urs)
+        return [PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in urs]
+
+    monkeypatch.setattr(calibration_runs, "run_all", fake_run_all)
+    return ran
+
+
 def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
     """`vivsim calibrate --refine`: rounds of midpoints until every neighbouring pair is
     within the tolerance or min_spacing apart; a hold-out it needs is fitted, not rerun."""
@@ -177,14 +199,7 @@ def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
     def response(ur):  # a lock-in edge: y_max rises sixfold around Ur 4.3
         return 0.1 + 0.5 / (1 + math.exp(-8 * (ur - 4.3)))
 
-    ran = []
-
-    def fake_run_all(loaded, runs_dir, jobs, reuse, progress=None):
-        urs = [item.scenario.structure.reduced_velocity for item in loaded]
-        ran.extend(urs)
-        return [PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in urs]
-
-    monkeypatch.setattr(calibration_runs, "run_all", fake_run_all)
+    ran = fake_solver(monkeypatch, response)
     fitted = {u: PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in (3.0, 5.0, 7.0)}
     held = {4.0: PointResult("p4", "", True, {"y_max": response(4.0)}),
             6.5: PointResult("p6.5", "", True, {"y_max": response(6.5)})}  # fmt: skip
@@ -199,17 +214,54 @@ def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
     assert min(np.diff(u)) >= 0.25 - 1e-9 and 4.25 in fitted and 6.0 not in fitted
 
 
+def test_jump_half_tells_a_jump_from_a_steep_rise():
+    """A jump leaves nearly all of the change in one half; an exponential rise, however
+    steep, splits it evenly; a flat interval holds no jump."""
+    assert jump_half((1.0, 1.5, 2.0), (0.40, 0.39, 0.20)) == (1.5, 2.0)
+    assert jump_half((1.0, 1.5, 2.0), (0.10, 0.40, 0.41)) == (1.0, 1.5)
+    assert jump_half((1.0, 1.5, 2.0), (0.10, 0.30, 0.90)) is None  # log-linear
+    assert jump_half((1.0, 1.5, 2.0), (0.5, 0.5, 0.5)) is None
+    assert jump_candidates([1.0, 1.1, 1.2, 1.3], [0.1, 0.12, 0.3, 0.31], 0.1) == [(1.1, 1.2)]
+    assert jump_candidates([1.0, 1.1, 1.2, 1.3], [0.1, 0.12, 0.3, 0.31], 0.05) == []
+
+
+def test_locate_jumps_bisects_a_jump_to_the_edge_spacing(monkeypatch, tmp_path):
+    """A response with a jump at Ur 7.83 and a smooth steep rise at Ur 3-3.5: the jump is
+    bracketed within the edge spacing, around the true edge, after log2(width/spacing)
+    rounds; the rise gets one midpoint and no more; a hold-out it needs is fitted."""
+    from vivsim import calibration_runs
+    from vivsim.examples import path_of
+    from vivsim.scenario import load
+    from vivsim.sweep import PointResult
+
+    def response(ur):  # log-linear rise to Ur 3.6, flat, then a drop by 70 % at Ur 7.83
+        return 0.05 * math.exp(4.0 * (min(ur, 3.6) - 3.0)) * (1.0 if ur < 7.83 else 0.3)
+
+    ran = fake_solver(monkeypatch, response)
+    grid = [3.0, 3.125, 3.25, 3.375, 3.5, 4.0, 5.0, 7.5, 7.75, 7.875, 8.0]  # refined
+    fitted = {u: PointResult(f"p{u}", "", True, {"y_max": response(u)}) for u in grid}
+    held = {7.8125: PointResult("h", "", True, {"y_max": response(7.8125)})}
+    added, jumps = calibration_runs.locate_jumps(
+        fitted, held, load(path_of("validation-sweep-base")), tmp_path, 0.125, 1 / 64)
+    assert held == {} and 7.8125 in fitted and 7.8125 not in ran
+    rise = [3.0625, 3.1875, 3.3125, 3.4375]  # 65 % a step: bisected once, then left
+    assert sorted(ran) == [*rise, 7.828125, 7.84375]  # 3 rounds at the jump
+    assert sorted(added) == [*rise, 7.8125, 7.828125, 7.84375]
+    assert len(jumps) == 1 and jumps[0][:2] == (7.828125, 7.84375)  # 1/64 wide, around 7.83
+    assert jumps[0][2] == pytest.approx(1 / 0.3 - 1)
+
+
 def test_packaged_calibration_meets_the_acceptance():
     """Issue 16 against the Navier-Stokes data the file records (m* = 2.56, Re 150, 2-DOF),
     recomputed here from the coefficients, not read back:
     - the fitted points, the report's sweep (Ur 3-9 step 0.5) and the points `--refine 0.1`
-      added where neighbouring y_max differed by more than 10 %: within 10 %; the coupling
-      table is solved there, so this checks that the table and the model agree;
+      added: within 10 %; the coupling table is solved there, so this checks that the
+      table and the model agree;
     - the lock-in band (from all points) within 0.5 Ur of the solver's;
-    - every hold-out point (run, never fitted) within 10 %, except one that lies between
-      the model's band edge and the solver's: there one is locked in and the other not,
-      so the amplitudes differ by the jump, and the band-edge assertion covers it (README,
-      'Calibrated wake oscillator', gives its error). At least 12 hold-outs are asserted."""
+    - every hold-out point (run, never fitted) within 10 %, but one inside a jump's
+      bracket (calibration_runs.locate_jumps: at most EDGE_SPACING wide), the only place
+      where the model's jump and the solver's can lie on either side of a point. At least
+      15 hold-outs are asserted, 3 of them within 0.1 Ur of the upper lock-in edge."""
     doc = read_calibration("paper-re150")
     targets = Targets.from_document(doc)
     coefficients = doc["coefficients"]
@@ -221,13 +273,17 @@ def test_packaged_calibration_meets_the_acceptance():
     y_ns = np.array([*targets.y_max, *hold["navier_stokes_y_max"]])
     order = np.argsort(urs)
     band = band_check(coefficients, targets, urs[order], y_ns[order])
-    edges = list(zip(band["model"], band["navier_stokes"]))
-    for model_edge, ns_edge in edges:
+    for model_edge, ns_edge in zip(band["model"], band["navier_stokes"]):
         assert abs(model_edge - ns_edge) <= BAND_TOLERANCE
+    located = jumps(doc)
+    assert located and all(b - a <= EDGE_SPACING + 1e-12 for a, b, _ in located)
     trusted = [(u, y) for u, y in zip(hold["ur"], hold["navier_stokes_y_max"])
-               if not any(min(e) < u < max(e) for e in edges)]  # fmt: skip
+               if not any(a < u < b for a, b, _ in located)]  # fmt: skip
+    assert len(hold["ur"]) - len(trusted) <= 1
     check = evaluate(coefficients, targets, [u for u, _ in trusted], [y for _, y in trusted])
-    assert len(trusted) >= 12 and check["max_abs_error"] <= AMPLITUDE_TOLERANCE, check["error"]
+    assert len(trusted) >= 15 and check["max_abs_error"] <= AMPLITUDE_TOLERANCE, check["error"]
+    edge = band["navier_stokes"][1]
+    assert sum(abs(u - edge) < 0.1 for u, _ in trusted) >= 3
 
 
 def test_packaged_calibration_keeps_the_fixed_cylinders_wake():
@@ -267,8 +323,11 @@ def test_calibrate_command_end_to_end(tmp_path, runner):
     assert again.exit_code == 2 and "exists" in again.output
     bad = runner.invoke(app, [*args, "--force", "--coupling", "spline"])
     assert bad.exit_code == 2 and "--coupling: 'spline' is not allowed" in bad.output
-    refined = runner.invoke(app, [*args, "--force", "--refine", "0", "--min-spacing", "0.5"])
+    refined = runner.invoke(app, [*args, "--force", "--refine", "0", "--min-spacing", "0.5",
+                                  "--edge-spacing", "0.5"])  # fmt: skip
     assert refined.exit_code == 0, refined.output  # tolerance 0: every interval, once
     doc = yaml.safe_load(out.read_text())
     assert doc["targets"]["ur"] == [4.0, 4.5, 5.0, 5.5, 6.0]
-    assert doc["provenance"]["refinement"]["added_ur"] == [4.5, 5.5]
+    refinement = doc["provenance"]["refinement"]
+    assert refinement["added_ur"] == [4.5, 5.5]  # the 0.5-wide intervals: no jump bisection
+    assert refinement["edge_spacing"] == 0.5 and refinement["jumps"] == []

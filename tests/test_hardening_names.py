@@ -71,6 +71,10 @@ def test_point_names_are_distinct_at_any_step():
     assert len(set(point_names("b", parse_range("3:3.0001:0.00001")))) == 11
     with pytest.raises(ScenarioError, match="--ur"):
         point_names("b", [3.0, 3.0])
+    # bisection points (calibrate --refine) named in separate calls never share a file
+    assert point_names("b", [7.84375]) + point_names("b", [7.8359375]) == [
+        "b-ur07.84375", "b-ur07.8359375"]
+    assert point_names("b", [7.8125]) == ["b-ur07.81"]  # four decimals: the older runs' names
     names = [p.scenario.name for p in sweep_points(load_text(WAKE_FREE), [3.0, 3.005])]
     assert names == ["wake-free-ur03.000", "wake-free-ur03.005"]
 

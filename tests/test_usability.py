@@ -10,6 +10,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -104,6 +105,17 @@ def test_progress_lines_of_runs_and_counts():
     first, last = out.getvalue().splitlines()
     assert first.startswith("sweep: 1/4 points done, elapsed") and "ETA" in first
     assert last.startswith("sweep: 4/4 points done")
+    out = io.StringIO()  # reused runs (skip) are no rate: no ETA until a run is made
+    count = CountLines("calibrate", "runs", 40, out, every=60.0)
+    count.skip(35)
+    count(35, 40)
+    time.sleep(0.3)
+    count(36, 40)
+    count.close()
+    reused, made = out.getvalue().splitlines()
+    assert "35/40 runs done" in reused and "ETA" not in reused
+    eta = re.search(r"ETA (\d+) s", made)  # 1 run made in >= 0.3 s, 4 to go: >= 1.2 s
+    assert eta and int(eta.group(1)) >= 1, made  # (the 36 counted as made: 0 s)
 
 
 def test_packaged_scenarios_are_the_repository_scenarios():

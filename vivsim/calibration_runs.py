@@ -60,6 +60,7 @@ def run_all(loaded: list, runs_dir: Path, jobs, reuse_any_revision: bool, progre
             results[i] = sw.PointResult(item.scenario.name, str(path), True, old, reused=True)
     reused = len(loaded) - len(todo)
     if progress:  # reused runs count as done, so the count is right from the start
+        getattr(progress, "skip", lambda count: None)(reused)
         progress(reused, len(loaded))
     step = (lambda d, n: progress(reused + d, reused + n)) if progress else None
     ran = []
@@ -164,14 +165,15 @@ def plot_calibration(doc: dict, path: Path) -> Path:
 
 def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=None,
               reuse_any_revision=False, force=False, starts=None, coupling="table",
-              refine=None, min_spacing=None, command="", progress=None, log=None
-              ) -> dict:  # fmt: skip
+              refine=None, min_spacing=None, edge_spacing=None, command="", progress=None,
+              log=None) -> dict:  # fmt: skip
     """Run (or reuse) the Navier-Stokes runs, refine the sweep where it is steep (`refine`,
-    a tolerance; `refine_sweep`), fit, write `out` and its figure; the doc."""
+    a tolerance; `refine_sweep`) and bisect the jumps it leaves (`locate_jumps`, to
+    `edge_spacing`), fit, write `out` and its figure; the doc."""
     import time
 
     from . import sweep as sw
-    from .calibration import MIN_SPACING, STARTS, document, fit
+    from .calibration import EDGE_SPACING, MIN_SPACING, STARTS, document, fit
 
     if out.exists() and not force:  # before hours of runs, not after
         raise ScenarioError(f"--out: {out} exists; nothing was run (--force replaces it)")
@@ -183,11 +185,15 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
     fixed_result = results[0]
     fitted = dict(zip(urs, results[1:1 + len(urs)]))
     held = dict(zip(holdout_urs, results[1 + len(urs):]))
-    added, min_spacing = [], min_spacing or MIN_SPACING
+    added, jumps, min_spacing = [], [], min_spacing or MIN_SPACING
+    edge_spacing = edge_spacing or EDGE_SPACING
     if refine is not None:
+        more = {"jobs": jobs, "reuse_any_revision": reuse_any_revision, "progress": progress}
         added = refine_sweep(fitted, held, base, runs_dir, refine, min_spacing,
-                             jobs=jobs, reuse_any_revision=reuse_any_revision,
-                             progress=progress, done=len(results))  # fmt: skip
+                             done=len(results), **more)  # fmt: skip
+        bisected, jumps = locate_jumps(fitted, held, base, runs_dir, min_spacing,
+                                       edge_spacing, done=len(results) + len(added), **more)
+        added += bisected
     urs = sorted(fitted)
     targets = targets_from(fixed_result, [fitted[u] for u in urs], base, urs)
     if log:
@@ -203,11 +209,28 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
     prov = provenance(command, time.perf_counter() - start)
     if refine is not None:
         prov["refinement"] = {"tolerance": refine, "min_spacing": min_spacing,
-                              "added_ur": added}  # fmt: skip
+                              "added_ur": added, "edge_spacing": edge_spacing,
+                              "jumps": [list(j) for j in jumps]}  # fmt: skip
     doc = document(coefficients, targets, holdout, prov)
     write_calibration(out, doc, force)
     plot_calibration(doc, out.with_suffix(".png"))
     return doc
+
+
+def _add_points(urs, fitted: dict, held: dict, base, runs_dir: Path, jobs, reuse_any_revision,
+                progress, done: int) -> int:  # fmt: skip
+    """Put the Navier-Stokes points `urs` into `fitted`: a hold-out one is moved (not
+    rerun), the others run (or reused) at once. Returns the runs counted done."""
+    from . import sweep as sw
+
+    for u in [u for u in urs if u in held]:
+        fitted[u] = held.pop(u)
+    todo = [u for u in urs if u not in fitted]
+    if todo:
+        step = (lambda d, n, off=done: progress(off + d, off + n)) if progress else None
+        ran = run_all(sw.sweep_points(base, todo), runs_dir, jobs, reuse_any_revision, step)
+        fitted.update(zip(todo, ran))
+    return done + len(todo)
 
 
 def refine_sweep(fitted: dict, held: dict, base, runs_dir: Path, tolerance: float,
@@ -217,7 +240,6 @@ def refine_sweep(fitted: dict, held: dict, base, runs_dir: Path, tolerance: floa
     (calibration.refinement_points), round by round, until none do or the spacing
     reaches `min_spacing`. `fitted` and `held` ({Ur: PointResult}) are updated in place;
     a hold-out Ur that refinement needs is fitted instead. Returns the Ur added."""
-    from . import sweep as sw
     from .calibration import refinement_points
 
     added = []
@@ -227,15 +249,42 @@ def refine_sweep(fitted: dict, held: dict, base, runs_dir: Path, tolerance: floa
                                 min_spacing)  # fmt: skip
         if not new:
             return added
-        for u in [u for u in new if u in held]:
-            fitted[u] = held.pop(u)
-        todo = [u for u in new if u not in fitted]
-        if todo:
-            step = (lambda d, n, off=done: progress(off + d, off + n)) if progress else None
-            ran = run_all(sw.sweep_points(base, todo), runs_dir, jobs, reuse_any_revision, step)
-            fitted.update(zip(todo, ran))
-            done += len(todo)
+        done = _add_points(new, fitted, held, base, runs_dir, jobs, reuse_any_revision,
+                           progress, done)  # fmt: skip
         added += new
+
+
+def locate_jumps(fitted: dict, held: dict, base, runs_dir: Path, min_spacing: float,
+                 edge_spacing: float, *, jobs=None, reuse_any_revision=False, progress=None,
+                 done: int = 0) -> tuple[list[float], list[tuple[float, float, float]]]:
+    """Bisect each interval that refinement left with a change over JUMP_CHANGE
+    (calibration.jump_candidates) while one half holds nearly all of it (jump_half), until
+    the jump's bracket is at most `edge_spacing` wide; all brackets' midpoints of a round
+    run at once. `fitted`/`held` are updated in place as in refine_sweep. Returns the Ur
+    added and the located jumps (Ur low, Ur high, relative change of y_max)."""
+    from .calibration import jump_candidates, jump_half
+
+    def y(u):
+        return fitted[u].summary["y_max"]
+
+    urs = sorted(fitted)
+    brackets = [(a, b) for a, b in jump_candidates(urs, [y(u) for u in urs], min_spacing)
+                if b - a > edge_spacing + 1e-12]  # already as narrow as asked: left as is
+    added, jumps = [], []
+    while brackets:
+        mids = [round(0.5 * (a + b), 12) for a, b in brackets]
+        done = _add_points(mids, fitted, held, base, runs_dir, jobs, reuse_any_revision,
+                           progress, done)  # fmt: skip
+        added += mids
+        halves = [jump_half((a, m, b), (y(a), y(m), y(b))) for (a, b), m in zip(brackets, mids)]
+        brackets = []
+        for half in filter(None, halves):
+            if half[1] - half[0] > edge_spacing + 1e-12:
+                brackets.append(half)
+            else:
+                change = math.exp(abs(math.log(y(half[1]) / y(half[0])))) - 1
+                jumps.append((*half, change))
+    return added, sorted(jumps)
 
 
 def check_coupling(coupling: str) -> None:
@@ -253,7 +302,8 @@ def fit_summary(doc: dict) -> str:
     cv = doc.get("leave_one_out")
     refined = doc["provenance"].get("refinement")
     return ((f"refined: Ur {', '.join(f'{u:g}' for u in refined['added_ur'])} added"
-             + _unresolved_text(doc) + "; " if refined and refined["added_ur"] else "")
+             + _unresolved_text(doc) + _jumps_text(doc) + "; "
+            if refined and refined["added_ur"] else "")
             + f"fit: max |error| of y_max {100 * f['max_abs_error']:.1f} % at the fitted Ur"
             + (f", {100 * h['max_abs_error']:.1f} % at the hold-out Ur" if h else "")
             + (f", {100 * cv['max_abs_error']:.1f} % left out one at a time" if cv else "")
@@ -278,3 +328,17 @@ def _unresolved_text(doc: dict) -> str:
     return (f" ({len(gaps)} intervals still change by more than the tolerance at the "
             f"minimum spacing: " + ", ".join(f"Ur {a:g}-{b:g} {100 * c:.0f} %" for a, b, c in gaps)
             + ")") if gaps else ""  # fmt: skip
+
+
+def jumps(doc: dict) -> list[tuple[float, float, float]]:
+    """The jumps in y_max that `--refine` bisected (calibration_runs.locate_jumps): (Ur
+    low, Ur high, relative change), each bracket at most the file's edge_spacing wide."""
+    refined = doc["provenance"].get("refinement") or {}
+    return [tuple(j) for j in refined.get("jumps") or []]
+
+
+def _jumps_text(doc: dict) -> str:
+    jumps_ = jumps(doc)
+    return (f"; jumps in y_max located to {doc['provenance']['refinement']['edge_spacing']:g} "
+            "Ur: " + ", ".join(f"Ur {a:g}-{b:g} {100 * c:.0f} %" for a, b, c in jumps_)
+            ) if jumps_ else ""  # fmt: skip

@@ -20,6 +20,7 @@ try:  # Ctrl-C while the libraries load: no traceback
 
     from . import __version__
     from .cli_common import (
+        EdgeSpacingOption,
         MinSpacingOption,
         OneLineErrors,
         RefineOption,
@@ -273,6 +274,7 @@ def calibrate(
                                  "each fitted Ur) or 'power' (powers of Ur only)"),  # fmt: skip
     refine: Optional[float] = RefineOption,
     min_spacing: Optional[float] = MinSpacingOption,
+    edge_spacing: Optional[float] = EdgeSpacingOption,
     jobs: Optional[int] = typer.Option(None, "--jobs", min=1, help="worker processes"),
     sets: Optional[list[str]] = SetOption,
     quiet: bool = typer.Option(False, "--quiet", "-q"),
@@ -296,7 +298,8 @@ def calibrate(
             doc = cr.calibrate(
                 fixed_s, base_s, urs, held, runs, out, jobs=jobs, starts=starts,
                 coupling=coupling, reuse_any_revision=reuse_any_revision, force=force, log=say,
-                refine=refine, min_spacing=min_spacing, command=" ".join(sys.argv), progress=bar,
+                refine=refine, min_spacing=min_spacing, edge_spacing=edge_spacing,
+                command=" ".join(sys.argv), progress=bar,
             )  # fmt: skip
         say(cr.fit_summary(doc))
         say(f"wrote {out} and {out.with_suffix('.png')}")

@@ -234,3 +234,7 @@ RefineOption = typer.Option(
 MinSpacingOption = typer.Option(
     None, "--min-spacing", min=1e-3,
     help="--refine stops at this Ur spacing (default: calibration.MIN_SPACING, 0.125)")  # fmt: skip
+EdgeSpacingOption = typer.Option(
+    None, "--edge-spacing", min=1e-4,
+    help="--refine then bisects the jumps in y_max it leaves (lock-in edges) to brackets "
+    "this narrow, in Ur (default: calibration.EDGE_SPACING, 1/128)")  # fmt: skip

@@ -93,13 +93,15 @@ class RunLines:
 
 
 class CountLines:
-    """`progress(done, total)` of a sweep or the report: a line at each completion and a
-    heartbeat every `every` seconds from a background thread while nothing completes."""
+    """`progress(done, total)` of a sweep, the report or calibrate: a line at each
+    completion and a heartbeat every `every` seconds from a background thread while
+    nothing completes; `skip(count)` as in count_progress."""
 
     def __init__(self, label: str, unit: str, total: int, stream, every: float):
         self.label, self.unit, self.stream, self.every = label, unit, stream, every
         self.done, self.total = 0, total
         self.start = time.perf_counter()
+        self.skipped = 0  # of done, those that took no work (reused runs): not in the rate
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._beat, daemon=True)
@@ -108,14 +110,20 @@ class CountLines:
     def line(self) -> str:
         elapsed = time.perf_counter() - self.start
         text = f"{self.label}: {self.done}/{self.total} {self.unit} done, elapsed {human(elapsed)}"
-        if 0 < self.done < self.total:
-            text += f", ETA {human(elapsed * (self.total - self.done) / self.done)}"
+        made = self.done - self.skipped
+        if made > 0 and self.done < self.total:
+            text += f", ETA {human(elapsed / made * (self.total - self.done))}"
         return text
 
     def _beat(self) -> None:
         while not self._stop.wait(self.every):
             with self._lock:
                 _say(self.stream, self.line())
+
+    def skip(self, count: int) -> None:
+        """`count` of the runs reported done took no work (reused): not in the ETA's rate."""
+        with self._lock:
+            self.skipped += int(count)
 
     def __call__(self, done: int, total: int) -> None:
         with self._lock:
@@ -146,7 +154,9 @@ def run_progress(label: str, total: float, quiet: bool = False, stream=None):
 
 @contextmanager
 def count_progress(label: str, unit: str, total: int, quiet: bool = False, stream=None):
-    """A progress callback `(done, total)` for many runs (sweep, report)."""
+    """A progress callback `(done, total)` for many runs (sweep, report, calibrate); its
+    `skip(count)` says that `count` of the runs to be reported took no work (reused), so
+    that the ETA's rate leaves them out."""
     stream = stream if stream is not None else sys.stderr
     if quiet:
         yield None
@@ -165,7 +175,24 @@ def count_progress(label: str, unit: str, total: int, quiet: bool = False, strea
     with Progress(label, BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
                   console=console) as bar:  # fmt: skip
         task = bar.add_task(label, total=total)
-        yield lambda done, n: bar.update(task, completed=done, total=n)
+        yield _RichCount(bar, task)
+
+
+class _RichCount:
+    """count_progress's callback on a terminal: a Rich bar whose ETA leaves out the runs
+    that took no work (`skip`; Rich's rate is reset after them)."""
+
+    def __init__(self, bar, task):
+        self.bar, self.task, self.skipped = bar, task, False
+
+    def skip(self, count: int) -> None:
+        self.skipped = self.skipped or count > 0
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.skipped:  # reused runs, done at once: the rate starts after them
+            self.bar.reset(self.task, total=total, completed=done)
+            self.skipped = False
+        self.bar.update(self.task, completed=done, total=total)
 
 
 @contextmanager

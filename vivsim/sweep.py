@@ -88,11 +88,21 @@ def _parse_one_range(part: str, spec: str, default_step: float, option: str) -> 
     return values
 
 
+def _ur_text(ur: float, decimals: int) -> str:
+    """Ur with `decimals` decimals, or, for a value with more than four (a bisection point
+    of `calibrate --refine`, such as 7.84375), all its own (up to ten), so that two such
+    points made in different calls never share a name (and so a file)."""
+    if round(ur, 4) != ur:
+        decimals = max(decimals, next((d for d in range(5, 11) if round(ur, d) == ur), 10))
+    return f"{ur:0{decimals + 3}.{decimals}f}"
+
+
 def point_names(base: str, urs: list[float]) -> list[str]:
     """One distinct name per reduced velocity: 'BASE-ur05.00', with more decimals only
-    when two points would otherwise share a name (and so a file)."""
+    when two points would otherwise share a name (and so a file), or for a value with
+    more than four (_ur_text)."""
     for decimals in range(2, 11):
-        names = [f"{base}-ur{ur:0{decimals + 3}.{decimals}f}" for ur in urs]
+        names = [f"{base}-ur{_ur_text(ur, decimals)}" for ur in urs]
         if len(set(names)) == len(names):
             return names
     names = [f"{base}-ur{ur!r}" for ur in urs]
@@ -245,6 +255,8 @@ def _execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | No
     def completed(index: int, result, done: int) -> None:
         results[index] = result
         if progress:
+            if getattr(result, "reused", False) and hasattr(progress, "skip"):
+                progress.skip(1)  # a completed file reused: no work, not in the ETA's rate
             progress(done, len(tasks))
 
     if scheduler:

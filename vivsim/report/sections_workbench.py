@@ -12,11 +12,12 @@ import numpy as np
 from ..calibration import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
+    JUMP_SHARE,
     Targets,
     band_check,
     model_response,
 )
-from ..calibration_runs import plot_calibration, unresolved
+from ..calibration_runs import jumps, plot_calibration, unresolved
 from ..fluid.wake_calibration import read_calibration
 from .context import Context
 from .tables import Table
@@ -79,13 +80,22 @@ def _caption(doc: dict, targets: Targets, urs, y_ns, y_cal, cv: dict, fitted: se
         refinement = (f"The sweep was refined (`--refine {refined['tolerance']:g}`) where "
                    f"neighbouring Navier-Stokes y_max differed by more than "
                    f"{100 * refined['tolerance']:g} %, down to {refined['min_spacing']:g} Ur "
-                   f"apart: Ur {', '.join(f'{u:g}' for u in sorted(refined['added_ur']))} "
+                   f"apart{', and closer at the jumps it left (below)' if jumps(doc) else ''}"
+                   ": Ur "
+                   f"{', '.join(f'{u:g}' for u in sorted(refined['added_ur']))} "
                    "were added to the fit. ")  # fmt: skip
         gaps = unresolved(doc)
         refinement += (f"At that spacing y_max still changes by more than "
                        f"{100 * refined['tolerance']:g} % in {len(gaps)} intervals ("
                        + ", ".join(f"Ur {a:g}-{b:g}: {100 * c:.0f} %" for a, b, c in gaps)
                        + "), where the model is least certain. ") if gaps else ""  # fmt: skip
+        located = jumps(doc)
+        refinement += (f"Jumps (one half of an interval holding at least {100 * JUMP_SHARE:g} % "
+                       f"of its change) were then bisected down to "
+                       f"{refined['edge_spacing']:g} Ur: "
+                       + ", ".join(f"Ur {a:g}-{b:g} ({100 * c:.0f} %)" for a, b, c in located)
+                       + "; only inside such a bracket can the model's jump and the solver's "
+                       "lie on different sides of a point. ") if located else ""  # fmt: skip
     cv_max = f"largest leave-one-out error {100 * cv['max_abs_error']:.1f} %" if table and \
         cv.get("max_abs_error") is not None else ""  # fmt: skip
     caption = (
