@@ -10,25 +10,27 @@ cache at once is a known source of crashes.
 Threads: a pool of W workers never oversubscribes the cores. A Navier-Stokes point whose
 `fluid.threads` is unset runs on `threads_per_worker(W, cores)` = max(1, cores // W)
 threads; one that sets it keeps it, with one warning if W x threads exceeds the cores.
-The thread count changes no result and is not in the scenario hash (reuse still works).
+When fewer points than workers are left, the running ones take the idle cores
+(vivsim.pool). The thread count changes no result and is not in the scenario hash
+(reuse still works).
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import math
 import os
 import time
 import traceback
 import warnings
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
 
 from .errors import OutputError, ScenarioError, VivsimError, one_line
+from .pool import execute
 from .scenario import LoadedScenario, load_text, with_overrides
 
 
@@ -173,9 +175,11 @@ def with_pool_threads(points: list[LoadedScenario], workers: int,
     return out
 
 
-def run_point(text: str, out: str) -> PointResult:
-    """Run one scenario (given as YAML text) to `out`; never raises for a failed run."""
-    from . import runner
+def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
+    """Run one scenario (given as YAML text) to `out`; never raises for a failed run.
+    follow_cores: its thread count is the pool's choice, so in a pool worker it follows
+    the cores the pool's other points leave free (vivsim.pool.FreeCores)."""
+    from . import pool, runner
 
     loaded = load_text(text)
     path = Path(out)
@@ -183,9 +187,17 @@ def run_point(text: str, out: str) -> PointResult:
     previous = runner.completed_summary(path, loaded)
     if previous is not None:
         return PointResult(loaded.scenario.name, out, True, previous, "", 0.0, reused=True)
+    fluid, share = None, contextlib.nullcontext()
     try:
+        if follow_cores and pool.POOL_CORES and loaded.scenario.fluid.model == "navier-stokes":
+            from .fluid import make_fluid_model
+
+            fluid = make_fluid_model(loaded.scenario)
+            share = pool.FreeCores(fluid, *pool.POOL_CORES)
         # a file here is a stale result of this point (other scenario or solver): replace it
-        _, summary, _ = runner.run(loaded, out=path, force=True)
+        with share:
+            _, summary, _ = runner.run(loaded, out=path, force=True, fluid=fluid,
+                                       progress=share if fluid is not None else None)
         clean = _clean(summary)
         return PointResult(loaded.scenario.name, out, True, clean, "", time.perf_counter() - start)
     except VivsimError as exc:
@@ -242,40 +254,7 @@ def run_forked(
     tasks = [(p.text, t, [(c.text, str(out_dir / f"{c.scenario.name}.h5")) for c in kids])
              for p, t, kids in groups]  # fmt: skip
     warm_numba_cache([p for p, _, _ in groups])
-    return _execute(run_group, tasks, jobs, None, progress)
-
-
-def _execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | None,
-             progress) -> list:  # fmt: skip
-    """function(*task) for every task, in this process (jobs = 1), on a process pool or on
-    a Dask cluster (`scheduler`); results in task order, `progress(done, total)` after each."""
-    results: list = [None] * len(tasks)
-    jobs = max(1, min(jobs or os.cpu_count() or 1, len(tasks) or 1))
-
-    def completed(index: int, result, done: int) -> None:
-        results[index] = result
-        if progress:
-            if getattr(result, "reused", False) and hasattr(progress, "skip"):
-                progress.skip(1)  # a completed file reused: no work, not in the ETA's rate
-            progress(done, len(tasks))
-
-    if scheduler:
-        from dask.distributed import Client
-        from dask.distributed import as_completed as dask_completed
-
-        with Client(scheduler) as client:
-            futures = {client.submit(function, *t, pure=False): i for i, t in enumerate(tasks)}
-            for done, fut in enumerate(dask_completed(futures), start=1):
-                completed(futures[fut], fut.result(), done)
-    elif jobs == 1:
-        for i, t in enumerate(tasks):
-            completed(i, function(*t), i + 1)
-    else:
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(function, *t): i for i, t in enumerate(tasks)}
-            for done, fut in enumerate(as_completed(futures), start=1):
-                completed(futures[fut], fut.result(), done)
-    return results
+    return execute(run_group, tasks, jobs, None, progress)
 
 
 def warm_numba_cache(points: list[LoadedScenario]) -> None:
@@ -299,15 +278,17 @@ def run_many(
 ) -> list[PointResult]:
     """Run every point; results in the order of `points`. `progress(done, total)` is called."""
     out_dir = prepare_out_dir(out_dir)
+    chosen = [p.scenario.fluid.threads is None for p in points]  # the pool sets these
     if not scheduler:  # a Dask worker's cores are the cluster's to share out
         points = with_pool_threads(points, pool_workers(jobs, len(points)))
-    tasks = [(p.text, str(out_dir / f"{p.scenario.name}.h5")) for p in points]
+    tasks = [(p.text, str(out_dir / f"{p.scenario.name}.h5"), follow)
+             for p, follow in zip(points, chosen)]  # fmt: skip
     paths = [t[1] for t in tasks]
     if len(set(paths)) != len(paths):
         dup = next(p for p in paths if paths.count(p) > 1)
         raise ScenarioError(f"two points would write the same file {dup}; give them distinct names")
     warm_numba_cache(points)
-    return _execute(run_point, tasks, jobs, scheduler, progress)
+    return execute(run_point, tasks, jobs, scheduler, progress)
 
 
 def prepare_out_dir(out_dir: Path) -> Path:
