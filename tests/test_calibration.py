@@ -9,8 +9,9 @@
   at its fitted Ur (the sweep, refined at the lock-in edges) and at the hold-out Ur (but
   one inside the 1/128-Ur bracket of a located jump, if any), band edges within 0.5 Ur;
 - `--refine`: midpoints where neighbours differ by more than the tolerance, round by
-  round, and the intervals it leaves unresolved; then the jumps among them bisected down
-  to the edge spacing, a smooth steep rise left after one midpoint;
+  round, and the intervals it leaves unresolved; then those changing by more than 30 %
+  bisected while a half still does: a jump down to the edge spacing, a smooth rise
+  after one or two midpoints;
 - the command runs end to end on a coarse grid and never overwrites its output.
 """
 
@@ -32,11 +33,11 @@ from vivsim.calibration import (
     evaluate,
     fit,
     jump_candidates,
-    jump_half,
     leave_one_out,
     lock_in_band,
     model_response,
     refinement_points,
+    steep_halves,
     unresolved_intervals,
 )
 from vivsim.calibration_runs import jumps
@@ -214,13 +215,13 @@ def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
     assert min(np.diff(u)) >= 0.25 - 1e-9 and 4.25 in fitted and 6.0 not in fitted
 
 
-def test_jump_half_tells_a_jump_from_a_steep_rise():
-    """A jump leaves nearly all of the change in one half; an exponential rise, however
-    steep, splits it evenly; a flat interval holds no jump."""
-    assert jump_half((1.0, 1.5, 2.0), (0.40, 0.39, 0.20)) == (1.5, 2.0)
-    assert jump_half((1.0, 1.5, 2.0), (0.10, 0.40, 0.41)) == (1.0, 1.5)
-    assert jump_half((1.0, 1.5, 2.0), (0.10, 0.30, 0.90)) is None  # log-linear
-    assert jump_half((1.0, 1.5, 2.0), (0.5, 0.5, 0.5)) is None
+def test_steep_halves_and_jump_candidates():
+    """The halves still changing by more than JUMP_CHANGE (either direction) are bisected
+    on: a jump keeps its change in one half, a log-linear rise halves it."""
+    assert steep_halves((1.0, 1.5, 2.0), (0.40, 0.39, 0.20)) == [(1.5, 2.0)]
+    assert steep_halves((1.0, 1.5, 2.0), (0.10, 0.40, 0.41)) == [(1.0, 1.5)]
+    assert steep_halves((1.0, 1.5, 2.0), (0.10, 0.15, 0.225)) == [(1.0, 1.5), (1.5, 2.0)]
+    assert steep_halves((1.0, 1.5, 2.0), (0.10, 0.12, 0.144)) == []  # 20 % a half: done
     assert jump_candidates([1.0, 1.1, 1.2, 1.3], [0.1, 0.12, 0.3, 0.31], 0.1) == [(1.1, 1.2)]
     assert jump_candidates([1.0, 1.1, 1.2, 1.3], [0.1, 0.12, 0.3, 0.31], 0.05) == []
 

@@ -62,12 +62,12 @@ BAND_TOLERANCE = 0.5
 #: `--refine`: the finest spacing (Ur) refinement may reach
 MIN_SPACING = 0.125
 #: `--refine`, then: an interval still changing by more than JUMP_CHANGE at MIN_SPACING may
-#: hold a jump (a lock-in edge, which no spacing resolves): its midpoint is run, and while
-#: one half carries at least JUMP_SHARE of the change (a smooth rise splits it about
-#: evenly, a jump leaves nearly all of it in one half) that half is bisected on, down to
-#: EDGE_SPACING. The model's own jump then lies within EDGE_SPACING of the solver's.
+#: hold a jump (a lock-in edge, which no spacing resolves). It is bisected, and so is each
+#: half that still changes by more than JUMP_CHANGE, down to EDGE_SPACING: halving a smooth
+#: rise about halves its change of log y_max, so it stops within a round or two, while a
+#: jump keeps its whole change in one half and ends bracketed EDGE_SPACING wide. The
+#: model's own jump then lies within EDGE_SPACING of the solver's.
 JUMP_CHANGE = 0.3
-JUMP_SHARE = 0.8
 EDGE_SPACING = 1 / 128
 
 
@@ -246,19 +246,11 @@ def jump_candidates(urs, y_max, min_spacing: float = MIN_SPACING
             if c > JUMP_CHANGE and (b - a) / 2 < min_spacing - 1e-9]  # fmt: skip
 
 
-def jump_half(urs, y_max) -> tuple[float, float] | None:
-    """Of an interval's ends and midpoint (Ur and y_max, three each, in order), the half
-    that holds a jump: the one carrying at least JUMP_SHARE of the change of log y_max;
-    None when the halves share it more evenly (a steep but smooth rise)."""
-    (a, m, b), (ya, ym, yb) = urs, y_max
-    left, right = abs(math.log(ym / ya)), abs(math.log(yb / ym))
-    if not math.isfinite(left + right) or left + right == 0.0:
-        return None
-    if left >= JUMP_SHARE * (left + right):
-        return float(a), float(m)
-    if right >= JUMP_SHARE * (left + right):
-        return float(m), float(b)
-    return None
+def steep_halves(urs, y_max) -> list[tuple[float, float]]:
+    """Of an interval's ends and midpoint (Ur and y_max, three each, in order), the halves
+    whose y_max still changes by more than JUMP_CHANGE (locate_jumps bisects them on)."""
+    u, change = _neighbour_changes(urs, y_max)
+    return [(float(a), float(b)) for a, b, c in zip(u, u[1:], change) if c > JUMP_CHANGE]
 
 
 def lock_in_band(urs, y_max) -> tuple[float, float]:

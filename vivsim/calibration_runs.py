@@ -258,11 +258,12 @@ def locate_jumps(fitted: dict, held: dict, base, runs_dir: Path, min_spacing: fl
                  edge_spacing: float, *, jobs=None, reuse_any_revision=False, progress=None,
                  done: int = 0) -> tuple[list[float], list[tuple[float, float, float]]]:
     """Bisect each interval that refinement left with a change over JUMP_CHANGE
-    (calibration.jump_candidates) while one half holds nearly all of it (jump_half), until
-    the jump's bracket is at most `edge_spacing` wide; all brackets' midpoints of a round
-    run at once. `fitted`/`held` are updated in place as in refine_sweep. Returns the Ur
-    added and the located jumps (Ur low, Ur high, relative change of y_max)."""
-    from .calibration import jump_candidates, jump_half
+    (calibration.jump_candidates), and each half still changing by more than that
+    (steep_halves), until the halves are at most `edge_spacing` wide; all brackets'
+    midpoints of a round run at once. `fitted`/`held` are updated in place as in
+    refine_sweep. Returns the Ur added and the jumps located: the brackets still changing
+    by more than JUMP_CHANGE at `edge_spacing` (Ur low, Ur high, relative change)."""
+    from .calibration import jump_candidates, steep_halves
 
     def y(u):
         return fitted[u].summary["y_max"]
@@ -276,14 +277,11 @@ def locate_jumps(fitted: dict, held: dict, base, runs_dir: Path, min_spacing: fl
         done = _add_points(mids, fitted, held, base, runs_dir, jobs, reuse_any_revision,
                            progress, done)  # fmt: skip
         added += mids
-        halves = [jump_half((a, m, b), (y(a), y(m), y(b))) for (a, b), m in zip(brackets, mids)]
-        brackets = []
-        for half in filter(None, halves):
-            if half[1] - half[0] > edge_spacing + 1e-12:
-                brackets.append(half)
-            else:
-                change = math.exp(abs(math.log(y(half[1]) / y(half[0])))) - 1
-                jumps.append((*half, change))
+        halves = [h for (a, b), m in zip(brackets, mids)
+                  for h in steep_halves((a, m, b), (y(a), y(m), y(b)))]  # fmt: skip
+        brackets = [h for h in halves if h[1] - h[0] > edge_spacing + 1e-12]
+        jumps += [(*h, math.exp(abs(math.log(y(h[1]) / y(h[0])))) - 1)
+                  for h in halves if h[1] - h[0] <= edge_spacing + 1e-12]  # fmt: skip
     return added, sorted(jumps)
 
 

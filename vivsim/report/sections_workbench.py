@@ -12,7 +12,7 @@ import numpy as np
 from ..calibration import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
-    JUMP_SHARE,
+    JUMP_CHANGE,
     Targets,
     band_check,
     model_response,
@@ -90,9 +90,9 @@ def _caption(doc: dict, targets: Targets, urs, y_ns, y_cal, cv: dict, fitted: se
                        + ", ".join(f"Ur {a:g}-{b:g}: {100 * c:.0f} %" for a, b, c in gaps)
                        + "), where the model is least certain. ") if gaps else ""  # fmt: skip
         located = jumps(doc)
-        refinement += (f"Jumps (one half of an interval holding at least {100 * JUMP_SHARE:g} % "
-                       f"of its change) were then bisected down to "
-                       f"{refined['edge_spacing']:g} Ur: "
+        refinement += (f"Intervals changing by more than {100 * JUMP_CHANGE:g} % there, and "
+                       "their halves that still did, were then bisected down to "
+                       f"{refined['edge_spacing']:g} Ur; jumps located: "
                        + ", ".join(f"Ur {a:g}-{b:g} ({100 * c:.0f} %)" for a, b, c in located)
                        + "; only inside such a bracket can the model's jump and the solver's "
                        "lie on different sides of a point. ") if located else ""  # fmt: skip
