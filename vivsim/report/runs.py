@@ -283,6 +283,8 @@ def execute(plan: Plan, runs_dir: Path, jobs, scheduler, progress) -> dict[str, 
         if progress:
             progress(done, total)
 
+    if hasattr(progress, "skip"):  # reused runs stay out of the ETA's rate (pool.execute)
+        plain_progress.skip = progress.skip
     plain_progress(0, total)  # the count is known before the first run ends
 
     results = run_many(points, runs_dir, jobs=jobs, scheduler=scheduler, progress=plain_progress)
