@@ -51,6 +51,11 @@ class FreeCores:
             self.fluid.threads = usable_threads(share)
 
 
+def pool_workers(jobs: int | None, n_tasks: int) -> int:
+    """The worker processes a pool of `jobs` (None: the CPU count) uses for n_tasks tasks."""
+    return max(1, min(jobs or os.cpu_count() or 1, n_tasks or 1))
+
+
 def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | None,
             progress) -> list:  # fmt: skip
     """function(*task) for every task, in this process (jobs = 1), on a process pool or on
@@ -58,7 +63,7 @@ def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | Non
     from .fluid.ns_parameters import available_cores
 
     results: list = [None] * len(tasks)
-    jobs = max(1, min(jobs or os.cpu_count() or 1, len(tasks) or 1))
+    jobs = pool_workers(jobs, len(tasks))
 
     def completed(index: int, result, done: int) -> None:
         results[index] = result

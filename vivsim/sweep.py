@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import OutputError, ScenarioError, VivsimError, one_line
-from .pool import execute
+from .pool import execute, pool_workers
 from .scenario import LoadedScenario, load_text, with_overrides
 
 
@@ -144,11 +144,6 @@ def threads_per_worker(workers: int, cores: int) -> int:
     return max(1, cores // max(1, workers))
 
 
-def pool_workers(jobs: int | None, n_tasks: int) -> int:
-    """The worker processes a pool of `jobs` (None: the CPU count) uses for n_tasks tasks."""
-    return max(1, min(jobs or os.cpu_count() or 1, n_tasks or 1))
-
-
 def with_pool_threads(points: list[LoadedScenario], workers: int,
                       cores: int | None = None) -> list[LoadedScenario]:  # fmt: skip
     """The points with `fluid.threads` set for a pool of `workers` processes (module
@@ -187,7 +182,7 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
     previous = runner.completed_summary(path, loaded)
     if previous is not None:
         return PointResult(loaded.scenario.name, out, True, previous, "", 0.0, reused=True)
-    fluid, share = None, contextlib.nullcontext()
+    fluid, share = None, None
     try:
         if follow_cores and pool.POOL_CORES and loaded.scenario.fluid.model == "navier-stokes":
             from .fluid import make_fluid_model
@@ -195,9 +190,8 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
             fluid = make_fluid_model(loaded.scenario)
             share = pool.FreeCores(fluid, *pool.POOL_CORES)
         # a file here is a stale result of this point (other scenario or solver): replace it
-        with share:
-            _, summary, _ = runner.run(loaded, out=path, force=True, fluid=fluid,
-                                       progress=share if fluid is not None else None)
+        with share or contextlib.nullcontext():
+            _, summary, _ = runner.run(loaded, out=path, force=True, fluid=fluid, progress=share)
         clean = _clean(summary)
         return PointResult(loaded.scenario.name, out, True, clean, "", time.perf_counter() - start)
     except VivsimError as exc:
