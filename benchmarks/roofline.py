@@ -78,23 +78,22 @@ def _kernel_calls(args):
     padded = (conv.pad_theta_into(ur, work[0]), conv.pad_theta_into(ut, work[1]))
     velocity = tuple(conv.pad_theta_1d(v) for v in mv)
     rhs_r, rhs_t, new_r, new_t = (np.empty((m, n)) for m in (nr - 1, nr, nr - 1, nr))
-    div, phi = np.empty((nr, n)), np.empty((nr, n))
+    div, phi, p_new = np.empty((nr, n)), np.empty((nr, n)), np.empty((nr, n))
     return {
         "padded_with_cfl_rate (CFL maximum + periodic copies)": lambda: (
             conv.padded_with_cfl_rate(ur, ut, mv[0], mv[1], dr, r_c, dth, work[0], work[1])),
         "momentum_terms (explicit convection + viscous coupling)": lambda: conv.momentum_terms(
             padded, boundary[:2], velocity, geometry, nu, quick, hr, ht),
-        "predictor_rhs_ur": lambda: pred.predictor_rhs_ur(
-            ur, hr, hr_prev, p, c1, c2, dt, a, *laps[:4], delta, boundary[2], boundary[3], rhs_r),
-        "predictor_rhs_ut": lambda: pred.predictor_rhs_ut(
-            ut, ht, ht_prev, p, c1, c2, dt, a, *laps[4:], r_c, dth, *boundary[:2],
-            boundary[4], boundary[5], rhs_t),
+        "predictor_rhs (u_r and u_theta)": lambda: pred.predictor_rhs(
+            (ur, ut), (hr, hr_prev, ht, ht_prev), p, c1, c2, dt, a, laps[:4], laps[4:],
+            (delta, r_c, dth), boundary, rhs_r, rhs_t),
         "viscous solves (solve_two: u_r, u_theta)": lambda: poisson.solve_two(
             (rhs_r, *solvers[0:3], work[6]), (rhs_t, *solvers[3:6], work[7]), new_r, new_t),
         "divergence": lambda: conv.divergence(ur, ut, r_f, r_c, dr, dth, div),
         "poisson solve": lambda: poisson.fourier_tridiagonal_solve_into(
             div, *solvers[6:9], True, threads, work[8], phi),
-        "project": lambda: conv.project(new_r, new_t, phi, delta, r_c, dth, 0.0),
+        "project_with_pressure (projection, p + phi)": lambda: conv.project_with_pressure(
+            new_r, new_t, phi, delta, r_c, dth, 0.0, p, p_new),
     }
 
 
@@ -105,10 +104,10 @@ def _bytes_moved(name: str, args) -> int:
     field = ut.nbytes
     table = {"padded_with_cfl_rate (CFL maximum + periodic copies)": 4 * field,
              "momentum_terms (explicit convection + viscous coupling)": 4 * field,
-             "predictor_rhs_ur": 5 * field, "predictor_rhs_ut": 5 * field,
+             "predictor_rhs (u_r and u_theta)": 9 * field,
              "viscous solves (solve_two: u_r, u_theta)": 4 * field + _nbytes(*solvers[:6]),
              "divergence": 3 * field, "poisson solve": 2 * field + _nbytes(*solvers[6:]),
-             "project": 5 * field}  # fmt: skip
+             "project_with_pressure (projection, p + phi)": 7 * field}  # fmt: skip
     return table[name]
 
 

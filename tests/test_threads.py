@@ -106,6 +106,13 @@ def _kernel_outputs(k: dict, threads: int) -> dict[str, np.ndarray]:
     out["rhs_ut"] = k["predictor_rhs_ut"](ut, 0.3 * ut, 0.2 * ut, p, 1.5, 0.5, 0.01, 0.002,
                                           *coef_t, g.r_c, g.dtheta, *bnd, *bnd,
                                           np.empty_like(ut))  # fmt: skip
+    out["rhs fused ur"], out["rhs fused ut"] = np.empty((nr - 1, n)), np.empty_like(ut)
+    k["predictor_rhs"]((ur, ut), (0.3 * ur, 0.2 * ur, 0.3 * ut, 0.2 * ut), p, 1.5, 0.5, 0.01,
+                       0.002, tuple(coef_r), tuple(coef_t), (g.delta, g.r_c, g.dtheta),
+                       (*bnd, *bnd, *bnd), out["rhs fused ur"], out["rhs fused ut"])
+    out["ur, p fused"], out["ut, p fused"], out["p fused"] = ur.copy(), ut.copy(), np.empty_like(p)
+    k["project_with_pressure"](out["ur, p fused"], out["ut, p fused"], p, g.delta, g.r_c,
+                               g.dtheta, 0.1, ut, out["p fused"])
     out["modes"] = np.fft.rfft(p, axis=1)
     k["thomas_solve"](out["modes"], lo, inv, cp, True, threads)
     return out
@@ -116,7 +123,8 @@ KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_
            "predictor_rhs_ur": ns_predictor, "predictor_rhs_ut": ns_predictor,
            "momentum_terms": ns_convection, "_add_responses": ns_response,
            "pad_theta_into": ns_convection, "add_into": ns_convection,
-           "thomas_solve": poisson}  # fmt: skip
+           "thomas_solve": poisson, "predictor_rhs": ns_predictor,
+           "project_with_pressure": ns_convection}  # fmt: skip
 
 
 @two_threads
@@ -130,6 +138,12 @@ def test_each_parallel_kernel_equals_its_serial_compile():
     reference = _kernel_outputs(serial, 1)
     assert np.array_equal(reference["hr fused"], reference["hr True"])  # one pass = two
     assert np.array_equal(reference["ht fused"], reference["ht True"])
+    # the step's fused passes = the kernels they fuse
+    assert np.array_equal(reference["rhs fused ur"], reference["rhs_ur"])
+    assert np.array_equal(reference["rhs fused ut"], reference["rhs_ut"])
+    assert np.array_equal(reference["ur, p fused"], reference["ur"])
+    assert np.array_equal(reference["ut, p fused"], reference["ut"])
+    assert np.array_equal(reference["p fused"], reference["p + phi"])
     # the step's Poisson right-hand side: divided inside the pass = divided after it
     assert np.array_equal(reference["div / dt"], reference["div"] / 0.003)
     before = numba.get_num_threads()

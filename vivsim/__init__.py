@@ -5,6 +5,10 @@ Reproduces Ilbeigi, Bagherzadeh & Sharifi (2025), Physics of Fluids 37, 017150.
 
 __version__ = "0.1.0"
 
+from .kernel_cache import key_numba_cache as _key_numba_cache  # noqa: E402
+
+_key_numba_cache()  # before any kernel module imports numba
+
 
 #: the modules whose code determines a run's numbers (solver_revision hashes them)
 NUMERICS = (

@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 import time as _time
 from collections.abc import Callable
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -314,16 +313,25 @@ class Simulation(Continuation):
         return summarize(self.timeseries(), self.derived.natural_frequency, start, forced)
 
 
-@contextmanager
-def _divergence_at(t: float, step: int, last_cfl: float):
-    """A fluid model's DivergenceError, restated with the run's time, step and CFL."""
-    try:
-        yield
-    except DivergenceError as exc:
-        cfl = exc.cfl if math.isfinite(exc.cfl) else last_cfl
+class _divergence_at:  # noqa: N801 - used as a function: `with _divergence_at(...):`
+    """A fluid model's DivergenceError, restated with the run's time, step and CFL (a plain
+    class: entered every step, where a generator-based context manager costs ~2 us more)."""
+
+    __slots__ = ("t", "step", "last_cfl")
+
+    def __init__(self, t: float, step: int, last_cfl: float):
+        self.t, self.step, self.last_cfl = t, step, last_cfl
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if kind is None or not issubclass(kind, DivergenceError):
+            return False
+        cfl = exc.cfl if math.isfinite(exc.cfl) else self.last_cfl
         raise DivergenceError(
-            f"the solution diverged at t = {t:.6g} s, step {step}, CFL = {cfl:.3g} ({exc})",
-            t=t, step=step, cfl=cfl,
+            f"the solution diverged at t = {self.t:.6g} s, step {self.step}, CFL = {cfl:.3g} "
+            f"({exc})", t=self.t, step=self.step, cfl=cfl,
         ) from None  # fmt: skip
 
 

@@ -112,6 +112,7 @@ class NavierStokes(FluidModelBase):
         self._implicit: dict[float, tuple] = {}
         self._added_mass: dict[float, float] = {}
         self._work: tuple | None = None  # projection_step's work space, made at the first step
+        self._step_solvers: tuple = (None, ())  # (dt, _solver_arrays(dt)) of the last step
         self._init_fields()
 
     # ------------------------------------------------------------------ set-up
@@ -291,15 +292,12 @@ class NavierStokes(FluidModelBase):
         if self.dt_prev > 0.0:  # variable-step Adams-Bashforth 2
             c2 = 0.5 * dt / self.dt_prev
             c1 = 1.0 + c2
-        solve_r, solve_t = self._implicit_solvers(dt)
         out = (np.empty_like(self.ur), np.empty_like(self.ut), np.empty_like(self.ur),
                np.empty_like(self.ut), np.empty_like(self.p))
         rate = projection_step(
             (self.ur, self.ut, self.p, self.hr_prev, self.ht_prev),
             (self.ut_wall, self.ut_outer, wall_ur, outer_ur, wall_ut, outer_ut), mesh_velocity,
-            self._geometry, self._laplacians,
-            tuple(getattr(s, k) for s in (solve_r, solve_t, self._poisson)
-                  for k in ("lo", "inv", "cp")),
+            self._geometry, self._laplacians, self._solver_arrays(dt),
             (self.nu, c1, c2, dt, 0.5 * dt * self.nu), self.convection == "quick",
             self.threads,
             _NO_SOURCE if source is None else tuple(np.asarray(s, dtype=float) for s in source),
@@ -310,6 +308,15 @@ class NavierStokes(FluidModelBase):
         self.step_count += 1
         self.last_dt = dt
         return dt * rate
+
+    def _solver_arrays(self, dt: float) -> tuple:
+        """(lo, inv, cp) of the u_r, u_theta (for dt) and Poisson solvers, as projection_step
+        takes them (made once per dt)."""
+        if self._step_solvers[0] != dt:
+            solvers = (*self._implicit_solvers(dt), self._poisson)
+            self._step_solvers = (dt, tuple(getattr(s, k) for s in solvers
+                                            for k in ("lo", "inv", "cp")))
+        return self._step_solvers[1]
 
     def _work_space(self) -> tuple:
         """projection_step's intermediate arrays, made once (scratch: a unit-response probe,

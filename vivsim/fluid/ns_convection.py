@@ -371,6 +371,23 @@ def project(ur, ut, phi, delta, r_c, dth, scale):
             ut[j, i] -= b * (phi[j, i] - phi[j, i - 1])
 
 
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
+def project_with_pressure(ur, ut, phi, delta, r_c, dth, scale, p, p_new):
+    """project, and p_new <- p + phi (add_into) in the same pass over phi's rows."""
+    nr, n = ut.shape
+    for j in prange(nr):
+        if j > 0:
+            a = scale / delta[j]
+            for i in range(n):
+                ur[j, i] -= a * (phi[j, i] - phi[j - 1, i])
+        b = scale / (r_c[j] * dth)
+        ut[j, 0] -= b * (phi[j, 0] - phi[j, n - 1])
+        for i in range(1, n):
+            ut[j, i] -= b * (phi[j, i] - phi[j, i - 1])
+        for i in range(n):
+            p_new[j, i] = p[j, i] + phi[j, i]
+
+
 @njit(cache=True)
 def vorticity_centres(ur, ut, ut_wall, ut_outer, r_f, r_c, delta, dth, out):
     """Vorticity (1/r) d(r u_th)/dr - (1/r) du_r/dth at the corners, averaged to cell centres."""

@@ -34,20 +34,38 @@ def predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
                      wall_new, outer_new, out):
     """out[j - 1] for the interior radial faces j = 1..n_r-1; row 0/n_r of ur are the
     boundary values of t_n. The periodic ends are done apart so the inner loop vectorises."""
-    nr, n = p.shape
+    nr = p.shape[0]
     for j in prange(1, nr):
-        row = out[j - 1]
-        row[0] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
-                           j, n - 1, 0, 1)
-        for i in range(1, n - 1):
-            row[i] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
-                               j, i - 1, i, i + 1)
-        row[n - 1] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
-                               j, n - 2, n - 1, 0)
-    for i in range(n):
-        out[0, i] += a * lo[0] * wall_new[i]
-        out[nr - 2, i] += a * hi[nr - 2] * outer_new[i]
+        _ur_row(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta, wall_new,
+                outer_new, out, j)
     return out
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", inline="always")
+def _ur_row(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta, wall_new,
+            outer_new, out, j):
+    """Row j of predictor_rhs_ur (out[j - 1]), the boundary values of t_n+1 added in the
+    first and last rows."""
+    nr, n = p.shape
+    row = out[j - 1]
+    row[0] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                       j, n - 1, 0, 1)
+    for i in range(1, n - 1):
+        row[i] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                           j, i - 1, i, i + 1)
+    row[n - 1] = _ur_point(ur, hr, hr_prev, p, c1, c2, dt, a, lo, mid, hi, eth, delta,
+                           j, n - 2, n - 1, 0)
+    if j == 1:
+        _add_scaled(row, a * lo[0], wall_new)
+    if j == nr - 1:
+        _add_scaled(row, a * hi[nr - 2], outer_new)
+
+
+@njit(cache=True, inline="always")
+def _add_scaled(row, factor, values):
+    """row += factor * values: the boundary values' part of an end row."""
+    for i in range(row.size):
+        row[i] += factor * values[i]
 
 
 @njit(cache=True, inline="always")
@@ -65,22 +83,50 @@ def predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, d
                      wall_old, outer_old, wall_new, outer_new, out):
     """out[j] for all u_theta rows; the first/last rows reach the wall/outer boundary. The
     periodic ends are done apart so the inner loop vectorises."""
-    nr, n = ut.shape
-    for j in prange(nr):
-        below = ut[j - 1] if j > 0 else wall_old
-        above = ut[j + 1] if j < nr - 1 else outer_old
-        row = out[j]
-        row[0] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
-                           below, above, j, n - 1, 0, 1)
-        for i in range(1, n - 1):
-            row[i] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
-                               dth, below, above, j, i - 1, i, i + 1)
-        row[n - 1] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
-                               dth, below, above, j, n - 2, n - 1, 0)
-    for i in range(n):
-        out[0, i] += a * lo[0] * wall_new[i]
-        out[nr - 1, i] += a * hi[nr - 1] * outer_new[i]
+    for j in prange(ut.shape[0]):
+        _ut_row(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth, wall_old,
+                outer_old, wall_new, outer_new, out, j)
     return out
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", inline="always")
+def _ut_row(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth, wall_old,
+            outer_old, wall_new, outer_new, out, j):
+    """Row j of predictor_rhs_ut, the boundary values of t_n+1 added in the end rows."""
+    nr, n = ut.shape
+    below = ut[j - 1] if j > 0 else wall_old
+    above = ut[j + 1] if j < nr - 1 else outer_old
+    row = out[j]
+    row[0] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c, dth,
+                       below, above, j, n - 1, 0, 1)
+    for i in range(1, n - 1):
+        row[i] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
+                           dth, below, above, j, i - 1, i, i + 1)
+    row[n - 1] = _ut_point(ut, ht, ht_prev, p, c1, c2, dt, a, lo, mid, hi, eth, r_c,
+                           dth, below, above, j, n - 2, n - 1, 0)
+    if j == 0:
+        _add_scaled(row, a * lo[0], wall_new)
+    if j == nr - 1:
+        _add_scaled(row, a * hi[nr - 1], outer_new)
+
+
+@njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
+def predictor_rhs(velocity, explicit, p, c1, c2, dt, a, lap_r, lap_t, geometry, boundary,
+                  out_r, out_t):
+    """predictor_rhs_ur and predictor_rhs_ut in one pass over the rows (each reads the
+    pressure rows the other just read). velocity = (ur, ut); explicit = (hr, hr_prev, ht,
+    ht_prev); lap_r, lap_t = (lo, mid, hi, eth) of each; geometry = (delta, r_c, dtheta);
+    boundary = (ut_wall, ut_outer) of t_n, then (wall_ur, outer_ur, wall_ut, outer_ut)."""
+    ur, ut = velocity
+    hr, hr_prev, ht, ht_prev = explicit
+    delta, r_c, dth = geometry
+    wall_old, outer_old, wall_ur, outer_ur, wall_ut, outer_ut = boundary
+    for j in prange(ut.shape[0]):
+        _ut_row(ut, ht, ht_prev, p, c1, c2, dt, a, lap_t[0], lap_t[1], lap_t[2], lap_t[3],
+                r_c, dth, wall_old, outer_old, wall_ut, outer_ut, out_t, j)
+        if j > 0:
+            _ur_row(ur, hr, hr_prev, p, c1, c2, dt, a, lap_r[0], lap_r[1], lap_r[2],
+                    lap_r[3], delta, wall_ur, outer_ur, out_r, j)
 
 
 def laplacian_ur_coefficients(mesh):

@@ -16,14 +16,13 @@ import numpy as np
 from numba import njit
 
 from .ns_convection import (
-    add_into,
     divergence,
     momentum_terms,
     pad_theta_1d,
     padded_with_cfl_rate,
-    project,
+    project_with_pressure,
 )
-from .ns_predictor import predictor_rhs_ur, predictor_rhs_ut
+from .ns_predictor import predictor_rhs
 from .poisson import fourier_tridiagonal_solve_into, solve_two, spectrum_space
 
 
@@ -56,11 +55,8 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
                    (ut_wall, ut_outer),
                    (pad_theta_1d(vr_c), pad_theta_1d(vt_c), pad_theta_1d(vt_f)), geometry,
                    nu, quick, hr, ht)
-    predictor_rhs_ur(ur, hr, hr_prev, p, c1, c2, dt, a, laplacians[0], laplacians[1],
-                     laplacians[2], laplacians[3], delta, wall_ur, outer_ur, rhs_r)
-    predictor_rhs_ut(ut, ht, ht_prev, p, c1, c2, dt, a, laplacians[4], laplacians[5],
-                     laplacians[6], laplacians[7], r_c, dth, ut_wall, ut_outer, wall_ut,
-                     outer_ut, rhs_t)
+    predictor_rhs((ur, ut), (hr, hr_prev, ht, ht_prev), p, c1, c2, dt, a, laplacians[:4],
+                  laplacians[4:], (delta, r_c, dth), boundary, rhs_r, rhs_t)
     source_r, source_t = source
     if source_r.size:
         rhs_r += dt * source_r[1:nr]
@@ -72,8 +68,7 @@ def projection_step(fields, boundary, mesh_velocity, geometry, laplacians, solve
     divergence(ur_new, ut_new, r_f, r_c, dr, dth, div, dt)
     fourier_tridiagonal_solve_into(div, solvers[6], solvers[7], solvers[8], True, threads,
                                    hat_p, phi)
-    project(ur_new, ut_new, phi, delta, r_c, dth, dt)
-    add_into(p, phi, p_new)
+    project_with_pressure(ur_new, ut_new, phi, delta, r_c, dth, dt, p, p_new)
     return rate
 
 

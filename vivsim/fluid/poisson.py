@@ -29,26 +29,29 @@ def theta_eigenvalues(n_theta: int) -> np.ndarray:
 
 @njit(cache=True)
 def thomas_factors(lo, mid, hi, eth, sigma, pin_mean_mode):
-    """Pivots 1/b' and modified upper diagonals c' of every mode's tridiagonal matrix.
+    """Pivots 1/b' and modified upper diagonals c' of every mode's tridiagonal matrix,
+    each value twice in a row (shape (m, 2 nk)): once for the real and once for the
+    imaginary part of its mode, so that the sweeps run over the spectra's real view
+    (thomas_modes).
 
     `pin_mean_mode`: the k = 0 mode of a pure-Neumann operator is singular; its first row
     is replaced by x = 0 (the remaining rows then hold exactly when the right-hand side is
     compatible, which the projection guarantees).
     """
     m, nk = mid.size, sigma.size
-    inv = np.empty((m, nk))
-    cp = np.empty((m, nk))
+    inv = np.empty((m, 2 * nk))
+    cp = np.empty((m, 2 * nk))
     for k in range(nk):
         b0 = mid[0] + eth[0] * sigma[k]
         c0 = hi[0]
         if pin_mean_mode and k == 0:
             b0, c0 = 1.0, 0.0
-        inv[0, k] = 1.0 / b0
-        cp[0, k] = c0 / b0
+        inv[0, 2 * k] = inv[0, 2 * k + 1] = 1.0 / b0
+        cp[0, 2 * k] = cp[0, 2 * k + 1] = c0 / b0
         for j in range(1, m):
-            piv = 1.0 / (mid[j] + eth[j] * sigma[k] - lo[j] * cp[j - 1, k])
-            inv[j, k] = piv
-            cp[j, k] = hi[j] * piv
+            piv = 1.0 / (mid[j] + eth[j] * sigma[k] - lo[j] * cp[j - 1, 2 * k])
+            inv[j, 2 * k] = inv[j, 2 * k + 1] = piv
+            cp[j, 2 * k] = cp[j, 2 * k + 1] = hi[j] * piv
     return inv, cp
 
 
@@ -78,21 +81,26 @@ def thomas_solve(rhs_hat, lo, inv, cp, pin_mean_mode, n_blocks=1):
 
 @njit(cache=True)
 def thomas_modes(rhs_hat, lo, inv, cp, k0, k1):
-    """The sweeps of modes k0..k1-1 (the inner loop over modes: contiguous memory). The
-    loops index views of the block from 0, so no index can be negative and numba adds no
-    wrap-around test: the sweeps vectorise (2x faster than indexing k0..k1 directly)."""
+    """The sweeps of modes k0..k1-1, over the real view of the spectra: a mode's real and
+    imaginary parts are two real sweeps with the same (real) factors, as the complex
+    arithmetic computes them, without its products by zero imaginary parts (1.8x faster).
+    The loops index row views of the block from 0, so no index can be negative and numba
+    adds no wrap-around test: the inner loops over the block's values vectorise."""
     m = rhs_hat.shape[0]
-    x, pivots, upper = rhs_hat[:, k0:k1], inv[:, k0:k1], cp[:, k0:k1]
-    width = k1 - k0
-    for k in range(width):
-        x[0, k] = x[0, k] * pivots[0, k]
+    x = rhs_hat.view(np.float64)[:, 2 * k0:2 * k1]
+    pivots, upper = inv[:, 2 * k0:2 * k1], cp[:, 2 * k0:2 * k1]
+    width = 2 * (k1 - k0)
+    row, piv = x[0], pivots[0]
+    for q in range(width):
+        row[q] = row[q] * piv[q]
     for j in range(1, m):
-        a = lo[j]
-        for k in range(width):
-            x[j, k] = (x[j, k] - a * x[j - 1, k]) * pivots[j, k]
+        a, row, before, piv = lo[j], x[j], x[j - 1], pivots[j]
+        for q in range(width):
+            row[q] = (row[q] - a * before[q]) * piv[q]
     for j in range(m - 2, -1, -1):
-        for k in range(width):
-            x[j, k] = x[j, k] - upper[j, k] * x[j + 1, k]
+        row, after, c = x[j], x[j + 1], upper[j]
+        for q in range(width):
+            row[q] = row[q] - c[q] * after[q]
 
 
 @njit(cache=True)

@@ -12,7 +12,6 @@ from __future__ import annotations
 import numbers
 import os
 import warnings
-from contextlib import contextmanager
 
 # Threads that wait at the end of a parallel loop spin briefly, then sleep (GNU OpenMP,
 # numba's usual threading layer; read when numba starts its threads, so set before that;
@@ -46,15 +45,20 @@ def usable_threads(value: int | None) -> int:
     return min(wanted, limit)
 
 
-@contextmanager
-def kernel_threads(n: int):
-    """numba's thread count set to n, then restored."""
-    before = numba.get_num_threads()
-    if before == n:  # nothing to set (most steps: the count of the last one)
-        yield
-        return
-    numba.set_num_threads(n)
-    try:
-        yield
-    finally:
-        numba.set_num_threads(before)
+class kernel_threads:  # noqa: N801 - used as a function: `with kernel_threads(n):`
+    """numba's thread count set to n, then restored (a plain class: a step enters it
+    twice, and a generator-based context manager costs ~1.5 us more each time)."""
+
+    __slots__ = ("n", "before")
+
+    def __init__(self, n: int):
+        self.n = n
+
+    def __enter__(self):
+        self.before = numba.get_num_threads()
+        if self.before != self.n:  # most steps: the count of the last one, nothing to set
+            numba.set_num_threads(self.n)
+
+    def __exit__(self, *exc):
+        if self.before != self.n:
+            numba.set_num_threads(self.before)
