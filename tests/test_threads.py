@@ -242,17 +242,19 @@ def test_run_threads_option_is_the_fluid_threads_override(runner, tmp_path):
     assert stored.scenario.fluid.threads == 1
 
 
-def test_kernel_fft_solves_equal_numpys_on_any_thread_count():
+@pytest.mark.parametrize("n_r", [24, 2 * poisson.ROW_BLOCK + 6])
+def test_kernel_fft_solves_equal_numpys_on_any_thread_count(n_r):
     """The direct solvers' FFTs run inside numba kernels (rocket-fft), split in row blocks
     (fourier_tridiagonal_solve) or one solve per thread (solve_two): each must give the
-    bits of numpy.fft around the mode sweeps, on 1 and 2 threads."""
+    bits of numpy.fft around the mode sweeps, on 1 and 2 threads; a one-thread solve runs
+    its rows in blocks of ROW_BLOCK (n_r = 24: one block; 70: two whole and a part)."""
     rng = np.random.default_rng(3)
-    g = PolarGrid(48, 24, 10.0, None)
+    g = PolarGrid(48, n_r, 10.0, None)
     lo, mid, hi, eth = poisson.poisson_coefficients(g)
     inv, cp = poisson.thomas_factors(lo, mid, hi, eth, poisson.theta_eigenvalues(48), True)
     inv2, cp2 = poisson.thomas_factors(lo, mid - 3.0, hi, eth, poisson.theta_eigenvalues(48),
                                        False)  # fmt: skip
-    rhs, rhs2 = rng.standard_normal((24, 48)), rng.standard_normal((24, 48))
+    rhs, rhs2 = rng.standard_normal((n_r, 48)), rng.standard_normal((n_r, 48))
 
     def by_numpy(b, inv, cp, pin):
         modes = np.fft.rfft(b, axis=1)

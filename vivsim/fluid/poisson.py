@@ -89,31 +89,65 @@ def thomas_modes(rhs_hat, lo, inv, cp, k0, k1):
     m = rhs_hat.shape[0]
     x = rhs_hat.view(np.float64)[:, 2 * k0:2 * k1]
     pivots, upper = inv[:, 2 * k0:2 * k1], cp[:, 2 * k0:2 * k1]
-    width = 2 * (k1 - k0)
-    row, piv = x[0], pivots[0]
-    for q in range(width):
-        row[q] = row[q] * piv[q]
-    for j in range(1, m):
-        a, row, before, piv = lo[j], x[j], x[j - 1], pivots[j]
-        for q in range(width):
-            row[q] = (row[q] - a * before[q]) * piv[q]
-    for j in range(m - 2, -1, -1):
-        row, after, c = x[j], x[j + 1], upper[j]
-        for q in range(width):
-            row[q] = row[q] - c[q] * after[q]
+    _scale_row(x[0], pivots[0])
+    _forward_rows(x, lo, pivots, 1, m)
+    _backward_rows(x, upper, 0, m - 1)
+
+
+#: rows per block of a one-thread solve: its spectra are swept while still in cache
+ROW_BLOCK = 32
 
 
 @njit(cache=True)
 def solve_on_one_thread(rhs, lo, inv, cp, pin_mean_mode, rhs_hat, out):
-    """fourier_tridiagonal_solve on the calling thread (for a task of a parallel kernel);
-    rhs_hat: (m, n // 2 + 1) complex work space."""
-    n = rhs.shape[1]
-    np.fft.rfft(rhs, axis=1, out=rhs_hat)
-    if pin_mean_mode:
-        rhs_hat[0, 0] = 0.0
-    thomas_modes(rhs_hat, lo, inv, cp, 0, rhs_hat.shape[1])
-    np.fft.irfft(rhs_hat, n, axis=1, out=out)
+    """fourier_tridiagonal_solve on the calling thread (one thread, or a task of a parallel
+    kernel); rhs_hat: (m, n // 2 + 1) complex work space.
+
+    The rows go in blocks of ROW_BLOCK: each block's FFT is followed at once by its rows of
+    the forward sweep, and on the way back each block's rows of the backward sweep by its
+    inverse FFT, so the spectra are swept while in cache instead of in three passes over
+    the whole array. Every value is computed as by the three passes (a row's FFT does not
+    depend on its block; the sweeps' order over rows is the same)."""
+    m, n = rhs.shape
+    x = rhs_hat.view(np.float64)
+    for j0 in range(0, m, ROW_BLOCK):
+        j1 = min(m, j0 + ROW_BLOCK)
+        np.fft.rfft(rhs[j0:j1], axis=1, out=rhs_hat[j0:j1])
+        if j0 == 0:
+            if pin_mean_mode:
+                rhs_hat[0, 0] = 0.0
+            _scale_row(x[0], inv[0])
+        _forward_rows(x, lo, inv, max(j0, 1), j1)
+    for j0 in range(ROW_BLOCK * ((m - 1) // ROW_BLOCK), -1, -ROW_BLOCK):
+        j1 = min(m, j0 + ROW_BLOCK)
+        _backward_rows(x, cp, j0, min(j1, m - 1))
+        np.fft.irfft(rhs_hat[j0:j1], n, axis=1, out=out[j0:j1])
     return out
+
+
+@njit(cache=True, inline="always")
+def _scale_row(row, piv):
+    """The forward sweep's first row: row * pivot."""
+    for q in range(row.size):
+        row[q] = row[q] * piv[q]
+
+
+@njit(cache=True, inline="always")
+def _forward_rows(x, lo, inv, j0, j1):
+    """Rows j0..j1-1 (j0 >= 1) of the forward sweep over the real view x of the spectra."""
+    for j in range(j0, j1):
+        a, row, before, piv = lo[j], x[j], x[j - 1], inv[j]
+        for q in range(row.size):
+            row[q] = (row[q] - a * before[q]) * piv[q]
+
+
+@njit(cache=True, inline="always")
+def _backward_rows(x, cp, j0, j1):
+    """Rows j1-1 down to j0 (j1 <= m - 1) of the backward sweep over the real view x."""
+    for j in range(j1 - 1, j0 - 1, -1):
+        row, after, c = x[j], x[j + 1], cp[j]
+        for q in range(row.size):
+            row[q] = row[q] - c[q] * after[q]
 
 
 @njit(cache=True, parallel=True)
@@ -154,6 +188,8 @@ def fourier_tridiagonal_solve_into(rhs, lo, inv, cp, pin_mean_mode, n_blocks, rh
     One call, no Python between the three passes; the spectra go to the work space
     rhs_hat (spectrum_space), so a step allocates nothing here."""
     m, n = rhs.shape
+    if n_blocks == 1:  # one thread: the blocked passes
+        return solve_on_one_thread(rhs, lo, inv, cp, pin_mean_mode, rhs_hat, out)
     width, count = _blocks(m, n_blocks, 1)
     for b in prange(count):
         j0, j1 = b * width, min(m, (b + 1) * width)
