@@ -67,6 +67,7 @@ def _kernel_calls(args):
     (fresh outputs: the fields it was given are not changed)."""
     from vivsim.fluid import ns_convection as conv
     from vivsim.fluid import ns_predictor as pred
+    from vivsim.fluid import ns_projection as proj
     from vivsim.fluid import poisson
 
     fields, boundary, mv, geometry, laps, solvers, scalars, quick, threads, source, work, out = args
@@ -89,10 +90,10 @@ def _kernel_calls(args):
             (delta, r_c, dth), boundary, rhs_r, rhs_t),
         "viscous solves (solve_two: u_r, u_theta)": lambda: poisson.solve_two(
             (rhs_r, *solvers[0:3], work[6]), (rhs_t, *solvers[3:6], work[7]), new_r, new_t),
-        "divergence": lambda: conv.divergence(ur, ut, r_f, r_c, dr, dth, div),
+        "divergence": lambda: proj.divergence(ur, ut, r_f, r_c, dr, dth, div),
         "poisson solve": lambda: poisson.fourier_tridiagonal_solve_into(
             div, *solvers[6:9], True, threads, work[8], phi),
-        "project_with_pressure (projection, p + phi)": lambda: conv.project_with_pressure(
+        "project_with_pressure (projection, p + phi)": lambda: proj.project_with_pressure(
             new_r, new_t, phi, delta, r_c, dth, 0.0, p, p_new),
     }
 

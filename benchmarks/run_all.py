@@ -100,13 +100,15 @@ def main(argv=None) -> None:
         run(growth, 3600),
     ]
     threads = [py, "benchmarks/bench_threads.py"] + (["--quick"] if args.quick else [])
+    one_run, two_runs = run(threads, 1800), run(threads + ["--pair"], 1800)
+    pair_text = "\nTwo runs sharing the machine (the waiting policy's cost, `--pair`):\n\n"
     parts += [
         "\n## Threads in one run (`fluid.threads`, `--threads`), default grid\n",
-        f"`{' '.join(threads[1:])}`\n\n",
-        run(threads, 1800),
-        "\nTwo runs sharing the machine (the waiting policy's cost, `--pair`):\n\n",
-        run(threads + ["--pair"], 1800),
+        f"`{' '.join(threads[1:])}`\n\n", one_run, pair_text, two_runs,
     ]
+    _write(HERE / "THREADS.md", "# Threads in one run (`fluid.threads`, `--threads`), default "
+           f"grid\n\nFrom `make bench` on {time.strftime('%Y-%m-%d %H:%M')} "
+           f"(`{' '.join(threads[1:])}` and `--pair`)\n\n" + one_run + pair_text + two_runs)
     fair = [py, "benchmarks/openfoam/fair.py"] + (["--of-ends", "0.5,1", "--vivsim-ends",
                                                    "2,4", "--repeats", "1"] if args.quick else [])
     parts += [
@@ -136,10 +138,15 @@ def main(argv=None) -> None:
     if extra.exists():
         parts += ["\n---\n\n", extra.read_text()]
     text = "".join(parts)
-    tmp = HERE / "RESULTS.md.tmp"
-    tmp.write_text(text)
-    os.replace(tmp, HERE / "RESULTS.md")
+    _write(HERE / "RESULTS.md", text)
     print(text)
+
+
+def _write(path: Path, text: str) -> None:
+    """path <- text, atomically (a temporary name, then renamed)."""
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 if __name__ == "__main__":

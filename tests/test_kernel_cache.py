@@ -3,6 +3,8 @@ that inlines one from another file must never load a cached compile of the old c
 
 from __future__ import annotations
 
+import sys
+
 import numba.core.config
 
 from vivsim import kernel_cache
@@ -26,14 +28,20 @@ def test_key_changes_with_a_kernel_file_only(tmp_path):
 
 
 def test_cache_dir_keyed_once_and_inherited(tmp_path, monkeypatch):
+    """Before numba is imported the environment is keyed (children inherit it); after, only
+    numba's config: a changed NUMBA_* variable would make numba re-read them all."""
+    keyed = str(tmp_path / (kernel_cache.PREFIX + kernel_cache.kernel_source_key()))
     before = numba.core.config.CACHE_DIR
-    env = {"NUMBA_CACHE_DIR": str(tmp_path)}
     try:
-        keyed = kernel_cache.key_numba_cache(env)
-        assert keyed == str(tmp_path / (kernel_cache.PREFIX + kernel_cache.kernel_source_key()))
+        env = {"NUMBA_CACHE_DIR": str(tmp_path)}
+        assert kernel_cache.key_numba_cache(env) == keyed
+        assert env["NUMBA_CACHE_DIR"] == str(tmp_path)  # numba imported here: env untouched
+        assert numba.core.config.CACHE_DIR == keyed
+        assert kernel_cache.key_numba_cache({"NUMBA_CACHE_DIR": keyed}) == keyed  # not nested
+        monkeypatch.delitem(sys.modules, "numba.core.config")  # as before numba's import
+        env = {"NUMBA_CACHE_DIR": str(tmp_path)}
+        assert kernel_cache.key_numba_cache(env) == keyed
         assert env["NUMBA_CACHE_DIR"] == keyed
-        assert numba.core.config.CACHE_DIR == keyed  # numba already imported: set there too
-        assert kernel_cache.key_numba_cache(env) == keyed  # a child process: not nested again
     finally:
         numba.core.config.CACHE_DIR = before
     assert kernel_cache.key_numba_cache({}) is None  # unset: numba's default is kept

@@ -10,7 +10,7 @@ from vivsim.errors import DivergenceError
 from vivsim.fluid.base import BodyMotion
 from vivsim.fluid.forces import wall_shear_stress
 from vivsim.fluid.navier_stokes import DEFAULT_GRID, MIN_GRID, NavierStokes
-from vivsim.fluid.ns_convection import divergence
+from vivsim.fluid.ns_projection import divergence
 
 R1, R2, OMEGA = 0.5, 1.0, 2.0  # Taylor-Couette: inner cylinder at angular speed OMEGA
 

@@ -13,7 +13,7 @@ from numba import njit
 
 from vivsim.cli import app
 from vivsim.errors import ScenarioError
-from vivsim.fluid import ns_convection, ns_predictor, ns_response, poisson
+from vivsim.fluid import ns_convection, ns_predictor, ns_projection, ns_response, poisson
 from vivsim.fluid.base import BodyMotion
 from vivsim.fluid.grid import PolarGrid
 from vivsim.fluid.navier_stokes import NavierStokes
@@ -119,12 +119,12 @@ def _kernel_outputs(k: dict, threads: int) -> dict[str, np.ndarray]:
 
 
 KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_convection,
-           "max_cfl_rate": ns_convection, "divergence": ns_convection, "project": ns_convection,
+           "max_cfl_rate": ns_convection, "divergence": ns_projection, "project": ns_projection,
            "predictor_rhs_ur": ns_predictor, "predictor_rhs_ut": ns_predictor,
            "momentum_terms": ns_convection, "_add_responses": ns_response,
-           "pad_theta_into": ns_convection, "add_into": ns_convection,
+           "pad_theta_into": ns_convection, "add_into": ns_projection,
            "thomas_solve": poisson, "predictor_rhs": ns_predictor,
-           "project_with_pressure": ns_convection}  # fmt: skip
+           "project_with_pressure": ns_projection}  # fmt: skip
 
 
 @two_threads

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 PREFIX = "vivsim-"
@@ -33,18 +34,21 @@ def kernel_source_key(root: Path | None = None) -> str:
 
 def key_numba_cache(environ=os.environ) -> str | None:
     """NUMBA_CACHE_DIR <- its own subfolder for today's kernel sources (idempotent: a child
-    process inherits the keyed folder and keeps it); returns the folder, or None where
-    NUMBA_CACHE_DIR is unset. Must run before numba is imported, or numba.config is set too."""
+    process that inherits the keyed folder keeps it); returns the folder, or None where
+    NUMBA_CACHE_DIR is unset. Where numba is already imported, numba's config is set
+    instead of the environment."""
     base = environ.get("NUMBA_CACHE_DIR")
     if not base:
         return None
     folder = PREFIX + kernel_source_key()
-    if Path(base).name != folder:
-        base = str(Path(base) / folder)
-        environ["NUMBA_CACHE_DIR"] = base
-    import sys
-
+    keyed = base if Path(base).name == folder else str(Path(base) / folder)
     config = sys.modules.get("numba.core.config")
-    if config is not None:  # numba imported before vivsim: its config read the old value
-        config.CACHE_DIR = base
-    return base
+    if config is None:
+        environ["NUMBA_CACHE_DIR"] = keyed  # numba reads it at import; children inherit it
+    else:
+        # numba imported first: set its config alone. A changed NUMBA_* variable makes
+        # numba re-read all of them at its next compile, NUMBA_NUM_THREADS included, which
+        # fails once its pool runs on another affinity (pytest-xdist's pinned workers);
+        # children key the inherited base themselves when they import vivsim.
+        config.CACHE_DIR = keyed
+    return keyed

@@ -15,14 +15,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .ns_convection import (
-    divergence,
-    momentum_terms,
-    pad_theta_1d,
-    padded_with_cfl_rate,
-    project_with_pressure,
-)
+from .ns_convection import momentum_terms, pad_theta_1d, padded_with_cfl_rate
 from .ns_predictor import predictor_rhs
+from .ns_projection import divergence, project_with_pressure
 from .poisson import fourier_tridiagonal_solve_into, solve_two, spectrum_space
 
 
