@@ -3,7 +3,8 @@ default grid (the paper's case), and of the Ur 3..9 validation sweep (13 points,
 
     python benchmarks/bench_coupled.py [--quick] [--skip-sweep] [--out DIR]
 
-Prints Markdown. Peak memory is the resident high-water mark of the run's process.
+Prints Markdown. Peak memory is the resident high-water mark of the run's process. The
+sweep's directory (DIR/sweep) is emptied first: `vivsim sweep` would reuse its runs.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import argparse
 import json
 import resource
+import shutil
 import subprocess
 import sys
 import time
@@ -60,6 +62,9 @@ def main(argv=None) -> None:
     )
     print(f"\ny_max/D = {r['y_max']:.3f}, x'/D = {r['x_amp']:.4f}, f_y/f_n = {r['f']:.3f}\n")
     if not args.skip_sweep:
+        # the sweep reuses the completed runs of the same solver revision in its output
+        # directory: the benchmark's own directory is emptied so that every point is run
+        shutil.rmtree(args.out / "sweep", ignore_errors=True)
         t0 = time.perf_counter()
         cmd = [
             sys.executable,
