@@ -109,10 +109,9 @@ class NavierStokes(FluidModelBase):
                                  mesh.dr[-1], mesh.delta[-1], self._cos_c <= 0.0,
                                  self._cos_f <= 0.0, u * self._cos_c, -u * self._sin_f)
         self._force_trig = trig_table(mesh.theta_c) + trig_table(mesh.theta_f)
-        self._implicit: dict[float, tuple] = {}
+        self._implicit: dict[float, tuple] = {}  # dt -> _solver_arrays(dt)
         self._added_mass: dict[float, float] = {}
         self._work: tuple | None = None  # projection_step's work space, made at the first step
-        self._step_solvers: tuple = (None, ())  # (dt, _solver_arrays(dt)) of the last step
         self._init_fields()
 
     # ------------------------------------------------------------------ set-up
@@ -141,14 +140,16 @@ class NavierStokes(FluidModelBase):
         self.assumed_wall_velocity = np.zeros(2)  # the wall velocity the last step took
         self._responses: dict[float, tuple] = {}
 
-    def _implicit_solvers(self, dt: float):
-        """Crank-Nicolson viscous operators I - dt nu/2 L, factored once per dt."""
+    def _solver_arrays(self, dt: float) -> tuple:
+        """(lo, inv, cp) of the u_r and u_theta Crank-Nicolson operators I - dt nu/2 L
+        (factored once per dt) and of the Poisson solver, as projection_step takes them."""
         if dt not in self._implicit:
             a = 0.5 * dt * self.nu
             n = self.mesh.n_theta
-            self._implicit[dt] = tuple(
-                FourierTridiagonalSolver(-a * lo, 1.0 - a * mid, -a * hi, -a * eth, n)
-                for lo, mid, hi, eth in (self._lap_r, self._lap_t))
+            viscous = tuple(FourierTridiagonalSolver(-a * lo, 1.0 - a * mid, -a * hi, -a * eth, n)
+                            for lo, mid, hi, eth in (self._lap_r, self._lap_t))
+            self._implicit[dt] = tuple(getattr(s, k) for s in (*viscous, self._poisson)
+                                       for k in ("lo", "inv", "cp"))
             if len(self._implicit) > 4:  # variable dt: keep the few most recent
                 self._implicit.pop(next(iter(self._implicit)))
         return self._implicit[dt]
@@ -178,7 +179,7 @@ class NavierStokes(FluidModelBase):
         """Fix the run's dt: factors the viscous operators and the added-mass response, and
         makes settings()["dt"] that dt from the start (checkpoint keys compare settings)."""
         self.last_dt = float(dt)
-        self._implicit_solvers(dt)
+        self._solver_arrays(dt)
         self.added_mass(dt)
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
@@ -308,15 +309,6 @@ class NavierStokes(FluidModelBase):
         self.step_count += 1
         self.last_dt = dt
         return dt * rate
-
-    def _solver_arrays(self, dt: float) -> tuple:
-        """(lo, inv, cp) of the u_r, u_theta (for dt) and Poisson solvers, as projection_step
-        takes them (made once per dt)."""
-        if self._step_solvers[0] != dt:
-            solvers = (*self._implicit_solvers(dt), self._poisson)
-            self._step_solvers = (dt, tuple(getattr(s, k) for s in solvers
-                                            for k in ("lo", "inv", "cp")))
-        return self._step_solvers[1]
 
     def _work_space(self) -> tuple:
         """projection_step's intermediate arrays, made once (scratch: a unit-response probe,
