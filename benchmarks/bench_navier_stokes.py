@@ -61,8 +61,8 @@ def analyse(t, cd, cl, tstart=None):
 
 
 def run_fixed(args) -> None:
-    from vivsim.fluid.base import BodyMotion
-    from vivsim.fluid.navier_stokes import NavierStokes
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
 
     model = NavierStokes(args.re, n_theta=args.n_theta, n_r=args.n_r, r_outer=args.r_outer,
                          cfl=args.cfl, convection=args.convection)
@@ -89,8 +89,8 @@ def run_fixed(args) -> None:
 def bench_child(kind: str, n_theta: int, n_r: int, steps: int) -> dict:
     """Runs in a fresh process: 'compile' (cold cache) or 'run' (warm cache)."""
     t0 = time.perf_counter()
-    from vivsim.fluid.base import BodyMotion
-    from vivsim.fluid.navier_stokes import NavierStokes
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
 
     model = NavierStokes(150, n_theta=n_theta, n_r=n_r)
     dt = model.stable_dt()

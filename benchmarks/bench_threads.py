@@ -41,8 +41,8 @@ def thread_counts(cores: int) -> list[int]:
 
 def warmed_model(threads: int, args):
     """A model on `threads` threads after the impulsive start and `--warmup` steps."""
-    from vivsim.fluid.base import BodyMotion
-    from vivsim.fluid.navier_stokes import NavierStokes
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
 
     model = NavierStokes(150.0, n_theta=args.n_theta, n_r=args.n_r, threads=threads)
     model.set_time_step(model.stable_dt())
@@ -53,7 +53,7 @@ def warmed_model(threads: int, args):
 
 def time_block(model, steps: int) -> float:
     """ms per step over `steps` more steps."""
-    from vivsim.fluid.base import BodyMotion
+    from vivsim.body.base import BodyMotion
 
     start = time.perf_counter()
     for _ in range(steps):
@@ -67,7 +67,7 @@ def pair(args) -> None:
 
     import numba
 
-    from vivsim.fluid.ns_parameters import available_cores
+    from vivsim.common.cores import available_cores
 
     cores = min(available_cores(), numba.config.NUMBA_NUM_THREADS)
     print(f"two runs at once on {cores} cores, {args.steps * args.repeats} steps each "
@@ -105,7 +105,7 @@ def main(argv=None) -> None:
         return pair(args)
     import numba
 
-    from vivsim.fluid.ns_parameters import available_cores
+    from vivsim.common.cores import available_cores
 
     cores = min(available_cores(), numba.config.NUMBA_NUM_THREADS)
     t0 = time.perf_counter()

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 
 from vivsim.scenario import load
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = [

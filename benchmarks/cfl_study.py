@@ -50,14 +50,14 @@ def _scenario(structure: str, cfl: float, end: float, settle: float):
                 f"output: {{fields_every: 0, checkpoint_every: 0}}\n")  # fmt: skip
 
     target = load_text(text("auto"))
-    from vivsim.resources import target_dt
+    from vivsim.simulation.cost import target_dt
 
     dt = settle / math.ceil(settle / target_dt(target.scenario))
     return load_text(text(repr(dt)))
 
 
 def _metrics(sim, t0: float) -> dict:
-    from vivsim.analysis import dominant_frequency, extrema_amplitude, window
+    from vivsim.post.metrics import dominant_frequency, extrema_amplitude, window
 
     ts = sim.timeseries()
     w = window(ts["t"], t0, ts["t"][-1])
@@ -68,8 +68,8 @@ def _metrics(sim, t0: float) -> dict:
 
 
 def study(structure: str, cfls: list[float], settle: float, window: float) -> dict:
-    from vivsim.errors import DivergenceError
-    from vivsim.simulation import Simulation
+    from vivsim.common.errors import DivergenceError
+    from vivsim.simulation.loop import Simulation
 
     base = Simulation(_scenario(structure, 0.5, settle, settle))
     base.run()

@@ -42,9 +42,9 @@ PAPER = {"reynolds": 150.0, "ur": 5.0, "stiffness_fraction": -0.2, "actuator_fra
 def run_case(label: str, d: dict, model: str, policy: str | None) -> list[dict]:
     import robustness
 
-    from vivsim.analysis import free_vibration_metrics
+    from vivsim.post.metrics import free_vibration_metrics
     from vivsim.scenario import with_overrides
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     robustness.CONTROLLED_TIME = CONTROLLED_TIME
     robustness._set_threads(1)

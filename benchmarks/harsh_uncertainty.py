@@ -17,9 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from vivsim.analysis import controlled_metrics, free_vibration_metrics
+from vivsim.post.metrics import controlled_metrics, free_vibration_metrics
 from vivsim.scenario import load, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 ROOT = Path(__file__).resolve().parents[1]
 UNCERTAINTY = {"start": 85.0, "stiffness_fraction": 0.3, "actuator_fraction": -0.4,

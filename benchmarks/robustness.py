@@ -90,9 +90,9 @@ def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
 
 
 def run_draw(model: str, index: int, d: dict) -> dict:
-    from vivsim.analysis import free_vibration_metrics
+    from vivsim.post.metrics import free_vibration_metrics
     from vivsim.scenario import with_overrides
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     unc = {"start": d["t_uncertainty"], "stiffness_fraction": d["stiffness_fraction"],
            "actuator_fraction": d["actuator_fraction"],
@@ -114,9 +114,9 @@ def run_draw(model: str, index: int, d: dict) -> dict:
 
 def run_fixed(model: str, cases: list[str]) -> list[dict]:
     """The paper's free run to 100 s, then each fixed case for SMC and composite."""
-    from vivsim.analysis import free_vibration_metrics
+    from vivsim.post.metrics import free_vibration_metrics
     from vivsim.scenario import load, with_overrides
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     base = with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
         "fluid.model": model, "output.fields_every": 0.0, "output.checkpoint_every": 0.0,
@@ -161,8 +161,8 @@ def main(argv=None) -> int:
     _warm(args.model)
     rows: list = [None] * len(draws)
     fixed: list = []
-    from vivsim.fluid.ns_parameters import available_cores
-    from vivsim.sweep import threads_per_worker
+    from vivsim.batch.sweep import threads_per_worker
+    from vivsim.common.cores import available_cores
 
     threads = threads_per_worker(args.jobs, available_cores())  # no oversubscription
     with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn"),
@@ -192,8 +192,8 @@ def main(argv=None) -> int:
 
 def _warm(model: str) -> None:
     if model == "navier-stokes":
+        from vivsim.batch.sweep import warm_numba_cache
         from vivsim.scenario import load
-        from vivsim.sweep import warm_numba_cache
 
         warm_numba_cache([load(ROOT / "scenarios/paper-free.yaml")])
 

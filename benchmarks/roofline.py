@@ -65,10 +65,10 @@ def _nbytes(*values) -> int:
 def _kernel_calls(args):
     """{name: call} of every kernel of `ns_step.projection_step`, on that call's arguments
     (fresh outputs: the fields it was given are not changed)."""
-    from vivsim.fluid import ns_convection as conv
-    from vivsim.fluid import ns_predictor as pred
-    from vivsim.fluid import ns_projection as proj
-    from vivsim.fluid import poisson
+    from vivsim.fluid.navier_stokes import convection as conv
+    from vivsim.fluid.navier_stokes import poisson
+    from vivsim.fluid.navier_stokes import predictor as pred
+    from vivsim.fluid.navier_stokes import projection as proj
 
     fields, boundary, mv, geometry, laps, solvers, scalars, quick, threads, source, work, out = args
     ur, ut, p, hr_prev, ht_prev = fields
@@ -119,8 +119,8 @@ def profile(n_theta: int, n_r: int, steps: int, threads: int = 1) -> tuple[dict,
     each kernel apart, on the arguments of the last of them, best of 5 blocks."""
     import numba
 
-    import vivsim.fluid.navier_stokes as ns
-    from vivsim.fluid.base import BodyMotion
+    import vivsim.fluid.navier_stokes.model as ns
+    from vivsim.body.base import BodyMotion
 
     model = ns.NavierStokes(150, n_theta=n_theta, n_r=n_r, threads=threads)
     dt = model.stable_dt()
@@ -202,8 +202,8 @@ def main(argv=None) -> None:
 
 def model_bytes(n_theta: int, n_r: int) -> int:
     """Bytes of every array a NavierStokes model holds (its steady working set)."""
-    from vivsim.fluid.base import BodyMotion
-    from vivsim.fluid.navier_stokes import NavierStokes
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
 
     model = NavierStokes(150, n_theta=n_theta, n_r=n_r, threads=1)
     model.advance(0.0, model.stable_dt(), BodyMotion())

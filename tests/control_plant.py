@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vivsim.body.base import AxisValues, LinearForce
+from vivsim.body.spring import Axis, Structure
 from vivsim.control.base import NominalPlant
-from vivsim.structure import Axis, AxisValues, LinearForce, Structure
 
 PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
 OMEGA_N = PAPER_PLANT.omega_n  # 1.256 rad/s

@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 from scipy.optimize import brentq
 from scipy.signal import find_peaks
 
-from vivsim.analysis import local_maxima
-from vivsim.fluid.grid import _stretching_ratio
+from vivsim.fluid.navier_stokes.grid import _stretching_ratio
+from vivsim.post.metrics import local_maxima
 
 # few distinct levels, so ties and flat tops (plateaus) are common
 signals = st.lists(st.integers(0, 4), min_size=0, max_size=60).map(

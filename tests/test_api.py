@@ -11,7 +11,8 @@ import pytest
 from conftest import WAKE_FREE
 
 import vivsim
-from vivsim.io import Result
+from vivsim.common.errors import ScenarioError
+from vivsim.output.result_file import Result
 from vivsim.scenario import load_text
 
 TINY_NS = """\
@@ -35,7 +36,7 @@ def test_run_takes_a_packaged_name_and_overrides(tmp_path):
     assert isinstance(res, Result) and res.path == tmp_path / "demo.h5"
     assert res["t"][-1] == pytest.approx(110.0) and res.summary["y_max"] > 0.1
     assert res.summary["f_y_over_f_n"] == res.summary["f_y/f_n"]
-    with pytest.raises(vivsim.errors.ScenarioError, match="did you mean"):
+    with pytest.raises(ScenarioError, match="did you mean"):
         vivsim.run("demo", tmp_path, time__ends=3.0)
 
 

@@ -10,15 +10,17 @@ from pathlib import Path
 import pytest
 
 import vivsim
-from vivsim import docs
+from vivsim.common.units import UNITS
 from vivsim.control import CONTROLLER_KINDS, CONTROLLERS, DEFAULT_GAINS
 from vivsim.control.parameters import ControllerParameters, Gains
 from vivsim.control.uncertainty import DisturbanceParameters, Uncertainty, UncertaintyParameters
-from vivsim.fluid import FLUID_MODELS, ns_parameters
-from vivsim.fluid.navier_stokes import NavierStokes
-from vivsim.fluid.wake_oscillator import WakeOscillator, WakeOscillatorParameters
+from vivsim.fluid import FLUID_MODELS
+from vivsim.fluid.navier_stokes import parameters as ns_parameters
+from vivsim.fluid.navier_stokes.model import NavierStokes
+from vivsim.fluid.wake_oscillator.model import WakeOscillator
+from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 from vivsim.scenario import DERIVED_QUANTITIES, Fluid
-from vivsim.units import UNITS
+from vivsim.scenario import key_table as docs
 
 PACKAGE = Path(vivsim.__file__).parent
 
@@ -83,7 +85,7 @@ def test_one_unit_for_each_quantity(quantity):
     assert descriptions[keys[quantity]].endswith(f"({unit})")
     derived = {"stiffness": ("stiffness_x", "stiffness_y"), "mass": ("mass",), "force": ()}
     assert all(DERIVED_QUANTITIES[name][1] == unit for name in derived[quantity])
-    from vivsim.schema import TIMESERIES
+    from vivsim.output.schema import TIMESERIES
 
     if quantity == "force":
         assert TIMESERIES["fy"][0] == TIMESERIES["u"][0] == unit
@@ -96,7 +98,7 @@ def _tree(relative: str) -> ast.Module:
 
 
 def test_the_loop_knows_no_file_format_and_probes_nothing():
-    tree = _tree("simulation.py")
+    tree = _tree("simulation/loop.py")
     imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
     assert "io" not in imported and not any(m and m.endswith(".io") for m in imported)
     step = next(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == "step")

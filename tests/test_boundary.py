@@ -11,16 +11,16 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.fluid.forces import trig_table, wall_force, wall_force_tabulated
-from vivsim.fluid.grid import PolarGrid
-from vivsim.fluid.navier_stokes import NavierStokes
-from vivsim.fluid.ns_boundary import (
+from vivsim.fluid.navier_stokes.boundary import (
     flux_balance,
     outer_boundary,
     pairwise_sum,
     rigid_velocity,
     step_boundary,
 )
+from vivsim.fluid.navier_stokes.forces import trig_table, wall_force, wall_force_tabulated
+from vivsim.fluid.navier_stokes.grid import PolarGrid
+from vivsim.fluid.navier_stokes.model import NavierStokes
 
 
 @pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 127, 128, 129, 255, 256, 257, 1000, 4099])

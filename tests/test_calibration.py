@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 import yaml
 
-from vivsim.calibration import (
+from vivsim.calibration.fit import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
     EDGE_SPACING,
@@ -40,13 +40,13 @@ from vivsim.calibration import (
     steep_halves,
     unresolved_intervals,
 )
-from vivsim.calibration_runs import jumps
-from vivsim.cli import app
-from vivsim.errors import ScenarioError
-from vivsim.fluid.wake_calibration import read_calibration
-from vivsim.fluid.wake_oscillator import WakeOscillatorParameters
+from vivsim.calibration.runs import jumps
+from vivsim.cli.commands import app
+from vivsim.common.errors import ScenarioError
+from vivsim.fluid.wake_oscillator.calibration_files import read_calibration
+from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 from vivsim.scenario import load_text, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 COEFFICIENTS = dict(epsilon=0.19, A=11.0, cl0=0.32, strouhal=0.2, stall=0.49, A_exponent=0.57,
                     epsilon_exponent=2.1, cd0=1.315)  # fmt: skip
@@ -175,8 +175,8 @@ def test_refinement_bisects_only_steep_neighbours():
 def fake_solver(monkeypatch, response) -> list:
     """calibration_runs.run_all replaced by y_max = response(Ur); returns the list of the
     Ur it is asked to run."""
-    from vivsim import calibration_runs
-    from vivsim.sweep import PointResult
+    from vivsim.batch.sweep import PointResult
+    from vivsim.calibration import runs as calibration_runs
 
     ran = []
 
@@ -192,10 +192,10 @@ def fake_solver(monkeypatch, response) -> list:
 def test_refine_sweep_bisects_round_by_round(monkeypatch, tmp_path):
     """`vivsim calibrate --refine`: rounds of midpoints until every neighbouring pair is
     within the tolerance or min_spacing apart; a hold-out it needs is fitted, not rerun."""
-    from vivsim import calibration_runs
-    from vivsim.examples import path_of
+    from vivsim.batch.sweep import PointResult
+    from vivsim.calibration import runs as calibration_runs
     from vivsim.scenario import load
-    from vivsim.sweep import PointResult
+    from vivsim.scenario.packaged import path_of
 
     def response(ur):  # a lock-in edge: y_max rises sixfold around Ur 4.3
         return 0.1 + 0.5 / (1 + math.exp(-8 * (ur - 4.3)))
@@ -230,10 +230,10 @@ def test_locate_jumps_bisects_a_jump_to_the_edge_spacing(monkeypatch, tmp_path):
     """A response with a jump at Ur 7.83 and a smooth steep rise at Ur 3-3.5: the jump is
     bracketed within the edge spacing, around the true edge, after log2(width/spacing)
     rounds; the rise gets one midpoint and no more; a hold-out it needs is fitted."""
-    from vivsim import calibration_runs
-    from vivsim.examples import path_of
+    from vivsim.batch.sweep import PointResult
+    from vivsim.calibration import runs as calibration_runs
     from vivsim.scenario import load
-    from vivsim.sweep import PointResult
+    from vivsim.scenario.packaged import path_of
 
     def response(ur):  # log-linear rise to Ur 3.6, flat, then a drop by 70 % at Ur 7.83
         return 0.05 * math.exp(4.0 * (min(ur, 3.6) - 3.0)) * (1.0 if ur < 7.83 else 0.3)

@@ -14,7 +14,7 @@ from vivsim.control.classical import (
     pid_design_poles,
 )
 from vivsim.scenario import load, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 PLANTS = [PAPER_PLANT, NominalPlant(mass=7.0, stiffness=40.0, damping=0.3)]
 

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from control_plant import OMEGA_N, PAPER_PLANT, simulate
 
+from vivsim.common.units import DISPLACED_MASS
 from vivsim.control import make_controller
 from vivsim.control.uncertainty import Uncertainty
-from vivsim.units import DISPLACED_MASS
 
 DTS = (0.02, 0.01, 0.005)
 REFERENCE_DT = 0.0025

@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 from control_plant import OMEGA_N, PAPER_PLANT, simulate
 
+from vivsim.common.units import DISPLACED_MASS
 from vivsim.control import make_controller
 from vivsim.control.uncertainty import Uncertainty
-from vivsim.units import DISPLACED_MASS
 
 PAPER_UNC = Uncertainty(start=0.0)
 STATE_UNC = Uncertainty(start=0.0, stiffness_fraction=-0.3, actuator_fraction=-0.4, amplitude=0.0)

@@ -11,9 +11,9 @@ Measured today (robust variant, nu = 0.02): see README 'Control'.
 import numpy as np
 import pytest
 
-from vivsim.analysis import controlled_metrics, free_vibration_metrics
+from vivsim.post.metrics import controlled_metrics, free_vibration_metrics
 from vivsim.scenario import load, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 
 def _wake(name: str, **changes) -> Simulation:

@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 from conftest import ROOT, WAKE_FREE
 
+from vivsim.common.errors import ScenarioError
 from vivsim.control import allowed_kinds, controller_from_parameters
 from vivsim.control.base import PAPER_PLANT, Controller
 from vivsim.control.parameters import ControllerParameters
-from vivsim.errors import ScenarioError
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 PLUGIN = ROOT / "tests" / "plugin_pkg"
 SCENARIO = WAKE_FREE.replace("time: {end: 40.0}", "time: {end: 30.0}") + (

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from vivsim.common.errors import ScenarioError
 from vivsim.control.policy import load_policy, policy_action
-from vivsim.errors import ScenarioError
 from vivsim.scenario import load_text, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 BASE = """\
 name: policy

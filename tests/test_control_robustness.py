@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from control_plant import OMEGA_N, PAPER_PLANT, simulate, suppression
 
+from vivsim.common.units import DISPLACED_MASS
 from vivsim.control import make_controller, resolve_variant
 from vivsim.control.uncertainty import Uncertainty
-from vivsim.units import DISPLACED_MASS
 
 UNC = Uncertainty(start=0.0)
 KINDS = ("smc", "nn-simple", "nn-composite")

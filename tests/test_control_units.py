@@ -39,9 +39,9 @@ def _make(kind, **kw):
 def test_registry_kinds_and_defaults():
     """The defaults are the paper's table (vivsim/data/reference.yaml, paper.gains); k_SE
     is the variant's (None), which is the paper's 0.01 in the paper variant."""
+    from vivsim.common.reference import load_reference
     from vivsim.control import CONTROLLERS
     from vivsim.control.smc import resolve_gains
-    from vivsim.reference import load_reference
 
     paper = load_reference()["paper"]
     assert set(CONTROLLER_KINDS) == {"none", *CONTROLLERS}
@@ -109,7 +109,8 @@ def test_soft_start_reference_hand_values():
 
 def test_off_before_start_and_composite_initial_state():
     """Before Structure.switch_on the controller is not evaluated: u = 0, z frozen."""
-    from vivsim.structure import Axis, LinearForce, Structure
+    from vivsim.body.base import LinearForce
+    from vivsim.body.spring import Axis, Structure
 
     c = make_controller("nn-composite", plant=PAPER_PLANT, start=100.0, gains={}, variant="paper")
     z = c.initial_state(y=0.4, vy=-0.3)

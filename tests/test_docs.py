@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from vivsim.docs import BEGIN, END, all_keys, scenario_key_table
+from vivsim.scenario.key_table import BEGIN, END, all_keys, scenario_key_table
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 

@@ -15,7 +15,7 @@ from vivsim.control.base import PAPER_PLANT  # noqa: E402
 from vivsim.control.classical import lqr_gain  # noqa: E402
 from vivsim.env import VIVEnv  # noqa: E402
 from vivsim.scenario import load, with_overrides  # noqa: E402
-from vivsim.simulation import Simulation  # noqa: E402
+from vivsim.simulation.loop import Simulation  # noqa: E402
 
 SHORT = {"controller.start": 30.0, "time.end": 40.0}
 RANDOM = {"stiffness_fraction": (-0.3, 0.0), "actuator_fraction": (-0.3, 0.0),

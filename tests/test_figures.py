@@ -10,13 +10,14 @@ import pytest
 from conftest import WAKE_NN
 from PIL import Image
 
-from vivsim import runner, style
-from vivsim.io import Result
-from vivsim.plotting import plot_result
-from vivsim.reference import load_reference
+from vivsim.batch.sweep import plot_sweep
+from vivsim.common.reference import load_reference
+from vivsim.output.result_file import Result
+from vivsim.post import style
+from vivsim.post.plots import plot_result
 from vivsim.report import figures, figures_control
 from vivsim.scenario import load_text
-from vivsim.sweep import plot_sweep
+from vivsim.simulation import runner
 
 
 @pytest.fixture(scope="module")

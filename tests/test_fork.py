@@ -6,11 +6,11 @@ scenarios agree up to then), and the result file must hold the whole history."""
 import numpy as np
 import pytest
 
-from vivsim.errors import ScenarioError
-from vivsim.io import Result
+from vivsim.batch.sweep import run_group
+from vivsim.common.errors import ScenarioError
+from vivsim.output.result_file import Result
 from vivsim.scenario import load, with_overrides
-from vivsim.simulation import Simulation
-from vivsim.sweep import run_group
+from vivsim.simulation.loop import Simulation
 
 SHORT = {"time.end": 130.0, "output.checkpoint_every": 0.0}
 

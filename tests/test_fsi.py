@@ -9,11 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.analysis import dominant_frequency
-from vivsim.fluid.navier_stokes import NavierStokes
+from vivsim.common.units import DISPLACED_MASS
+from vivsim.fluid.navier_stokes.model import NavierStokes
+from vivsim.post.metrics import dominant_frequency
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
-from vivsim.units import DISPLACED_MASS
+from vivsim.simulation.loop import Simulation
 
 RE = 150.0
 SMALL = "{n_theta: 64, n_r: 48, r_outer: 12}"
@@ -132,7 +132,7 @@ def test_stable_at_low_mass_ratio(mass_ratio):
 def test_wall_velocity_correction_is_exact():
     """A step taken with an assumed wall velocity and then corrected equals the step taken
     with the true one (the step is affine in the wall velocity)."""
-    from vivsim.fluid.base import BodyMotion
+    from vivsim.body.base import BodyMotion
 
     a = NavierStokes(RE, n_theta=48, n_r=32, r_outer=10.0)
     b = NavierStokes(RE, n_theta=48, n_r=32, r_outer=10.0)

@@ -10,10 +10,10 @@ from conftest import WAKE_NN
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vivsim.cli import app
-from vivsim.docs import all_keys
-from vivsim.errors import ScenarioError
+from vivsim.cli.commands import app
+from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load_text, parse_yaml
+from vivsim.scenario.key_table import all_keys
 
 scalars = st.one_of(
     st.none(), st.booleans(), st.integers(min_value=-(10**30), max_value=10**30),

@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim.cli import app
-from vivsim.io import checkpoint_path, save_checkpoint
+from vivsim.cli.commands import app
+from vivsim.output.checkpoint import save_checkpoint
+from vivsim.output.result_file import checkpoint_path
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 
 def _state(text: str, t: float) -> dict:

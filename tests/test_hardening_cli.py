@@ -15,16 +15,16 @@ import h5py
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli import app
-from vivsim.io import Result
+from vivsim.cli.commands import app
+from vivsim.output.result_file import Result
 
 SHORT = WAKE_FREE.replace("end: 40.0", "end: 3.0")
 
 
 @pytest.fixture(scope="module")
 def result_file(tmp_path_factory):
-    from vivsim import runner
     from vivsim.scenario import load_text
+    from vivsim.simulation import runner
 
     path, _, _ = runner.run(load_text(SHORT), out=tmp_path_factory.mktemp("res") / "r.h5")
     return path
@@ -202,9 +202,10 @@ def test_run_refuses_to_overwrite_and_reuses_an_identical_result(runner, write_s
 
 
 def test_resume_of_a_forced_rerun_needs_no_second_force(runner, write_scenario, tmp_path):
-    from vivsim.io import checkpoint_path, save_checkpoint
+    from vivsim.output.checkpoint import save_checkpoint
+    from vivsim.output.result_file import checkpoint_path
     from vivsim.scenario import load_text
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     out = tmp_path / "r.h5"
     assert runner.invoke(app, ["run", str(write_scenario(SHORT)), "--out", str(out), "-q"]

@@ -10,12 +10,13 @@ from pathlib import Path
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim import runner
-from vivsim.cli import app
-from vivsim.errors import ScenarioError
-from vivsim.io import Result, checkpoint_path, lock_path, partial_path
+from vivsim.batch.sweep import parse_range, run_many, sweep_points
+from vivsim.cli.commands import app
+from vivsim.common.errors import ScenarioError
+from vivsim.output.lock import lock_path
+from vivsim.output.result_file import Result, checkpoint_path, partial_path
 from vivsim.scenario import load_text
-from vivsim.sweep import parse_range, run_many, sweep_points
+from vivsim.simulation import runner
 
 TRICKY = ["x", "x.partial", "x.h5", "x.checkpoint", "x.lock", "x.h5.partial", "x.partial.h5",
           "x.checkpoint.npz", "x.h5.lock", "x.h5.checkpoint", "x.tmp1", "x.h5.checkpoint.tmp1",
@@ -64,7 +65,7 @@ def test_run_named_x_partial_during_run_x_leaves_both_results_intact(tmp_path):
 
 
 def test_point_names_are_distinct_at_any_step():
-    from vivsim.sweep import point_names
+    from vivsim.batch.sweep import point_names
 
     assert point_names("b", [4.0, 4.5]) == ["b-ur04.00", "b-ur04.50"]  # the report's names
     assert point_names("b", [3.0, 3.005]) == ["b-ur03.000", "b-ur03.005"]

@@ -10,11 +10,12 @@ import tracemalloc
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim import resources, runner
-from vivsim.cli import app
-from vivsim.errors import ScenarioError
+from vivsim.cli.commands import app
+from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation import cost as resources
+from vivsim.simulation import runner
+from vivsim.simulation.loop import Simulation
 
 NS = WAKE_FREE.replace("model: wake-oscillator",
                        "grid: {n_theta: 48, n_r: 32, r_outer: 10}").replace("end: 40.0", "end: 2.0")
@@ -65,7 +66,7 @@ def test_memory_beyond_the_machine_is_exit_2_before_allocating(runner, write_sce
     def boom(*args, **kwargs):
         raise AssertionError("the solver was built")
 
-    monkeypatch.setattr("vivsim.fluid.navier_stokes.NavierStokes.__init__", boom)
+    monkeypatch.setattr("vivsim.fluid.navier_stokes.model.NavierStokes.__init__", boom)
     path = write_scenario(GRID.replace("NT", "1000000").replace("NR", "1000000")
                           .replace("end: 40.0", "end: 1.0"))  # fmt: skip
     for command in (["validate", str(path)], ["run", str(path), "--out", str(tmp_path / "o")]):
@@ -82,7 +83,7 @@ def test_check_names_the_limit():
     s = load_text(WAKE_FREE).scenario
     with pytest.raises(ScenarioError, match="time.sample_every.*of memory.*1 kB is available"):
         resources.check(s, available=1e3)
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     assert resources.check(s, available=1e12).steps == Simulation(load_text(WAKE_FREE)).n_steps
 
@@ -99,8 +100,8 @@ def test_validate_allocates_no_solver_and_prints_the_cost(runner, write_scenario
     def boom(*args, **kwargs):
         raise AssertionError("validate built the solver")
 
-    monkeypatch.setattr("vivsim.simulation.Simulation.__init__", boom)
-    monkeypatch.setattr("vivsim.fluid.navier_stokes.NavierStokes.__init__", boom)
+    monkeypatch.setattr("vivsim.simulation.loop.Simulation.__init__", boom)
+    monkeypatch.setattr("vivsim.fluid.navier_stokes.model.NavierStokes.__init__", boom)
     path = write_scenario(GRID.replace("NT", "100000").replace("NR", "176"))
     tracemalloc.start()
     result = runner.invoke(app, ["validate", str(path)])

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from conftest import WAKE_NN
 
-from vivsim import runner
-from vivsim.io import TIMESERIES, Result, partial_path
+from vivsim.output.result_file import TIMESERIES, Result, partial_path
 from vivsim.scenario import load_text
+from vivsim.simulation import runner
 
 
 @pytest.fixture(scope="module")

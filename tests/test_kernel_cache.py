@@ -7,7 +7,7 @@ import sys
 
 import numba.core.config
 
-from vivsim import kernel_cache
+from vivsim.common import kernel_cache
 
 
 def _tree(root, kernel_body: str, other_body: str):

@@ -10,21 +10,21 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.analysis import (
+from vivsim.fluid.navier_stokes.convection import face_value
+from vivsim.fluid.navier_stokes.forces import wall_force
+from vivsim.fluid.navier_stokes.grid import PolarGrid
+from vivsim.fluid.navier_stokes.predictor import (
+    laplacian_ur_coefficients,
+    laplacian_ut_coefficients,
+    predictor_rhs_ur,
+    predictor_rhs_ut,
+)
+from vivsim.post.metrics import (
     dominant_frequency,
     extrema_amplitude,
     is_saturated,
     saturation_time,
     settling_time,
-)
-from vivsim.fluid.forces import wall_force
-from vivsim.fluid.grid import PolarGrid
-from vivsim.fluid.ns_convection import face_value
-from vivsim.fluid.ns_predictor import (
-    laplacian_ur_coefficients,
-    laplacian_ut_coefficients,
-    predictor_rhs_ur,
-    predictor_rhs_ut,
 )
 
 

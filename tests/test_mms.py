@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 import sympy as sp  # noqa: E402 - a dev dependency (make test installs it); never skipped
 
-from vivsim.fluid.navier_stokes import NavierStokes
+from vivsim.fluid.navier_stokes.model import NavierStokes
 
 R1, R2 = 0.5, 1.0  # the annulus: the cylinder wall and an outer wall at r_outer = 1
 REYNOLDS = 10.0  # convection and viscosity both matter (U ~ 1, gap 0.5: cell Pe ~ 5 h)

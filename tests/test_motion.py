@@ -9,11 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.cli import app
-from vivsim.motion import PrescribedMotion, Sinusoid, smoothstep, williamson_strouhal
-from vivsim.reference import load_reference
+from vivsim.body.motion import PrescribedMotion, Sinusoid, smoothstep, williamson_strouhal
+from vivsim.cli.commands import app
+from vivsim.common.reference import load_reference
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 FORCED = """\
 name: forced

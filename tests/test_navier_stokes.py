@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.errors import DivergenceError
-from vivsim.fluid.base import BodyMotion
-from vivsim.fluid.forces import wall_shear_stress
-from vivsim.fluid.navier_stokes import DEFAULT_GRID, MIN_GRID, NavierStokes
-from vivsim.fluid.ns_projection import divergence
+from vivsim.body.base import BodyMotion
+from vivsim.common.errors import DivergenceError
+from vivsim.fluid.navier_stokes.forces import wall_shear_stress
+from vivsim.fluid.navier_stokes.model import DEFAULT_GRID, MIN_GRID, NavierStokes
+from vivsim.fluid.navier_stokes.projection import divergence
 
 R1, R2, OMEGA = 0.5, 1.0, 2.0  # Taylor-Couette: inner cylinder at angular speed OMEGA
 
@@ -195,7 +195,7 @@ def test_fixed_cylinder_re100_strouhal():
     literature bands of vivsim/data/reference.yaml (fixed.re100: Qu et al. 2013 and
     Williamson's 1996 St fit): within 5 % of the band's middle for St and mean Cd, 10 % for
     the lift amplitude (the coarse grid's tolerance; the default grid is in the report)."""
-    from vivsim.reference import load_reference
+    from vivsim.common.reference import load_reference
 
     band = {k: 0.5 * sum(v) for k, v in load_reference()["fixed"]["re100"].items()}
     m = NavierStokes(100.0, n_theta=96, n_r=64, r_outer=20.0)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from vivsim.fluid.grid import PolarGrid
-from vivsim.fluid.poisson import FourierTridiagonalSolver, poisson_coefficients
+from vivsim.fluid.navier_stokes.grid import PolarGrid
+from vivsim.fluid.navier_stokes.poisson import FourierTridiagonalSolver, poisson_coefficients
 
 R0, R1 = 0.5, 5.0
 

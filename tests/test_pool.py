@@ -10,11 +10,11 @@ import numba
 import numpy as np
 import pytest
 
-from vivsim import pool
-from vivsim.fluid.navier_stokes import NavierStokes
-from vivsim.io import Result
+from vivsim.batch import pool
+from vivsim.batch.sweep import run_point
+from vivsim.fluid.navier_stokes.model import NavierStokes
+from vivsim.output.result_file import Result
 from vivsim.scenario import load_text
-from vivsim.sweep import run_point
 
 NS = """\
 name: ns-pool
@@ -85,8 +85,8 @@ def test_outside_a_pool_or_with_its_own_threads_a_point_does_not_follow(tmp_path
 def test_a_navier_stokes_sweep_on_the_pool_equals_one_in_this_process(tmp_path):
     """Three points on two workers (the third runs alone at the end, on the freed core)
     give the points' numbers of a one-process sweep bit for bit."""
+    from vivsim.batch.sweep import run_many, sweep_points
     from vivsim.scenario import with_overrides
-    from vivsim.sweep import run_many, sweep_points
 
     base = with_overrides(load_text(NS), **{"fluid.threads": None, "time.end": 2.0})
     points = sweep_points(base, [4.0, 5.0, 6.0])

@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim import runner
-from vivsim.cli import app
-from vivsim.io import Result, checkpoint_path, lock_path, partial_path
+from vivsim.cli.commands import app
+from vivsim.output.lock import lock_path
+from vivsim.output.result_file import Result, checkpoint_path, partial_path
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation import runner
+from vivsim.simulation.loop import Simulation
 
 
 def straight_and_resumed(text: str, split: float):

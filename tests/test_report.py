@@ -18,17 +18,11 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from vivsim.cli import app
-from vivsim.io import Result
+from vivsim.cli.commands import app
+from vivsim.output.result_file import Result
 from vivsim.report import SECTIONS, build_report
 from vivsim.report import runs as report_runs
-from vivsim.report.assemble import (
-    KEPT_PREFIX,
-    PROVENANCE_PREFIX,
-    parse_sections,
-    renumber,
-    splice,
-)
+from vivsim.report.assemble import KEPT_PREFIX, PROVENANCE_PREFIX, parse_sections, renumber, splice
 from vivsim.report.metrics import resampled_cost
 from vivsim.scenario import load
 
@@ -295,7 +289,7 @@ def test_one_dof_conclusion_is_decided_by_the_numbers():
     the literature's range and agree within CODES_AGREE (reference.yaml values)."""
     from types import SimpleNamespace
 
-    from vivsim.reference import load_reference
+    from vivsim.common.reference import load_reference
     from vivsim.report.sections_flow import CODES_AGREE, _openfoam_one_dof
 
     ctx = SimpleNamespace(ref=load_reference())

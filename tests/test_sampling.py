@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from vivsim import sampling
 from vivsim.scenario import load_text
-from vivsim.simulation import Simulation
+from vivsim.simulation import sampling
+from vivsim.simulation.loop import Simulation
 
 WAKE = """
 name: sampling

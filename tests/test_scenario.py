@@ -7,9 +7,9 @@ import math
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli import app
+from vivsim.cli.commands import app
+from vivsim.common.units import DISPLACED_MASS
 from vivsim.scenario import derive, load_text
-from vivsim.units import DISPLACED_MASS
 
 
 def test_derived_values_of_the_paper_cylinder():

@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from vivsim.structure import Axis, LinearForce, Structure
+from vivsim.body.base import LinearForce
+from vivsim.body.spring import Axis, Structure
 
 MASS, K = 1.571, 2.48  # the paper's cylinder
 OMEGA = math.sqrt(K / MASS)
@@ -93,7 +94,7 @@ def test_free_vibration_fast_path_equals_the_general_rk4_bit_for_bit():
     """Without a controller or an uncertainty, `advance` integrates on floats
     (Structure._free_rk4); it must give the general RK4's (`_rk4` over `_rhs`) bits, with
     added mass, damping, a force ramp, one axis locked or both free, and a -0.0 in z."""
-    from vivsim.structure import _rk4
+    from vivsim.body.rk4 import rk4_step as _rk4
 
     rng = np.random.default_rng(7)
     for x_free in (True, False):
@@ -116,7 +117,7 @@ def test_free_vibration_fast_path_equals_the_general_rk4_bit_for_bit():
 def test_held_body_skips_rk4_with_the_general_rk4s_bits():
     """A body with no free axis (`dof: []`) is not integrated; `advance` must still give
     what the general RK4 (`_rk4` over `_rhs`) gives it, -0.0 turned into 0.0 included."""
-    from vivsim.structure import _rk4
+    from vivsim.body.rk4 import rk4_step as _rk4
 
     rng = np.random.default_rng(11)
     s = Structure(MASS, Axis(False, 3.1, 0.07), Axis(False, K, 0.03))

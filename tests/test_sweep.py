@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli import app
-from vivsim.errors import ScenarioError
-from vivsim.io import Result
+from vivsim.batch.sweep import parse_range, run_many, sweep_points
+from vivsim.cli.commands import app
+from vivsim.common.errors import ScenarioError
+from vivsim.output.result_file import Result
 from vivsim.scenario import load_text
-from vivsim.sweep import parse_range, run_many, sweep_points
 
 BASE = WAKE_FREE.replace("end: 40.0", "end: 30.0")
 

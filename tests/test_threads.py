@@ -11,18 +11,22 @@ import pytest
 from conftest import WAKE_FREE
 from numba import njit
 
-from vivsim.cli import app
-from vivsim.errors import ScenarioError
-from vivsim.fluid import ns_convection, ns_predictor, ns_projection, ns_response, poisson
-from vivsim.fluid.base import BodyMotion
-from vivsim.fluid.grid import PolarGrid
-from vivsim.fluid.navier_stokes import NavierStokes
-from vivsim.fluid.ns_parameters import available_cores
-from vivsim.fluid.threads import kernel_threads
-from vivsim.io import Result
+from vivsim.batch.sweep import threads_per_worker, with_pool_threads
+from vivsim.body.base import BodyMotion
+from vivsim.cli.commands import app
+from vivsim.common.cores import available_cores
+from vivsim.common.errors import ScenarioError
+from vivsim.fluid.navier_stokes import convection as ns_convection
+from vivsim.fluid.navier_stokes import poisson
+from vivsim.fluid.navier_stokes import predictor as ns_predictor
+from vivsim.fluid.navier_stokes import projection as ns_projection
+from vivsim.fluid.navier_stokes import response as ns_response
+from vivsim.fluid.navier_stokes.grid import PolarGrid
+from vivsim.fluid.navier_stokes.model import NavierStokes
+from vivsim.fluid.navier_stokes.threads import kernel_threads
+from vivsim.output.result_file import Result
 from vivsim.scenario import load_text, with_overrides
-from vivsim.simulation import Simulation
-from vivsim.sweep import threads_per_worker, with_pool_threads
+from vivsim.simulation.loop import Simulation
 
 NS = """\
 name: ns-threads

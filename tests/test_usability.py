@@ -16,9 +16,10 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, WAKE_FREE
 
-from vivsim import __version__, examples
-from vivsim.cli import app
-from vivsim.progress import CountLines, RunLines
+from vivsim._version import __version__
+from vivsim.cli.commands import app
+from vivsim.scenario import packaged as examples
+from vivsim.simulation.progress import CountLines, RunLines
 
 
 @pytest.mark.parametrize("command", ["run", "validate", "sweep", "report", "plot", "init"])
@@ -158,9 +159,9 @@ def test_sweep_announces_base_model_points_and_cost(runner, tmp_path):
 
 
 def test_sweep_default_base_is_the_packaged_validation_case(runner, tmp_path):
-    from vivsim.cli_sweep import announce
+    from vivsim.batch.sweep import parse_range, sweep_points
+    from vivsim.cli.sweep_table import announce
     from vivsim.scenario import load
-    from vivsim.sweep import parse_range, sweep_points
 
     assert "validation-sweep-base" in runner.invoke(app, ["sweep", "-h"]).output
     base = load(examples.resolve(examples.SWEEP_BASE))

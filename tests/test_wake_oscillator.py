@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from vivsim.scenario import load_text, with_overrides
-from vivsim.simulation import Simulation
+from vivsim.simulation.loop import Simulation
 
 BASE = """\
 name: lockin

@@ -19,8 +19,8 @@ from typing import Any
 
 
 def _scenario(scenario):
-    from .examples import resolve
-    from .scenario import LoadedScenario, load, load_text
+    from vivsim.scenario import LoadedScenario, load, load_text
+    from vivsim.scenario.packaged import resolve
 
     if isinstance(scenario, LoadedScenario):
         return scenario
@@ -39,10 +39,10 @@ def run(scenario, out: str | Path | None = None, *, overrides: dict | None = Non
     Python): replace an existing file; resume: continue from its checkpoint; progress:
     show the progress bar (or plain lines off a terminal). Errors raise
     vivsim.errors.ScenarioError (bad scenario) or another VivsimError (a failed run)."""
-    from . import runner
-    from .cli_common import apply_sets
-    from .io import Result
-    from .progress import run_progress
+    from vivsim.cli.common import apply_sets
+    from vivsim.output.result_file import Result
+    from vivsim.simulation import runner
+    from vivsim.simulation.progress import run_progress
 
     changes = dict(overrides or {})
     changes.update({k.replace("__", "."): v for k, v in keys.items()})

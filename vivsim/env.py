@@ -34,10 +34,10 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from .errors import DivergenceError
-from .scenario import LoadedScenario, derive, load, scenario_from_dict, with_overrides
-from .simulation import Simulation
-from .units import DIAMETER
+from vivsim.common.errors import DivergenceError
+from vivsim.common.units import DIAMETER
+from vivsim.scenario import LoadedScenario, derive, load, scenario_from_dict, with_overrides
+from vivsim.simulation.loop import Simulation
 
 #: the uncertainty keys that `randomize` may draw (vivsim.control.uncertainty)
 RANDOMIZABLE = ("stiffness_fraction", "actuator_fraction", "disturbance.amplitude",
@@ -48,7 +48,7 @@ DIVERGENCE_REWARD = -100.0
 def _loaded(scenario) -> LoadedScenario:
     if isinstance(scenario, LoadedScenario):
         return scenario
-    from .examples import resolve
+    from vivsim.scenario.packaged import resolve
 
     return load(resolve(Path(scenario) if not isinstance(scenario, str) else scenario))
 

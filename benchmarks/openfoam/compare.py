@@ -52,8 +52,8 @@ def run_openfoam(end: float) -> dict:
 
 def run_vivsim(end: float, n_theta: int, n_r: int) -> dict:
     sys.path.insert(0, str(ROOT))
-    from vivsim.fluid.base import BodyMotion
-    from vivsim.fluid.navier_stokes import NavierStokes
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
 
     t0 = time.perf_counter()
     model = NavierStokes(150.0, n_theta=n_theta, n_r=n_r)

@@ -93,7 +93,7 @@ def vivsim_wall(end: float, cores: list[int]) -> tuple[float, float]:
 
 def _child(end: float, threads: int) -> None:
     from vivsim.scenario import load_text
-    from vivsim.simulation import Simulation
+    from vivsim.simulation.loop import Simulation
 
     text = SCENARIO.replace("END", repr(end)).replace("THREADS", str(threads))
     sim = Simulation(load_text(text))
@@ -109,8 +109,8 @@ def _cost(values: list[float], digits: int) -> str:
 
 
 def accuracy() -> dict:
-    from vivsim.io import Result
-    from vivsim.reference import load_reference
+    from vivsim.common.reference import load_reference
+    from vivsim.output.result_file import Result
 
     ref = load_reference()
     lit = {k: 0.5 * sum(v) for k, v in ref["fixed"]["re150"].items()}

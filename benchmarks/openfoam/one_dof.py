@@ -42,7 +42,7 @@ def openfoam_motion(case: Path) -> tuple[np.ndarray, np.ndarray]:
 
 
 def conventions(t: np.ndarray, y: np.ndarray, f_n: float) -> dict:
-    from vivsim.analysis import dominant_frequency, saturation_time
+    from vivsim.post.metrics import dominant_frequency, saturation_time
 
     # as vivsim.analysis.free_vibration_metrics: skip the first fifth, then saturation
     growth = t >= t[0] + 0.2 * (t[-1] - t[0])
@@ -75,7 +75,7 @@ def conventions_of_ur_and_mass(runs: Path, low: float, high: float) -> list[str]
     """Ur with f_n in still fluid (C_a = 1) instead of in vacuum: the literature's Ur 5 is
     vivsim's Ur 5 sqrt(m*/(m*+1)); vivsim's 1-DOF amplitude there, interpolated linearly
     between its sweep points. m*: the literature's m/(rho D^2) = 2 is m* = 8/pi = 2.546."""
-    from vivsim.io import Result
+    from vivsim.output.result_file import Result
 
     m_star = 2.56
     ur = 5.0 * np.sqrt(m_star / (m_star + 1.0))
@@ -96,8 +96,8 @@ def conventions_of_ur_and_mass(runs: Path, low: float, high: float) -> list[str]
 
 
 def main() -> None:
-    from vivsim.io import Result
-    from vivsim.reference import load_reference
+    from vivsim.common.reference import load_reference
+    from vivsim.output.result_file import Result
 
     ap = argparse.ArgumentParser()
     ap.add_argument("case", type=Path)

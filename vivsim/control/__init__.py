@@ -9,15 +9,26 @@ the entry-point group "vivsim.controllers" (`plugins`). Their scenario keys are 
 
 from __future__ import annotations
 
-from .base import PAPER_PLANT, Controller, ControlOutput, NominalPlant
-from .classical import DEFAULT_PID_BANDWIDTH, LQRController, PIDController, lqr_gain, pid_design
-from .external import ExternalController
-from .nn import NNCompositeController, NNSimpleController
-from .parameters import CONTROLLER_KINDS, DEFAULT_GAINS, ControllerParameters, allowed_kinds
-from .plugins import load_plugin, plugin_options
-from .policy import PolicyController
-from .smc import SlidingModeController, sliding_surface
-from .variants import DEFAULT_VARIANT, VARIANTS, Variant, resolve_variant
+from vivsim.control.base import PAPER_PLANT, Controller, ControlOutput, NominalPlant
+from vivsim.control.classical import (
+    DEFAULT_PID_BANDWIDTH,
+    LQRController,
+    PIDController,
+    lqr_gain,
+    pid_design,
+)
+from vivsim.control.external import ExternalController
+from vivsim.control.nn import NNCompositeController, NNSimpleController
+from vivsim.control.parameters import (
+    CONTROLLER_KINDS,
+    DEFAULT_GAINS,
+    ControllerParameters,
+    allowed_kinds,
+)
+from vivsim.control.plugins import load_plugin, plugin_options
+from vivsim.control.policy import PolicyController
+from vivsim.control.smc import SlidingModeController, sliding_surface
+from vivsim.control.variants import DEFAULT_VARIANT, VARIANTS, Variant, resolve_variant
 
 #: kind -> controller class; "none" builds nothing
 CONTROLLERS: dict[str, type] = {

@@ -37,9 +37,9 @@ import math
 
 import numpy as np
 
-from .base import ControlOutput, NominalPlant
-from .parameters import DEFAULT_PID_BANDWIDTH
-from .smc import _pack_rng, _unpack_rng
+from vivsim.control.base import ControlOutput, NominalPlant
+from vivsim.control.parameters import DEFAULT_PID_BANDWIDTH
+from vivsim.control.smc import _pack_rng, _unpack_rng
 
 #: the PID design's closed-loop damping ratio, and its filter pole over the bandwidth
 PID_DAMPING = 1.0 / math.sqrt(2.0)

@@ -18,7 +18,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .base import PAPER_PLANT
+from vivsim.control.base import PAPER_PLANT
 
 
 def lie_bracket(f: sp.Matrix, g: sp.Matrix, x: sp.Matrix) -> sp.Matrix:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import ControlOutput
+from vivsim.control.base import ControlOutput
 
 
 class ExternalController:

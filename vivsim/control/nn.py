@@ -38,10 +38,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .base import NominalPlant
-from .rbf import RBFNetwork
-from .smc import SlidingModeController, sliding_surface
-from .variants import VARIANTS, Variant
+from vivsim.control.base import NominalPlant
+from vivsim.control.rbf import RBFNetwork
+from vivsim.control.smc import SlidingModeController, sliding_surface
+from vivsim.control.variants import VARIANTS, Variant
 
 
 class NNSimpleController(SlidingModeController):

@@ -13,9 +13,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ValidationError, field_validator, model_validator
 
-from ..parameters import NonNegative, Positive, Strict
-from ..units import UNITS
-from .variants import DEFAULT_VARIANT, SCALINGS, VARIANTS, resolve_variant
+from vivsim.common.parameters import NonNegative, Positive, Strict
+from vivsim.common.units import UNITS
+from vivsim.control.variants import DEFAULT_VARIANT, SCALINGS, VARIANTS, resolve_variant
 
 #: the registry's kinds; "none" is free vibration (no controller is built)
 CONTROLLER_KINDS: tuple[str, ...] = (
@@ -127,7 +127,7 @@ class Policy(Strict):
 
 def allowed_kinds() -> list[str]:
     """The built-in kinds and the installed plug-ins' (vivsim.control.plugins)."""
-    from .plugins import plugin_entry_points
+    from vivsim.control.plugins import plugin_entry_points
 
     return list(CONTROLLER_KINDS) + sorted(set(plugin_entry_points()) - set(CONTROLLER_KINDS))
 
@@ -184,7 +184,7 @@ class ControllerParameters(Strict):
     @model_validator(mode="after")
     def _plugin_options(self) -> ControllerParameters:
         if self.kind == "policy":
-            from .policy import load_policy
+            from vivsim.control.policy import load_policy
 
             if self.policy.file is None:
                 raise ValueError("controller.policy.file: required for kind 'policy'")
@@ -196,8 +196,8 @@ class ControllerParameters(Strict):
                     "(its keys are controller.gains, .pid, .lqr, ...)"
                 )
             return self
-        from ..loading import validation_message
-        from .plugins import load_plugin, plugin_options
+        from vivsim.common.yaml_input import validation_message
+        from vivsim.control.plugins import load_plugin, plugin_options
 
         factory = load_plugin(self.kind)
         model = getattr(factory, "Parameters", None)

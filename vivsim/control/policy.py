@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .external import ExternalController
+from vivsim.control.external import ExternalController
 
 ACTIVATIONS = {"tanh": np.tanh, "relu": lambda v: np.maximum(v, 0.0)}
 

@@ -34,8 +34,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..units import DIAMETER, FORCE_SCALE
-from .base import NominalPlant
+from vivsim.common.units import DIAMETER, FORCE_SCALE
+from vivsim.control.base import NominalPlant
 
 #: paper set-up: magnitudes at Ur = 5, Re = 150 (y ~ 0.6 D, y' ~ 0.8 m/s, lift ~ 1 N/m, u
 #: ~ 5 N/m, between the holding force and the switch-on transient)

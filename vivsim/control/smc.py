@@ -29,8 +29,8 @@ import math
 
 import numpy as np
 
-from .base import ControlOutput, NominalPlant
-from .parameters import DEFAULT_GAINS, PAPER_K_SE
+from vivsim.control.base import ControlOutput, NominalPlant
+from vivsim.control.parameters import DEFAULT_GAINS, PAPER_K_SE
 
 _RNG_WORDS = 6  # PCG64 state and increment (128 bit each, two uint64 words) + uint32 cache
 

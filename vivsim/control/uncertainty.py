@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 from pydantic import Field, model_validator
 
-from ..parameters import NonNegative, Strict, default_of
-from .base import PAPER_PLANT
+from vivsim.common.parameters import NonNegative, Strict, default_of
+from vivsim.control.base import PAPER_PLANT
 
 
 class DisturbanceParameters(Strict):

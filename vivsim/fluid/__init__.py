@@ -9,7 +9,8 @@ branch in `make_fluid_model`.
 
 from __future__ import annotations
 
-from .base import BodyMotion, FluidForces, FluidModel, FluidModelBase
+from vivsim.body.base import BodyMotion
+from vivsim.fluid.base import FluidForces, FluidModel, FluidModelBase
 
 __all__ = ["BodyMotion", "FluidForces", "FluidModel", "FluidModelBase", "make_fluid_model",
            "FLUID_MODELS"]  # fmt: skip
@@ -22,12 +23,12 @@ def make_fluid_model(scenario) -> FluidModel:
     """Build the fluid model a scenario names (imports the CFD kernels only when needed)."""
     fluid = scenario.fluid
     if fluid.model == "wake-oscillator":
-        from ..scenario import derive
-        from .wake_oscillator import WakeOscillator
+        from vivsim.fluid.wake_oscillator.model import WakeOscillator
+        from vivsim.scenario import derive
 
         return WakeOscillator(fluid.wake, reduced_velocity=derive(scenario).reduced_velocity)
     if fluid.model == "navier-stokes":
-        from .navier_stokes import NavierStokes
+        from vivsim.fluid.navier_stokes.model import NavierStokes
 
         g = fluid.grid
         return NavierStokes(

@@ -13,17 +13,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-
-@dataclass(frozen=True)
-class BodyMotion:
-    """Rigid-body translation of the cylinder centre (inertial frame), SI units."""
-
-    x: float = 0.0
-    y: float = 0.0
-    vx: float = 0.0
-    vy: float = 0.0
-    ax: float = 0.0
-    ay: float = 0.0
+from vivsim.body.base import BodyMotion
 
 
 @dataclass(frozen=True)

@@ -18,20 +18,21 @@ import os
 import time
 from pathlib import Path
 
-from .. import __version__, solver_revision
-from ..analysis import CONTROLLED_WINDOW_DELAY
-from ..errors import ScenarioError
-from ..reference import load_reference
-from .assemble import provenance, renumber, splice
-from .context import Context
-from .runs import execute, plan_runs, resolve_mode, restrict
-from .sections_control import section4, section5, section6, section7
-from .sections_flow import section1, section2
-from .sections_free import section3
-from .sections_study import section9, section10
-from .sections_validation import section11, section12, section13
-from .sections_workbench import section14
-from .timing import section8
+from vivsim._version import __version__
+from vivsim.common.errors import ScenarioError
+from vivsim.common.reference import load_reference
+from vivsim.output.provenance import solver_revision
+from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
+from vivsim.report.assemble import provenance, renumber, splice
+from vivsim.report.context import Context
+from vivsim.report.runs import execute, plan_runs, resolve_mode, restrict
+from vivsim.report.sections_control import section4, section5, section6, section7
+from vivsim.report.sections_flow import section1, section2
+from vivsim.report.sections_free import section3
+from vivsim.report.sections_study import section9, section10
+from vivsim.report.sections_validation import section11, section12, section13
+from vivsim.report.sections_workbench import section14
+from vivsim.report.timing import section8
 
 __all__ = ["build_report", "SECTIONS"]
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .runs import Mode, Plan, Run
-from .tables import Table
+from vivsim.report.runs import Mode, Plan, Run
+from vivsim.report.tables import Table
 
 
 @dataclass

@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis import window
-from ..plotting import draw_vorticity
-from ..style import (  # noqa: F401 - mark_switches, plt: used by figures_control
-    DPI,
+from vivsim.post.metrics import window
+from vivsim.post.plots import draw_vorticity
+from vivsim.post.style import (
     amplitude_response,
     figure,
     legend_below,

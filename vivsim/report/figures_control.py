@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import RUN_STYLE, figure, legend_below, mark_switches, save, styled
+from vivsim.report.figures import RUN_STYLE, figure, legend_below, mark_switches, save, styled
 
 TITLES = {"nn-simple": "simple learning", "nn-composite": "composite learning",
           "smc": "sliding-mode control", "free": "free vibration"}  # fmt: skip

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis import (
+from vivsim.post.metrics import (
     cost_metrics,
     dominant_frequency,
     extrema_amplitude,

@@ -16,10 +16,10 @@ import os
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from ..io import Result
-from ..scenario import LoadedScenario, Scenario, load, with_overrides
-from ..sweep import PointResult, parse_range, run_forked, run_many, sweep_points
-from .runs_validation import FORCED_RATIOS, REYNOLDS, plan_validation  # noqa: F401
+from vivsim.batch.sweep import PointResult, parse_range, run_forked, run_many, sweep_points
+from vivsim.output.result_file import Result
+from vivsim.report.runs_validation import FORCED_RATIOS, REYNOLDS, plan_validation  # noqa: F401
+from vivsim.scenario import LoadedScenario, Scenario, load, with_overrides
 
 QUICK_END = 60.0
 QUICK_CONTROLLER_START = 30.0
@@ -75,7 +75,7 @@ def resolve_mode(quick: bool, models: str | None, urs) -> Mode:
     model = None
     if name is not None:
         if name not in MODEL_ALIASES:
-            from ..errors import ScenarioError
+            from vivsim.common.errors import ScenarioError
 
             raise ScenarioError(
                 f"report models: '{name}' is not allowed; use one of {', '.join(MODEL_ALIASES)}"

@@ -7,13 +7,13 @@ import math
 
 import numpy as np
 
-from ..analysis import CONTROLLED_WINDOW_DELAY as DELAY
-from ..analysis import window
-from ..schema import CONTROLLER_STATES
-from ..units import UNITS
-from . import figures_control as figs
-from .context import Context
-from .metrics import (
+from vivsim.common.units import UNITS
+from vivsim.output.schema import CONTROLLER_STATES
+from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY as DELAY
+from vivsim.post.metrics import window
+from vivsim.report import figures_control as figs
+from vivsim.report.context import Context
+from vivsim.report.metrics import (
     estimation_error,
     reduction_percent,
     resampled_cost,
@@ -21,7 +21,7 @@ from .metrics import (
     suppression_percent,
     weight_drift,
 )
-from .tables import Table, fmt
+from vivsim.report.tables import Table, fmt
 
 NN = ("nn-simple", "nn-composite")
 METHODS = {"free": "free vibration", "nn-simple": "simple learning",

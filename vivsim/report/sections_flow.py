@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from ..sweep import sweep_table
-from . import figures
-from .context import Context
-from .metrics import (
+from vivsim.batch.sweep import sweep_table
+from vivsim.report import figures
+from vivsim.report.context import Context
+from vivsim.report.metrics import (
     FLAGS,
     FORMAL_ORDER,
     LIFT_SATURATION_LEVEL,
@@ -22,7 +22,7 @@ from .metrics import (
     percent_difference,
     saturated_fixed_metrics,
 )
-from .tables import Table, fmt, pct
+from vivsim.report.tables import Table, fmt, pct
 
 FIXED_KEYS = {"cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude", "strouhal": "St"}
 

@@ -7,12 +7,12 @@ import math
 
 import numpy as np
 
-from ..analysis import MIN_PERIODS, free_vibration_metrics
-from . import figures
-from .context import Context
-from .metrics import frequency_ratio_xy, percent_difference
-from .sections_control import DECISIVE
-from .tables import Table, fmt, pct
+from vivsim.post.metrics import MIN_PERIODS, free_vibration_metrics
+from vivsim.report import figures
+from vivsim.report.context import Context
+from vivsim.report.metrics import frequency_ratio_xy, percent_difference
+from vivsim.report.sections_control import DECISIVE
+from vivsim.report.tables import Table, fmt, pct
 
 #: the uncertain free run's 'after' window starts this long after the uncertainty
 SETTLE = 20.0

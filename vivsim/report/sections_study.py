@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..control.variants import VARIANTS
-from .context import Context
-from .tables import Table, fmt
+from vivsim.control.variants import VARIANTS
+from vivsim.report.context import Context
+from vivsim.report.tables import Table, fmt
 
 #: uncertain cases: controlled y_max at the two CFL targets must agree within this (issue 10)
 CFL_AGREEMENT = 0.15

@@ -7,14 +7,14 @@ import math
 
 import numpy as np
 
-from ..analysis import dominant_frequency, window
-from ..motion import williamson_strouhal
-from ..scenario import derive
-from . import figures
-from .context import Context
-from .metrics import FLAGS, grid_spacing, observed_order, percent_difference
-from .runs_validation import STUDY_RADII
-from .tables import Table, fmt, pct
+from vivsim.body.motion import williamson_strouhal
+from vivsim.post.metrics import dominant_frequency, window
+from vivsim.report import figures
+from vivsim.report.context import Context
+from vivsim.report.metrics import FLAGS, grid_spacing, observed_order, percent_difference
+from vivsim.report.runs_validation import STUDY_RADII
+from vivsim.report.tables import Table, fmt, pct
+from vivsim.scenario import derive
 
 #: a fixed cylinder's St is 'inside' when within this fraction of Williamson's fit
 ST_TOLERANCE = 0.02

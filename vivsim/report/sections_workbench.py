@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..calibration import (
+from vivsim.calibration.fit import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
     JUMP_CHANGE,
@@ -17,10 +17,10 @@ from ..calibration import (
     band_check,
     model_response,
 )
-from ..calibration_runs import jumps, plot_calibration, unresolved
-from ..fluid.wake_calibration import read_calibration
-from .context import Context
-from .tables import Table
+from vivsim.calibration.runs import jumps, plot_calibration, unresolved
+from vivsim.fluid.wake_oscillator.calibration_files import read_calibration
+from vivsim.report.context import Context
+from vivsim.report.tables import Table
 
 CALIBRATION = "paper-re150"
 

@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..sweep import write_csv
+from vivsim.batch.sweep import write_csv
 
 
 def fmt(value, digits: int = 4) -> str:

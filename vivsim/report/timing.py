@@ -7,9 +7,9 @@ import os
 import platform
 import sys
 
-from .. import __version__
-from .context import Context
-from .tables import Table, fmt
+from vivsim._version import __version__
+from vivsim.report.context import Context
+from vivsim.report.tables import Table, fmt
 
 
 def machine() -> dict[str, str]:

@@ -15,17 +15,16 @@ from __future__ import annotations
 
 import warnings
 
-from .derived import DERIVED_QUANTITIES, Derived, derive, derived_table
-from .files import (
+from vivsim.common.yaml_input import parse_yaml, short
+from vivsim.scenario.derived import DERIVED_QUANTITIES, Derived, derive, derived_table
+from vivsim.scenario.files import (
     LoadedScenario,
     load,
     load_text,
-    parse_yaml,
     scenario_from_dict,
-    short,
     with_overrides,
 )
-from .model import MAX_SAMPLES, Flow, Fluid, Output, Scenario, Time
+from vivsim.scenario.model import MAX_SAMPLES, Flow, Fluid, Output, Scenario, Time
 
 __all__ = [
     "DERIVED_QUANTITIES",

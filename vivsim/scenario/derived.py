@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY, UNITS
-from .model import Scenario
+from vivsim.common.units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY, UNITS
+from vivsim.scenario.model import Scenario
 
 
 @dataclass(frozen=True)

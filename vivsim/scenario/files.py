@@ -15,14 +15,14 @@ from typing import Any
 import yaml
 from pydantic import ValidationError
 
-from ..errors import ScenarioError
-from ..loading import parse_yaml, short  # noqa: F401 - re-exported
-from .model import Scenario
+from vivsim.common.errors import ScenarioError
+from vivsim.common.yaml_input import parse_yaml, short  # noqa: F401 - re-exported
+from vivsim.scenario.model import Scenario
 
 
 def scenario_from_dict(data: dict) -> Scenario:
-    from ..limits import check_limits
-    from ..loading import validation_message
+    from vivsim.common.yaml_input import validation_message
+    from vivsim.scenario.limits import check_limits
 
     try:
         scenario = Scenario.model_validate(data)
@@ -62,7 +62,8 @@ def load_text(text: str, path: Path | None = None) -> LoadedScenario:
 
 
 def load(path: str | Path) -> LoadedScenario:
-    from ..loading import MAX_SCENARIO_CHARS, one_line
+    from vivsim.common.errors import one_line
+    from vivsim.common.yaml_input import MAX_SCENARIO_CHARS
 
     p = Path(path)
     shown = one_line(p)

@@ -13,13 +13,13 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from ..control.parameters import ControllerParameters
-from ..control.uncertainty import UncertaintyParameters
-from ..fluid import FLUID_MODELS
-from ..fluid.ns_parameters import NavierStokesKeys
-from ..fluid.wake_oscillator import WakeOscillatorParameters
-from ..parameters import NonNegative, Positive, Strict
-from ..structure import StructureParameters
+from vivsim.body.parameters import StructureParameters
+from vivsim.common.parameters import NonNegative, Positive, Strict
+from vivsim.control.parameters import ControllerParameters
+from vivsim.control.uncertainty import UncertaintyParameters
+from vivsim.fluid import FLUID_MODELS
+from vivsim.fluid.navier_stokes.parameters import NavierStokesKeys
+from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 
 #: most time-series samples a run may ask for (time.end / time.sample_every)
 MAX_SAMPLES = 1e7

@@ -1,0 +1,5 @@
+"""`python -m vivsim`: the `vivsim` command."""
+
+from vivsim.cli.commands import main
+
+main()

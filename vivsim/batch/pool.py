@@ -1,0 +1,94 @@
+"""Where the runs of a sweep or the report execute: this process, a process pool, or Dask.
+
+A pool of W workers starts each Navier-Stokes point on max(1, cores // W) threads
+(vivsim.sweep.with_pool_threads), so that the workers never oversubscribe the cores. At
+the end of a sweep fewer points than workers are left, and the cores of the idle workers
+would wait. So the pool counts the points that are running (a shared counter) and a point
+whose thread count the pool chose follows it (`FreeCores`): every 16 steps it takes
+max(1, cores // running) threads. The thread count changes no result
+(tests/test_threads.py), so a point's numbers do not depend on when its neighbours end.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
+
+#: in a pool worker: (count of the points running in the pool, the pool's cores); set by
+#: _join_pool when the worker starts, None elsewhere (this process, a Dask worker)
+POOL_CORES = None
+
+
+def _join_pool(running, cores: int) -> None:
+    global POOL_CORES
+    POOL_CORES = (running, cores)
+
+
+class FreeCores:
+    """A point's share of a pool's cores, followed while it runs.
+
+    As a context manager it counts the point among the running ones; called as the run's
+    progress callback `(t, k)`, it sets `fluid.threads` to max(1, cores // running)."""
+
+    def __init__(self, fluid, running, cores: int):
+        self.fluid, self.running, self.cores = fluid, running, cores
+
+    def __enter__(self) -> FreeCores:
+        with self.running.get_lock():
+            self.running.value += 1
+        return self
+
+    def __exit__(self, *exc) -> None:
+        with self.running.get_lock():
+            self.running.value -= 1
+
+    def __call__(self, t: float, k: int) -> None:
+        share = max(1, self.cores // max(1, self.running.value))
+        if share != self.fluid.threads:
+            from vivsim.fluid.navier_stokes.threads import usable_threads
+
+            self.fluid.threads = usable_threads(share)
+
+
+def pool_workers(jobs: int | None, n_tasks: int) -> int:
+    """The worker processes a pool of `jobs` (None: the CPU count) uses for n_tasks tasks."""
+    return max(1, min(jobs or os.cpu_count() or 1, n_tasks or 1))
+
+
+def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | None,
+            progress) -> list:  # fmt: skip
+    """function(*task) for every task, in this process (jobs = 1), on a process pool or on
+    a Dask cluster (`scheduler`); results in task order, `progress(done, total)` after each."""
+    from vivsim.common.cores import available_cores
+
+    results: list = [None] * len(tasks)
+    jobs = pool_workers(jobs, len(tasks))
+
+    def completed(index: int, result, done: int) -> None:
+        results[index] = result
+        if progress:
+            if getattr(result, "reused", False) and hasattr(progress, "skip"):
+                progress.skip(1)  # a completed file reused: no work, not in the ETA's rate
+            progress(done, len(tasks))
+
+    if scheduler:
+        from dask.distributed import Client
+        from dask.distributed import as_completed as dask_completed
+
+        with Client(scheduler) as client:
+            futures = {client.submit(function, *t, pure=False): i for i, t in enumerate(tasks)}
+            for done, fut in enumerate(dask_completed(futures), start=1):
+                completed(futures[fut], fut.result(), done)
+    elif jobs == 1:
+        for i, t in enumerate(tasks):
+            completed(i, function(*t), i + 1)
+    else:
+        context = get_context("spawn")
+        running = context.Value("i", 0)
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_join_pool,
+                                 initargs=(running, available_cores())) as pool:  # fmt: skip
+            futures = {pool.submit(function, *t): i for i, t in enumerate(tasks)}
+            for done, fut in enumerate(as_completed(futures), start=1):
+                completed(futures[fut], fut.result(), done)
+    return results

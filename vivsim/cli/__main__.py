@@ -1,0 +1,5 @@
+"""`python -m vivsim.cli`: the `vivsim` command."""
+
+from vivsim.cli.commands import main
+
+main()

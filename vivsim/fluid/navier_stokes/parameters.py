@@ -1,0 +1,97 @@
+"""The Navier-Stokes model's scenario keys, defaults and limits (declared once here).
+
+Light on purpose (no numba): the scenario layer, `vivsim validate` and the cost estimate
+import it without the solver. vivsim.fluid.navier_stokes takes its defaults from here.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from vivsim.common.parameters import Strict
+
+#: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
+DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
+#: coarsest grid the solver's kernels run on at all (QUICK stencils, FFT); not accurate
+MIN_GRID = dict(n_theta=16, n_r=8, r_outer=1.0)
+#: coarsest grid a scenario may ask for: below it a run says nothing about the flow
+SCENARIO_MIN_GRID = dict(n_theta=32, n_r=16, r_outer=5.0)
+#: a run is stopped above this CFL (AB2 + QUICK: ~1.1 survives the start, 1.4 does not)
+CFL_LIMIT = 1.2
+#: CFL target of dt: auto (NavierStokes.stable_dt explains the choice)
+DEFAULT_CFL = 0.5
+#: peak wall-adjacent speed of developed shedding / U, sets the default dt
+DEVELOPED_WALL_SPEED = 1.25
+CONVECTION_SCHEMES = ("quick", "central")
+
+
+class Grid(Strict):
+    """The polar O-grid: log-polar radial faces, uniform theta."""
+
+    n_theta: int = Field(
+        DEFAULT_GRID["n_theta"], ge=SCENARIO_MIN_GRID["n_theta"],
+        description="cells around the cylinder (-)",
+    )  # fmt: skip
+    n_r: int = Field(
+        DEFAULT_GRID["n_r"], ge=SCENARIO_MIN_GRID["n_r"],
+        description="cells from the wall to the outer boundary (-)",
+    )  # fmt: skip
+    r_outer: float = Field(
+        DEFAULT_GRID["r_outer"], ge=SCENARIO_MIN_GRID["r_outer"],
+        description="outer boundary radius (D)",
+    )  # fmt: skip
+
+    @model_validator(mode="after")
+    def _fft_friendly(self) -> Grid:
+        if self.n_theta % 4:
+            raise ValueError(
+                f"fluid.grid.n_theta: {self.n_theta} is not allowed: must be a multiple of 4 "
+                "(the grid's quarter symmetry)"
+            )
+        return self
+
+
+class NavierStokesKeys(Strict):
+    """The `fluid` keys that only the Navier-Stokes model reads."""
+
+    grid: Grid = Field(default_factory=Grid, description="polar O-grid (navier-stokes only)")
+    cfl: Annotated[float, Field(gt=0, le=CFL_LIMIT)] = Field(
+        DEFAULT_CFL, description="CFL target of dt: auto (navier-stokes) (-)"
+    )
+    convection: Literal[CONVECTION_SCHEMES] = Field(
+        CONVECTION_SCHEMES[0], description="convection scheme (navier-stokes)"
+    )
+    threads: Annotated[int, Field(ge=1)] | None = Field(
+        None,
+        description="threads of one run's kernels (navier-stokes); default null: the "
+        "cores available to the process (benchmarks/bench_threads.py); in a sweep "
+        "cores // worker processes; any count gives identical results (-)",
+    )
+
+
+def developed_time_step(smallest_cell: float, cfl: float, freestream: float = 1.0) -> float:
+    """dt at CFL `cfl` of developed shedding: DEVELOPED_WALL_SPEED U over the smallest
+    cell side (r dtheta at the wall on the default grid); 0 for a degenerate cell."""
+    if not smallest_cell > 0:  # a grid so fine that its spacing rounds to zero
+        return 0.0
+    return cfl / max(DEVELOPED_WALL_SPEED * abs(freestream) / smallest_cell, 1e-12)
+
+
+def log_polar_smallest_cell(n_theta: int, n_r: int, r_outer: float) -> float:
+    """`smallest_cell` of the log-polar grid in closed form (no arrays: any size is cheap):
+    its first cell, the smaller of dr_0 and r_c0 dtheta (every cell has the same shape)."""
+    import math
+
+    from vivsim.fluid.navier_stokes.grid import CYLINDER_RADIUS as r0
+
+    r1 = r0 * (r_outer / r0) ** (1.0 / n_r)
+    return min(r1 - r0, 0.5 * (r0 + r1) * (2.0 * math.pi / n_theta))
+
+
+def smallest_cell(grid) -> float:
+    """The smallest cell side of a vivsim.fluid.grid.PolarGrid (radial or r dtheta)."""
+    import numpy as np
+
+    return float(np.minimum(grid.dr, grid.r_c * grid.dtheta).min())

@@ -1,0 +1,311 @@
+"""Running one scenario to one HDF5 file: lock, writer, checkpoints, resume, progress.
+
+Shared by `vivsim run`, `vivsim sweep` and `vivsim report`. Guarantees (README 'Reliability'):
+- the final file appears only complete (written as NAME.h5.partial, then renamed);
+- a checkpoint every `output.checkpoint_every` s holds all prognostic state; `resume=True`
+  continues from it and gives the same result as an uninterrupted run;
+- SIGINT writes a checkpoint and raises KeyboardInterrupt (the CLI exits 130);
+- a divergence keeps the partial file and names the last good checkpoint;
+- nothing is overwritten unless asked (`force`), and what a run will cost (steps,
+  memory) is checked from the scenario before the solver allocates anything.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import signal
+import sys
+import warnings
+from contextlib import contextmanager
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+
+from vivsim._version import __version__
+from vivsim.common.errors import DivergenceError, OutputError, ScenarioError, VivsimError, one_line
+from vivsim.output import result_file as io
+from vivsim.output import schema
+from vivsim.output.checkpoint import save_checkpoint
+from vivsim.output.lock import OutputLock
+from vivsim.output.provenance import provenance, solver_revision
+from vivsim.scenario import DERIVED_QUANTITIES, LoadedScenario
+from vivsim.simulation import cost as resources
+from vivsim.simulation.loop import Simulation
+
+
+def default_output(loaded: LoadedScenario, out: str | Path | None) -> Path:
+    if out is None:
+        return Path("results") / f"{loaded.scenario.name}.h5"
+    p = Path(out)
+    # Anything not named *.h5 is a directory to write NAME.h5 into.
+    return p if p.suffix == ".h5" else p / f"{loaded.scenario.name}.h5"
+
+
+def omitted(sim: Simulation) -> tuple[str, ...]:
+    """The series this run leaves out of its file: zero throughout (vivsim.schema)."""
+    s = sim.scenario
+    return schema.omitted_series(sim.controller is not None, s.uncertainty is not None)
+
+
+def root_attributes(sim: Simulation) -> dict:
+    s, d = sim.scenario, sim.derived
+    attrs = {
+        "scenario": sim.loaded.text,
+        "scenario_hash": sim.loaded.content_hash,
+        "solver_revision": solver_revision(),
+        "name": s.name,
+        "fluid_model": sim.fluid.name,
+        "dt": sim.dt,
+        "steps_per_sample": sim.steps_per_sample,
+        "reynolds": s.flow.reynolds,
+        "controller": s.controller_kind,
+        "derived": json.dumps({k: v for k, v in vars(d).items()}, default=str),
+        "derived_units": json.dumps({k: unit for k, (_, unit) in DERIVED_QUANTITIES.items()}),
+        **provenance(),
+    }
+    for k, v in sim.fluid.settings().items():
+        key = k if k.startswith("fluid_") else f"fluid_{k}"  # no 'fluid_fluid_model'
+        attrs.setdefault(key, v)
+    return attrs
+
+
+@contextmanager
+def _interrupt_guard():
+    """Turn SIGINT into a flag checked between steps, so a checkpoint can be written."""
+    flag = {"hit": False}
+    if sys.platform == "win32" or not _in_main_thread():
+        yield flag
+        return
+
+    def handler(signum, frame):
+        flag["hit"] = True
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield flag
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _in_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+class Interrupted(KeyboardInterrupt):
+    def __init__(self, checkpoint: Path):
+        super().__init__(str(checkpoint))
+        self.checkpoint = checkpoint
+
+
+def run(
+    loaded: LoadedScenario,
+    out: str | Path | None = None,
+    end: float | None = None,
+    resume: bool = False,
+    progress=None,
+    fluid=None,
+    force: bool = False,
+    start_from: Simulation | None = None,
+) -> tuple[Path, dict, Simulation]:
+    """Run a scenario to its HDF5 file; returns (path, summary, simulation).
+
+    An existing file at the output path is refused (ScenarioError) unless `force`.
+    `start_from`: continue from that simulation's state (`Simulation.fork`); the file then
+    holds its samples up to now too, as a straight run's would."""
+    final = default_output(loaded, out)
+    loaded = with_end(loaded, end)
+    ckpt = io.checkpoint_path(final)
+    check_output(final, ckpt, resume, force)
+    resources.check(loaded.scenario)
+    sim = _build(loaded, fluid) if start_from is None else start_from.fork(loaded)
+    lock = OutputLock(final)
+    _make_output_dir(final)
+    lock.acquire()
+    try:
+        check_output(final, ckpt, resume, force)  # again, now that no other run can write it
+        replay = resume or start_from is not None
+        return final, _run_locked(sim, final, ckpt, resume, progress, replay), sim
+    finally:
+        lock.release()
+
+
+def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
+    """Refuse, before anything is written, an output path that cannot or must not be used."""
+    shown = one_line(final)
+    if final.is_dir():
+        raise ScenarioError(
+            f"--out: '{shown}' is an existing directory, not allowed as a result file; "
+            "name a .h5 file, or a directory without the .h5 suffix"
+        )
+    if resume and not ckpt.exists():
+        raise ScenarioError(f"--resume: no checkpoint {one_line(ckpt)} to resume from")
+    if final.exists() and not force and not resume:  # resuming continues an asked-for run
+        raise ScenarioError(
+            f"--out: '{shown}' already exists and holds another run (another scenario, "
+            "end time or vivsim version); not overwritten: give --force to replace it"
+        )
+
+
+def completed_summary(final: Path, loaded: LoadedScenario, any_revision: bool = False
+                      ) -> dict | None:  # fmt: skip
+    """The summary of `final` if it is a completed run of this very scenario and solver.
+    any_revision: of this scenario by whatever vivsim wrote it (`calibrate
+    --reuse-any-revision`): the file's scenario text, resolved by today's schema (whose new
+    keys take their defaults), must equal `loaded`."""
+    if not final.is_file():
+        return None
+    try:
+        res = io.Result(final)
+        if any_revision:
+            from vivsim.scenario import load_text
+
+            same = load_text(str(res.attrs["scenario"])).content_hash == loaded.content_hash
+        else:
+            same = res.attrs.get("scenario_hash") == loaded.content_hash
+            same = same and res.attrs.get("solver_revision") == solver_revision()
+            same = same and res.attrs.get("vivsim_version") == __version__
+    except Exception:  # noqa: BLE001 - unreadable, or no longer a valid scenario: rerun
+        return None
+    if same and res.summary:
+        return {k: (v.item() if hasattr(v, "item") else v) for k, v in res.summary.items()}
+    return None
+
+
+def _build(loaded: LoadedScenario, fluid) -> Simulation:
+    try:
+        with _quiet_numerics():
+            return Simulation(loaded, fluid=fluid)
+    except MemoryError:
+        raise VivsimError(
+            "out of memory while setting up the solver; use a coarser fluid.grid"
+        ) from None
+
+
+def with_end(loaded: LoadedScenario, end: float | None) -> LoadedScenario:
+    """The scenario with time.end replaced by `--end` (None: unchanged)."""
+    if end is None:
+        return loaded
+    from vivsim.scenario import with_overrides
+
+    if end <= 0:
+        raise ScenarioError(f"--end: {end} is not allowed: must be > 0")
+    return with_overrides(loaded, **{"time.end": float(end)})
+
+
+def _make_output_dir(final: Path) -> None:
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(
+            f"cannot create output directory {one_line(final.parent)}: {exc.strerror}"
+        ) from None
+
+
+@contextmanager
+def _quiet_numerics():
+    """No numpy RuntimeWarnings (overflow, invalid) before a divergence message: the
+    NaN/Inf check after each step reports them as one line."""
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        yield
+
+
+def _left_on_disk(writer, last_ckpt: dict) -> str:
+    where = f"partial time series kept in {writer.partial} ({writer.n} samples)"
+    if last_ckpt["path"] is None:
+        return f"{where}; no checkpoint was written"
+    return (f"{where}; last checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s): "
+            "free some space and rerun with --resume")  # fmt: skip
+
+
+def _run_locked(
+    sim: Simulation, final: Path, ckpt: Path, resume: bool, progress, replay: bool = False
+) -> dict:
+    from vivsim.output import checkpoint
+
+    old_snapshots = []
+    if resume:
+        checkpoint.restore(sim, ckpt)
+        old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
+    writer = io.ResultWriter(final, root_attributes(sim), states=sim.recorded,
+                             grid=sim.fluid.grid(), omit=omitted(sim))  # fmt: skip
+    try:
+        if resume or replay:
+            _replay(sim, writer, old_snapshots)
+        last_ckpt = {"path": ckpt if resume else None, "t": sim.t if resume else math.nan}
+
+        def write_checkpoint(s: Simulation) -> None:
+            writer.flush()
+            save_checkpoint(ckpt, s.state())
+            last_ckpt.update(path=ckpt, t=s.t)
+
+        _advance(sim, writer, progress, write_checkpoint, last_ckpt)
+        summary = _finish(sim, writer)
+        ckpt.unlink(missing_ok=True)
+        return summary
+    except BaseException:
+        writer.close()
+        raise
+
+
+def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dict) -> None:
+    """sim.run with the failure modes of a long run turned into one-line errors that say
+    what is left on disk: Ctrl-C (a checkpoint), divergence, a full disk, no memory."""
+    with _interrupt_guard() as flag:
+
+        def tick(t, k):
+            if progress is not None:
+                progress(t, k)
+            if flag["hit"]:
+                raise KeyboardInterrupt
+
+        try:
+            with _quiet_numerics():
+                sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
+        except MemoryError:
+            raise VivsimError(
+                f"out of memory at t = {sim.t:.6g} s; partial time series kept in "
+                f"{writer.partial}"
+            ) from None
+        except OutputError as exc:
+            raise OutputError(f"{exc}; {_left_on_disk(writer, last_ckpt)}") from None
+        except KeyboardInterrupt:
+            write_checkpoint(sim)
+            writer.close()
+            raise Interrupted(last_ckpt["path"]) from None
+        except DivergenceError as exc:
+            writer.close()
+            where = (
+                f"; last good checkpoint {last_ckpt['path']} (t = {last_ckpt['t']:.6g} s)"
+                if last_ckpt["path"]
+                else "; no checkpoint was written"
+            )
+            raise DivergenceError(
+                f"{exc}{where}; partial time series kept in {writer.partial}",
+                t=exc.t, step=exc.step, cfl=exc.cfl,
+            ) from None  # fmt: skip
+
+
+def _replay(sim: Simulation, writer, old_snapshots) -> None:
+    """Write what a restored checkpoint holds, so the new partial file is complete to sim.t."""
+    for k, row in enumerate(sim.sampler.rows):
+        states = {name: values[k] for name, values in sim.sampler.states.items()}
+        writer.sample(dict(zip(sim.sampler.names, row)), states)
+    for t, fields in old_snapshots:
+        writer.snapshot(t, fields)
+
+
+def _finish(sim: Simulation, writer) -> dict:
+    summary = sim.summary()
+    summary["wall_time_s"] = sim.wall_time
+    summary["steps"] = sim.step_index
+    writer.finalize(
+        {k: (np.nan if v is None else v) for k, v in summary.items()},
+        {"wall_time_s": sim.wall_time,
+         "finished": datetime.now(timezone.utc).isoformat(timespec="seconds")},
+    )
+    return summary
