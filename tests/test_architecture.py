@@ -11,10 +11,11 @@ import pytest
 
 import vivsim
 from vivsim.common.units import UNITS
-from vivsim.control import CONTROLLER_KINDS, CONTROLLERS, DEFAULT_GAINS
-from vivsim.control.parameters import ControllerParameters, Gains
+from vivsim.control.parameters import CONTROLLER_KINDS, ControllerParameters
+from vivsim.control.registry import entries as controller_entries
+from vivsim.control.sliding_parameters import DEFAULT_GAINS, Gains
 from vivsim.control.uncertainty import DisturbanceParameters, Uncertainty, UncertaintyParameters
-from vivsim.fluid import FLUID_MODELS
+from vivsim.fluid.registry import names as fluid_names
 from vivsim.fluid.navier_stokes import parameters as ns_parameters
 from vivsim.fluid.navier_stokes.model import NavierStokes
 from vivsim.fluid.wake_oscillator.model import WakeOscillator
@@ -39,7 +40,7 @@ def test_key_table_defaults_are_the_components_own():
         assert table[f"fluid.grid.{k}"] == f"{ns_parameters.DEFAULT_GRID[k]:g}"
         assert ns[k].default == ns_parameters.DEFAULT_GRID[k]
     assert table["fluid.convection"] == ns["convection"].default
-    assert table["fluid.model"] == FLUID_MODELS[0] == Fluid().model
+    assert table["fluid.model"] == fluid_names()[0] == Fluid().model
     wake = WakeOscillator()
     for name, field in WakeOscillatorParameters.model_fields.items():
         shown = "none" if field.default is None else f"{field.default:.10g}"
@@ -64,11 +65,11 @@ def test_key_table_defaults_are_the_components_own():
 def test_allowed_values_come_from_the_registries():
     from vivsim.control.parameters import allowed_kinds
 
-    assert set(CONTROLLER_KINDS) == {"none", *CONTROLLERS} <= set(allowed_kinds())
+    assert set(CONTROLLER_KINDS) == {"none", *controller_entries()} <= set(allowed_kinds())
     with pytest.raises(ValueError, match="allowed: none, smc"):
         ControllerParameters(kind="not-a-controller")
     model = Fluid.model_fields["model"].annotation
-    assert model.__args__ == FLUID_MODELS
+    assert model.__args__ == fluid_names()
     assert ns_parameters.Grid.model_fields["n_theta"].metadata[0].ge == (
         ns_parameters.SCENARIO_MIN_GRID["n_theta"])
     assert all(ns_parameters.SCENARIO_MIN_GRID[k] >= ns_parameters.MIN_GRID[k]
@@ -107,8 +108,8 @@ def test_the_loop_knows_no_file_format_and_probes_nothing():
     assert not calls & {"getattr", "hasattr"}
     private = [n.attr for n in ast.walk(tree) if isinstance(n, ast.Attribute)
                and n.attr.startswith("_") and not n.attr.startswith("__")
-               and isinstance(n.value, ast.Attribute) and n.value.attr == "structure"]
-    assert private == []  # the structure's public API only
+               and isinstance(n.value, ast.Attribute) and n.value.attr == "body"]
+    assert private == []  # the body's public API only
 
 
 def test_files_and_functions_are_small():

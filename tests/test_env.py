@@ -77,7 +77,7 @@ def test_zero_action_is_the_free_vibration_and_feedback_suppresses_it():
     rows = _rollout(env, 0, lambda o: np.zeros(1, np.float32), n=n)
     free = Simulation(with_overrides(load("scenarios/wake/wake-free.yaml"), **{"time.end": 40.0}))
     free.run(end=env.sim.t)  # the episode's last step (dt need not divide 10 s)
-    np.testing.assert_allclose(free.q[1], rows[-1][0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(free.state.y, rows[-1][0], rtol=0, atol=1e-12)
     k = lqr_gain(PAPER_PLANT)[0]
     env = make()
     controlled = _rollout(env, 0, lambda o: (-k @ o[:2]).astype(np.float32).reshape(1), n=n)

@@ -39,14 +39,14 @@ def run(scenario, out: str | Path | None = None, *, overrides: dict | None = Non
     Python): replace an existing file; resume: continue from its checkpoint; progress:
     show the progress bar (or plain lines off a terminal). Errors raise
     vivsim.errors.ScenarioError (bad scenario) or another VivsimError (a failed run)."""
-    from vivsim.cli.common import apply_sets
     from vivsim.output.result_file import Result
+    from vivsim.scenario import with_overrides
     from vivsim.simulation import runner
     from vivsim.simulation.progress import run_progress
 
     changes = dict(overrides or {})
     changes.update({k.replace("__", "."): v for k, v in keys.items()})
-    loaded = apply_sets(_scenario(scenario), changes)
+    loaded = with_overrides(_scenario(scenario), changes)
     with run_progress(f"run {loaded.scenario.name}", loaded.scenario.time.end,
                       quiet=not progress) as bar:  # fmt: skip
         path, _, _ = runner.run(loaded, out=out, resume=resume, force=force, progress=bar)

@@ -125,21 +125,21 @@ class VIVEnv(gym.Env):
         sim = self.sim
         u = float(np.clip(np.asarray(action, dtype=float).reshape(-1)[0], -self.max_force,
                           self.max_force))  # fmt: skip
-        sim.controller.command = u
+        sim.controller.hold(u)
         total, n = 0.0, 0
         try:
             for _ in range(self.steps_per_action):
                 if sim.step_index >= sim.n_steps:
                     break
                 sim.step()
-                y, vy = sim.q[1], sim.q[3]
-                total += self._reward(y, vy, sim.forces.fy, sim.values.u)
+                st = sim.state
+                total += self._reward(st.y, st.vy, st.forces.fy, st.values.u)
                 n += 1
         except DivergenceError as exc:
             return self._observation(finite=True), DIVERGENCE_REWARD, True, False, {
                 "t": sim.t, "error": str(exc)}  # fmt: skip
         truncated = sim.step_index >= sim.n_steps
-        info = {"t": sim.t, "u": sim.values.u}  # u: the applied (saturated) command
+        info = {"t": sim.t, "u": sim.state.values.u}  # u: the applied (saturated) command
         return self._observation(), total / max(n, 1), False, truncated, info
 
     # -- parts -----------------------------------------------------------------------------
@@ -149,7 +149,8 @@ class VIVEnv(gym.Env):
         return -((y / DIAMETER) ** 2) - self.control_cost * (u / self.max_force) ** 2
 
     def _observation(self, finite: bool = False) -> np.ndarray:
-        obs = np.array([self.sim.q[1], self.sim.q[3], self.sim.forces.fy], dtype=np.float64)
+        st = self.sim.state
+        obs = np.array([st.y, st.vy, st.forces.fy], dtype=np.float64)
         return np.nan_to_num(obs, posinf=0.0, neginf=0.0) if finite else obs
 
     def _draw(self) -> LoadedScenario:

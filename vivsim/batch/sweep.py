@@ -31,6 +31,7 @@ import numpy as np
 
 from vivsim.batch.pool import execute, pool_workers
 from vivsim.common.errors import OutputError, ScenarioError, VivsimError, one_line
+from vivsim.fluid import registry as fluids
 from vivsim.scenario import LoadedScenario, load_text, with_overrides
 
 
@@ -155,7 +156,7 @@ def with_pool_threads(points: list[LoadedScenario], workers: int,
     out, over = [], 0
     for p in points:
         threads = p.scenario.fluid.threads
-        if p.scenario.fluid.model != "navier-stokes":
+        if not fluids.entry(p.scenario.fluid.model).threaded:
             out.append(p)
         elif threads is None:
             out.append(p if workers == 1 else with_overrides(p, **{"fluid.threads": share}))
@@ -185,10 +186,10 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
         return PointResult(loaded.scenario.name, out, True, previous, "", 0.0, reused=True)
     fluid, share = None, None
     try:
-        if follow_cores and pool.POOL_CORES and loaded.scenario.fluid.model == "navier-stokes":
-            from vivsim.fluid import make_fluid_model
+        if follow_cores and pool.POOL_CORES and fluids.entry(loaded.scenario.fluid.model).threaded:
+            from vivsim.simulation.build import fluid_model
 
-            fluid = make_fluid_model(loaded.scenario)
+            fluid = fluid_model(loaded.scenario)
             share = pool.FreeCores(fluid, *pool.POOL_CORES)
         # a file here is a stale result of this point (other scenario or solver): replace it
         with share or contextlib.nullcontext():
@@ -253,15 +254,12 @@ def run_forked(
 
 
 def warm_numba_cache(points: list[LoadedScenario]) -> None:
-    """Compile the CFD kernels once, here, before workers read the cache: one step of a tiny
-    grid compiles every kernel for the same argument types as any grid."""
-    if any(p.scenario.fluid.model == "navier-stokes" for p in points):
-        from vivsim.body.base import BodyMotion
-        from vivsim.fluid.navier_stokes.model import NavierStokes
-
-        model = NavierStokes(reynolds=100.0, n_theta=32, n_r=16, r_outer=10.0)
-        model.set_time_step(model.stable_dt())
-        model.advance(0.0, model.stable_dt(), BodyMotion())
+    """Compile the models' kernels once, here, before workers read numba's cache (several
+    processes compiling into one cache at once is a known source of crashes)."""
+    for name in dict.fromkeys(p.scenario.fluid.model for p in points):
+        warm_up = fluids.entry(name).warm_up
+        if warm_up is not None:
+            warm_up()
 
 
 def run_many(

@@ -25,6 +25,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, model_validator
 
+from vivsim.body.base import AxisValues, BodyEntry
 from vivsim.common.parameters import NonNegative, Positive, Strict
 from vivsim.common.units import DIAMETER, FREESTREAM_VELOCITY
 
@@ -106,15 +107,22 @@ def smoothstep(tau: float, duration: float) -> tuple[float, float, float]:
 
 
 class PrescribedMotion:
-    """The body's motion as a function of time, used by vivsim.simulation in place of
-    vivsim.structure.Structure: `advance` returns the exact state at t + dt."""
+    """The body's motion as a function of time (a vivsim.body.base.Body, with no springs
+    and no controller): `advance` returns the exact state at t + dt."""
 
+    #: nothing responds to a force: no controller acts on a prescribed motion
     controller = None
     controller_active = False
 
     def __init__(self, x: Sinusoid | None, y: Sinusoid | None, start: float, ramp: float):
         self.x_motion, self.y_motion = x, y
         self.start, self.ramp = start, ramp
+
+    @classmethod
+    def from_structure(cls, structure, derived=None, reynolds: float = 0.0, controller=None,
+                       uncertainty=None) -> PrescribedMotion:  # fmt: skip
+        """The body of a `structure` section with a `motion` (the registry's build)."""
+        return cls.from_parameters(structure.motion, reynolds)
 
     @classmethod
     def from_parameters(cls, p: MotionParameters, reynolds: float) -> PrescribedMotion:
@@ -146,18 +154,33 @@ class PrescribedMotion:
         (x, vx, ax), (y, vy, ay) = out
         return np.array([x, y, vx, vy]), ax, ay
 
-    def values(self, t, q, z, force, s: float = 0.0):
-        """The accelerations at t and the lift the body feels, G - m_a a_y (as Structure)."""
-        from vivsim.body.base import AxisValues
+    def initial(self) -> tuple[np.ndarray, AxisValues]:
+        q, ax, ay = self.state(0.0)
+        return q, AxisValues(0.0, 0.0, 0.0, ax, ay)
 
+    def exact(self, t: float) -> tuple[np.ndarray, float, float]:
+        return self.state(t)
+
+    def switch_on(self, y: float, vy: float, lift: float) -> np.ndarray:
+        raise RuntimeError("a prescribed motion has no controller to switch on")
+
+    def values(self, t, q, z, force, s: float = 0.0):
+        """The accelerations at t and the lift the body feels, G - m_a a_y."""
         _, ax, ay = self.state(t)
         gy = force.at(s)[1]
         return AxisValues(0.0, 0.0, 0.0, ax, ay, gy - force.added_mass * ay)
 
     def advance(self, t, dt, q, z, force, lift):
-        """The exact state at t + dt (Structure.advance's signature and returns)."""
+        """The exact state at t + dt (the Body protocol's advance)."""
         q1, _, _ = self.state(t + dt)
         return q1, z, self.values(t + dt, q1, z, force, 1.0)
 
     def restore_active(self, active: bool) -> None:
         return None
+
+
+ENTRY = BodyEntry(
+    name="prescribed motion",
+    selects=lambda st: st.motion is not None,
+    build=PrescribedMotion.from_structure,
+)

@@ -23,20 +23,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vivsim.body.base import AxisValues, LinearForce
+from vivsim.body.base import AxisValues, BodyEntry, LinearForce
+from vivsim.body.parameters import StructureParameters
 from vivsim.body.rk4 import free_vibration_rk4, rk4_step
+from vivsim.common.parameters import default_of
 from vivsim.control.base import Controller
 
 
 @dataclass(frozen=True)
 class Axis:
+    """One axis of the spring-mass-damper: free or held, K and c (per metre of span)."""
+
     free: bool
     stiffness: float
     damping: float
 
 
-
-class Structure:
+class SpringMountedCylinder:
     """Two-axis spring-mass-damper with the controller and the uncertainty in its RHS."""
 
     def __init__(
@@ -44,9 +47,10 @@ class Structure:
         mass: float,
         x: Axis,
         y: Axis,
-        substeps: int = 4,
+        substeps: int = default_of(StructureParameters, "substeps"),
         controller: Controller | None = None,
         uncertainty=None,
+        initial: np.ndarray | None = None,
     ):
         self.mass = mass
         self.x_axis = x
@@ -54,7 +58,36 @@ class Structure:
         self.substeps = substeps
         self.controller = controller
         self.uncertainty = uncertainty
+        #: q = [x, y, vx, vy] at t = 0 (held axes at rest)
+        self.q0 = np.zeros(4) if initial is None else np.asarray(initial, dtype=float)
         self._active = False
+
+    @classmethod
+    def from_parameters(cls, st: StructureParameters, derived, reynolds: float = 0.0,
+                        controller=None, uncertainty=None) -> SpringMountedCylinder:
+        """The body of a `structure` section with its derived mass, stiffness and damping
+        (vivsim.scenario.derived); a fixed cylinder (dof []) holds both axes at rest."""
+        d, dof = derived, st.dof
+        ini = st.initial
+        free = ("x" in dof, "y" in dof)
+        q0 = np.array([ini.x * free[0], ini.y * free[1], ini.vx * free[0], ini.vy * free[1]],
+                      dtype=float)  # fmt: skip
+        return cls(
+            mass=d.mass if dof else 1.0,
+            x=Axis(free[0], d.stiffness_x if dof else 0.0, d.damping_x),
+            y=Axis(free[1], d.stiffness_y if dof else 0.0, d.damping_y),
+            substeps=st.substeps, controller=controller, uncertainty=uncertainty, initial=q0,
+        )  # fmt: skip
+
+    def initial(self) -> tuple[np.ndarray, AxisValues]:
+        return self.q0.copy(), AxisValues(0.0, 0.0, 0.0, 0.0, 0.0)
+
+    def exact(self, t: float) -> None:
+        return None  # a free body's motion is what the integration gives
+
+    @property
+    def steady_from(self) -> None:
+        return None
 
     @property
     def controller_active(self) -> bool:
@@ -168,3 +201,10 @@ class Structure:
             np.asarray(q, dtype=float), h, n, self.mass, force.added_mass,
             (xa.free, xa.stiffness, xa.damping), (ya.free, ya.stiffness, ya.damping),
             (force.gx0, force.gy0, force.gx1, force.gy1))  # fmt: skip
+
+
+ENTRY = BodyEntry(
+    name="spring-mounted cylinder",
+    selects=lambda st: st.motion is None,
+    build=SpringMountedCylinder.from_parameters,
+)

@@ -24,7 +24,6 @@ try:  # Ctrl-C while the libraries load: no traceback
         MinSpacingOption,
         OneLineErrors,
         RefineOption,
-        apply_sets,
         console,
         dump_json,
         exit_codes,
@@ -79,10 +78,10 @@ def _root(
 
 def _load(arg: Path, sets: dict | None = None):
     """A scenario from a path or a packaged name, with `--set` overrides applied."""
-    from vivsim.scenario import load
+    from vivsim.scenario import load, with_overrides
     from vivsim.scenario.packaged import resolve
 
-    return apply_sets(load(resolve(arg)), sets or {})
+    return with_overrides(load(resolve(arg)), sets or {})
 
 
 @app.command()

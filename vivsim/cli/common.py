@@ -134,26 +134,6 @@ def parse_sets(items: list[str] | None) -> dict:
     return out
 
 
-def apply_sets(loaded, sets: dict):
-    """The scenario with the overrides applied and re-validated (unknown keys refused)."""
-    if not sets:
-        return loaded
-    from vivsim.scenario import with_overrides
-
-    data = loaded.scenario.model_dump(by_alias=True)
-    for key in sets:  # a key through a value ('flow.reynolds.x') names no section
-        node = data
-        for part in key.split(".")[:-1]:
-            node = node.get(part) if isinstance(node, dict) else None
-            if node is not None and not isinstance(node, dict):
-                raise ScenarioError(
-                    f"--set: '{key}' is not allowed: '{part}' is a value, not a section"
-                )
-            if node is None:
-                break
-    return with_overrides(loaded, **sets)
-
-
 def clean(value):
     """A value as JSON can carry it: numpy scalars as Python, NaN and inf as null."""
     if hasattr(value, "item"):

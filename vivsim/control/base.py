@@ -28,10 +28,15 @@ sensed lift must report du/df_L in `ControlOutput.du_dlift` (e.g. -1 for -f_L), 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
+from pydantic import Field
+
+from vivsim.common.parameters import NonNegative, Positive, Strict
+from vivsim.common.units import UNITS
 
 
 @dataclass(frozen=True)
@@ -57,6 +62,13 @@ class NominalPlant:
 
 #: the paper's cylinder: m = 1.571 kg/m, K = 2.48 N/m^2 (Ur = 5 at U = 1 m/s, D = 1 m)
 PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
+
+
+def controllability_determinant(b: float, actuator_fraction: float = 0.0) -> float:
+    """det M = -(b (1 + actuator_fraction))^2, the closed form of the Lie-bracket matrix
+    M = [g, [f, g]] of the y axis (vivsim.control.controllability derives it with sympy;
+    a test checks the two agree): zero only when the actuator is lost."""
+    return -((b * (1.0 + actuator_fraction)) ** 2)
 
 
 @dataclass(frozen=True)
@@ -109,3 +121,36 @@ class Controller(Protocol):
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         """Inverse of `state()`."""
+
+
+#: default switch-on time (s): the paper's t = 100 s
+DEFAULT_START = 100.0
+
+
+class CommonKeys(Strict):
+    """The `controller` keys every kind reads (vivsim.control.parameters adds `kind`, the
+    kinds' own keys and `options`)."""
+
+    start: NonNegative = Field(DEFAULT_START, description="switch-on time (s)")
+    max_force: Positive | None = Field(
+        None, description=f"actuator saturation: abs(u) <= max_force ({UNITS['force']})"
+    )
+    sensor_noise: NonNegative = Field(0.0, description="std of noise on measured y (m), y' (m/s)")
+
+
+@dataclass(frozen=True)
+class ControllerEntry:
+    """A controller kind as the registry (vivsim.control.registry) knows it: how it is
+    built from the scenario's `controller` section on the nominal plant, the keys it adds
+    to that section, and what it records."""
+
+    kind: str
+    #: build(controller section, NominalPlant) -> Controller
+    build: Callable[[Any, NominalPlant], Controller]
+    #: the `controller` keys it reads beyond the common ones: name -> (type, pydantic Field);
+    #: kinds that share keys (the sliding-mode family) give the same objects
+    keys: dict = field(default_factory=dict)
+    #: check(section): a ValueError (one line) for a section this kind cannot run
+    check: Callable[[Any], None] | None = None
+    #: floats the kind records per sample (its network weights), for the cost estimate
+    recorded_floats: Callable[[Any], int] = lambda c: 0

@@ -36,10 +36,49 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pydantic import Field
 
-from vivsim.control.base import ControlOutput, NominalPlant
-from vivsim.control.parameters import DEFAULT_PID_BANDWIDTH
+from vivsim.common.parameters import NonNegative, Positive, Strict, default_of
+from vivsim.control.base import CommonKeys, ControllerEntry, ControlOutput, NominalPlant
+from vivsim.control.sliding_parameters import Network
 from vivsim.control.smc import _pack_rng, _unpack_rng
+
+#: the PID design's default bandwidth, in units of omega_n
+DEFAULT_PID_BANDWIDTH = 3.0
+
+
+class PID(Strict):
+    """`controller.pid`: null gains come from the pole-placement design
+    (vivsim.control.classical.pid_design)."""
+
+    bandwidth: Positive = Field(
+        DEFAULT_PID_BANDWIDTH,
+        description="design bandwidth w in units of omega_n = sqrt(K/m): poles at w (-1 +- j)"
+        "/sqrt(2), -w and -5 w (-)",
+    )
+    kp: NonNegative | None = Field(None, description="proportional gain K_p (N/m^2); null = design")
+    ki: NonNegative | None = Field(None, description="integral gain K_i (N/(m^2 s)); null = design")
+    kd: NonNegative | None = Field(None, description="derivative gain K_d (N s/m^2); null = design")
+    derivative_filter: Positive | None = Field(
+        None, description="time constant T_f of the derivative's first-order filter (s); "
+        "null = design",
+    )  # fmt: skip
+
+
+class LQR(Strict):
+    """`controller.lqr`: cost integral(q_y K y^2 + q_v m y'^2 + r u^2 / K) dt."""
+
+    q_y: NonNegative = Field(1.0, description="weight of y, in units of K (-)")
+    q_v: NonNegative = Field(0.1, description="weight of y', in units of m (-)")
+    r: Positive = Field(0.01, description="weight of u, in units of 1/K (-)")
+    cancel_lift: bool = Field(
+        False, description="add the feed-forward -f_L of the measured lift (false = pure "
+        "state feedback)",
+    )  # fmt: skip
+
+
+def _lqr_default(name: str) -> float:
+    return default_of(LQR, name)
 
 #: the PID design's closed-loop damping ratio, and its filter pole over the bandwidth
 PID_DAMPING = 1.0 / math.sqrt(2.0)
@@ -52,7 +91,9 @@ class _Feedback:
     kind = ""
     n_states = 0
 
-    def __init__(self, plant, *, start, max_force=None, sensor_noise=0.0, seed=1):
+    def __init__(self, plant, *, start, max_force=None,
+                 sensor_noise=default_of(CommonKeys, "sensor_noise"),
+                 seed=default_of(Network, "seed")):  # fmt: skip
         if max_force is not None and max_force <= 0:
             raise ValueError(f"max_force must be positive or None, got {max_force}")
         if sensor_noise < 0:
@@ -166,7 +207,8 @@ class PIDController(_Feedback):
 
 
 # -- LQR -----------------------------------------------------------------------------------
-def lqr_matrices(plant: NominalPlant, q_y=1.0, q_v=0.1, r=0.01):
+def lqr_matrices(plant: NominalPlant, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
+                 r=_lqr_default("r")):  # fmt: skip
     """(A, B, Q, R) of the nominal plant with the plant-scaled weights."""
     m, c, k = plant.mass, plant.damping, plant.stiffness
     a = np.array([[0.0, 1.0], [-k / m, -c / m]])
@@ -174,7 +216,8 @@ def lqr_matrices(plant: NominalPlant, q_y=1.0, q_v=0.1, r=0.01):
     return a, b, np.diag([q_y * k, q_v * m]), np.array([[r / k]])
 
 
-def lqr_gain(plant: NominalPlant, q_y=1.0, q_v=0.1, r=0.01) -> np.ndarray:
+def lqr_gain(plant: NominalPlant, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
+             r=_lqr_default("r")) -> np.ndarray:  # fmt: skip
     """K_lqr (1 x 2): u = -K_lqr [y, y'] minimises the plant-scaled quadratic cost."""
     a, b, q, rr = lqr_matrices(plant, q_y, q_v, r)
     import scipy.linalg  # only for an LQR design (import cost kept off every run)
@@ -189,7 +232,8 @@ class LQRController(_Feedback):
     kind = "lqr"
     n_states = 0
 
-    def __init__(self, plant, *, start, q_y=1.0, q_v=0.1, r=0.01, cancel_lift=False, **common):
+    def __init__(self, plant, *, start, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
+                 r=_lqr_default("r"), cancel_lift=_lqr_default("cancel_lift"), **common):
         super().__init__(plant, start=start, **common)
         self.gain = lqr_gain(plant, q_y, q_v, r)[0]
         self.cancel_lift = bool(cancel_lift)
@@ -202,3 +246,29 @@ class LQRController(_Feedback):
         u = self.saturate(u_cmd)
         slope = -1.0 if self.cancel_lift and u == u_cmd else 0.0
         return ControlOutput(u=u, delta_hat=0.0, dz=np.zeros(0), du_dlift=slope)
+
+
+def _common(c) -> dict:
+    return dict(start=c.start, max_force=c.max_force, sensor_noise=c.sensor_noise,
+                seed=c.network.seed)  # fmt: skip
+
+
+def pid_from_parameters(c, plant: NominalPlant) -> PIDController:
+    """`kind: pid`: the section's gains, the pole-placement design's where null."""
+    keys = c.pid.model_dump()
+    design = pid_design(plant, keys.pop("bandwidth"))
+    return PIDController(plant, **{**design, **{k: v for k, v in keys.items() if v is not None}},
+                         **_common(c))  # fmt: skip
+
+
+def lqr_from_parameters(c, plant: NominalPlant) -> LQRController:
+    """`kind: lqr`: the section's weights."""
+    return LQRController(plant, **c.lqr.model_dump(), **_common(c))
+
+
+ENTRIES = (
+    ControllerEntry(kind="pid", build=pid_from_parameters, keys={
+        "pid": (PID, Field(default_factory=PID, description="PID gains (kind pid)"))}),
+    ControllerEntry(kind="lqr", build=lqr_from_parameters, keys={
+        "lqr": (LQR, Field(default_factory=LQR, description="LQR weights (kind lqr)"))}),
+)  # fmt: skip

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vivsim.control.base import ControlOutput
+from vivsim.control.base import ControllerEntry, ControlOutput
 
 
 class ExternalController:
@@ -23,6 +23,14 @@ class ExternalController:
         self.start = float(start)
         self.max_force = None if max_force is None else float(max_force)
         self.command = 0.0
+
+    @classmethod
+    def from_parameters(cls, c, plant) -> ExternalController:
+        return cls(plant, start=c.start, max_force=c.max_force)
+
+    def hold(self, u: float) -> None:
+        """Set the command held from now until the next call (N/m, saturated on use)."""
+        self.command = float(u)
 
     def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
         return np.zeros(0)
@@ -53,3 +61,6 @@ class ExternalController:
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         self.command = float(state["command"][0])
+
+
+ENTRIES = (ControllerEntry(kind="external", build=ExternalController.from_parameters),)

@@ -38,8 +38,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from vivsim.control.base import NominalPlant
+from vivsim.common.parameters import default_of
+from vivsim.control.base import CommonKeys, ControllerEntry, NominalPlant
 from vivsim.control.rbf import RBFNetwork
+from vivsim.control.sliding_parameters import KEYS, Network, gains_of, variant_of
 from vivsim.control.smc import SlidingModeController, sliding_surface
 from vivsim.control.variants import VARIANTS, Variant
 
@@ -56,10 +58,10 @@ class NNSimpleController(SlidingModeController):
         *,
         start: float,
         gains: dict[str, float] | None = None,
-        neurons: int = 15,
-        seed: int = 1,
+        neurons: int = default_of(Network, "neurons"),
+        seed: int = default_of(Network, "seed"),
         max_force: float | None = None,
-        sensor_noise: float = 0.0,
+        sensor_noise: float = default_of(CommonKeys, "sensor_noise"),
         input_scales: dict | None = None,
         variant: Variant = VARIANTS["paper"],
     ):
@@ -77,6 +79,14 @@ class NNSimpleController(SlidingModeController):
             seed=seed,
             soft_start=variant.soft_start,
         )
+
+    @classmethod
+    def from_parameters(cls, c, plant: NominalPlant) -> NNSimpleController:
+        """The controller of a scenario's `controller` section, on the nominal plant."""
+        v = variant_of(c)
+        return cls(plant, start=c.start, gains=gains_of(c, v), neurons=c.network.neurons,
+                   seed=c.network.seed, max_force=c.max_force, sensor_noise=c.sensor_noise,
+                   variant=v)  # fmt: skip
 
     def _build_layout(self) -> None:
         self.layout.add("w", self.network.neurons)
@@ -177,3 +187,15 @@ class NNCompositeController(NNSimpleController):
             f + self.plant.b * u + delta_hat - g["k_SE"] * s_d - g["lambda_D"] * de_d,
         )
         return dz
+
+
+def _neurons(c) -> int:
+    return c.network.neurons
+
+
+ENTRIES = (
+    ControllerEntry(kind="nn-simple", build=NNSimpleController.from_parameters, keys=KEYS,
+                    recorded_floats=_neurons),
+    ControllerEntry(kind="nn-composite", build=NNCompositeController.from_parameters,
+                    keys=KEYS, recorded_floats=_neurons),
+)  # fmt: skip

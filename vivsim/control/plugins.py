@@ -50,3 +50,10 @@ def plugin_options(factory, options: dict):
     """`options` validated by the plug-in's `Parameters` model (or the dict as it is)."""
     model = getattr(factory, "Parameters", None)
     return dict(options) if model is None else model.model_validate(dict(options))
+
+
+def build_plugin(c, plant):
+    """The controller of a plug-in kind: its factory called as the module docstring says."""
+    factory = load_plugin(c.kind)
+    return factory(plant, start=c.start, max_force=c.max_force, sensor_noise=c.sensor_noise,
+                   seed=c.network.seed, options=plugin_options(factory, c.options))  # fmt: skip

@@ -15,8 +15,20 @@ import math
 from pathlib import Path
 
 import numpy as np
+from pydantic import Field
 
+from vivsim.common.parameters import Strict
+from vivsim.control.base import ControllerEntry
 from vivsim.control.external import ExternalController
+
+
+class Policy(Strict):
+    """`controller.policy`: a learned policy evaluated with numpy (vivsim.control.policy)."""
+
+    file: str | None = Field(
+        None, description="the policy .npz (examples/train_ppo.py writes one; kind policy)"
+    )
+
 
 ACTIVATIONS = {"tanh": np.tanh, "relu": lambda v: np.maximum(v, 0.0)}
 
@@ -67,6 +79,10 @@ class PolicyController(ExternalController):
         self.every = float(p["control_every"])
         self.next_decision = -math.inf
 
+    @classmethod
+    def from_parameters(cls, c, plant) -> PolicyController:
+        return cls(plant, start=c.start, max_force=c.max_force, **c.policy.model_dump())
+
     def begin_step(self, t, y, vy, lift, z) -> None:
         if t + 1e-9 < self.next_decision:  # held between decisions
             return
@@ -80,3 +96,17 @@ class PolicyController(ExternalController):
 
     def restore(self, state: dict[str, np.ndarray]) -> None:
         self.command, self.next_decision = (float(v) for v in state["command"])
+
+
+def check_policy(c) -> None:
+    """A policy file is required and must be one (a bad file is one line before the run)."""
+    if c.policy.file is None:
+        raise ValueError("controller.policy.file: required for kind 'policy'")
+    load_policy(c.policy.file)
+
+
+ENTRIES = (
+    ControllerEntry(kind="policy", build=PolicyController.from_parameters, check=check_policy,
+                    keys={"policy": (Policy, Field(default_factory=Policy,
+                                                   description="learned policy (kind policy)"))}),
+)  # fmt: skip

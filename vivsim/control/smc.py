@@ -29,8 +29,16 @@ import math
 
 import numpy as np
 
-from vivsim.control.base import ControlOutput, NominalPlant
-from vivsim.control.parameters import DEFAULT_GAINS, PAPER_K_SE
+from vivsim.common.parameters import default_of
+from vivsim.control.base import CommonKeys, ControllerEntry, ControlOutput, NominalPlant
+from vivsim.control.sliding_parameters import (
+    DEFAULT_GAINS,
+    KEYS,
+    PAPER_K_SE,
+    Network,
+    gains_of,
+    variant_of,
+)
 
 _RNG_WORDS = 6  # PCG64 state and increment (128 bit each, two uint64 words) + uint32 cache
 
@@ -49,7 +57,7 @@ def soft_reference(tau: float, y0: float, v0: float, w: float) -> tuple[float, f
 
 def resolve_gains(gains: dict[str, float] | None) -> dict[str, float]:
     """The paper's gains overridden by `gains`; an unknown name is an error, not ignored.
-    k_SE left at None (the variant's rule, applied by make_controller) is the paper's."""
+    k_SE left at None (the variant's rule, sliding_parameters.gains_of) is the paper's."""
     gains = dict(gains or {})
     unknown = sorted(set(gains) - set(DEFAULT_GAINS))
     if unknown:
@@ -103,8 +111,8 @@ class SlidingModeController:
         start: float,
         gains: dict[str, float] | None = None,
         max_force: float | None = None,
-        sensor_noise: float = 0.0,
-        seed: int = 1,
+        sensor_noise: float = default_of(CommonKeys, "sensor_noise"),
+        seed: int = default_of(Network, "seed"),
         soft_start: float = 0.0,
     ):
         if max_force is not None and max_force <= 0:
@@ -129,6 +137,14 @@ class SlidingModeController:
         self._build_layout()
         if self.reference_rate > 0:
             self.layout.add("reference", 2)
+
+    @classmethod
+    def from_parameters(cls, c, plant: NominalPlant) -> SlidingModeController:
+        """The controller of a scenario's `controller` section, on the nominal plant."""
+        v = variant_of(c)
+        return cls(plant, start=c.start, gains=gains_of(c, v), max_force=c.max_force,
+                   sensor_noise=c.sensor_noise, seed=c.network.seed,
+                   soft_start=v.soft_start)  # fmt: skip
 
     def _build_layout(self) -> None:
         """Subclasses add their states first (the network weights lead z)."""
@@ -221,3 +237,6 @@ class SlidingModeController:
 
     def _dz(self, y, vy, lift, s, f, u, u_cmd, delta_hat, mu, z) -> np.ndarray:
         return np.zeros(self.n_states)
+
+
+ENTRIES = (ControllerEntry(kind="smc", build=SlidingModeController.from_parameters, keys=KEYS),)

@@ -1,15 +1,17 @@
-"""The fluid-model interface that the time loop (vivsim.simulation) drives.
+"""The fluid-model interface that the time loop (vivsim.simulation) drives, and the
+registry entry through which a model declares itself (vivsim.fluid.registry).
 
 A fluid model advances the flow around the cylinder by one time step given the body's
 motion and returns the fluid force on the body in the inertial frame. Implementations:
-`vivsim.fluid.wake_oscillator.WakeOscillator` (reduced-order) and
-`vivsim.fluid.navier_stokes.NavierStokes` (CFD).
+`vivsim.fluid.wake_oscillator` (reduced-order) and `vivsim.fluid.navier_stokes` (CFD).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -105,3 +107,58 @@ class FluidModelBase:
 
     def grid(self) -> dict[str, np.ndarray] | None:
         return None
+
+
+@dataclass(frozen=True)
+class Flow:
+    """What a fluid model is told of the rest of the scenario when it is built."""
+
+    reynolds: float
+    #: the structure's reduced velocity U / (f_n D); inf for a fixed or a forced cylinder
+    reduced_velocity: float = math.inf
+
+
+@dataclass(frozen=True)
+class Cost:
+    """What one run of a model costs, from its keys alone (vivsim.simulation.cost)."""
+
+    #: grid cells (memory, disk and the default thread count scale with them); 0 = none
+    cells: float = 0.0
+    #: wall seconds of one coupled step on one core, beyond the loop's own
+    seconds_per_step: float = 0.0
+    #: bytes the model holds while it runs, beyond the interpreter's
+    memory_bytes: float = 0.0
+    #: bytes of one field snapshot in the result file (0: the model has no fields)
+    snapshot_bytes: float = 0.0
+    #: the keys that set the cost, for messages ('fluid.grid: n_theta = 256, n_r = 176')
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class FluidEntry:
+    """A fluid model as the registry knows it: its name and keys, how it is built, its
+    time step and its cost (each computed from the keys alone, without building it).
+
+    `parameters` is the model's own parameter model; its keys sit under `fluid.<section>`,
+    or at `fluid`'s own level where `section` is None (the Navier-Stokes keys, for the
+    scenario files that already use them; at most one model may do so)."""
+
+    name: str
+    description: str
+    parameters: type
+    section: str | None
+    #: the model, built from its parameters and the flow
+    build: Callable[[Any, Flow], Any]
+    #: the time step of `fluid.dt: auto` (s)
+    time_step: Callable[[Any, Flow], float]
+    cost: Callable[[Any], Cost]
+    #: whether the model runs on `fluid.threads` threads (a pool shares the cores out)
+    threaded: bool = False
+    #: scenario overrides that make a run of this model cheap (the report's quick mode)
+    coarse: dict = field(default_factory=dict)
+    #: compile the model's kernels once (before worker processes read numba's cache)
+    warm_up: Callable[[], None] | None = None
+
+    def parameters_of(self, fluid) -> Any:
+        """This model's parameters inside a scenario's `fluid` section."""
+        return fluid if self.section is None else getattr(fluid, self.section)

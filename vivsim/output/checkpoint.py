@@ -21,8 +21,6 @@ from vivsim.output.schema import CONTROLLER_STATES
 
 #: keys whose first dimension grows with the run (samples so far)
 _GROWING = ("samples", *CONTROLLER_STATES)
-#: keys that 0.1 wrote for every run (an empty w_hat without a network): ignored
-_LEGACY = ("w_hat",)
 
 
 def _unreadable(path: Path, why: str) -> CheckpointError:
@@ -61,7 +59,7 @@ def check_layout(arrays: dict[str, np.ndarray], template: dict[str, np.ndarray])
     missing = sorted(set(template) - set(arrays))
     if missing:
         return f"key {missing[0]!r} is missing"
-    extra = sorted(set(arrays) - set(template) - set(_LEGACY))
+    extra = sorted(set(arrays) - set(template))
     if extra:
         return f"key {extra[0]!r} is not one this scenario writes"
     for key, want in template.items():
@@ -88,7 +86,7 @@ def restore(sim, path: Path) -> None:
             f"the checkpoint {one_line(path)} belongs to another scenario, grid or time step; "
             "run without --resume to start afresh"
         )
-    problem = check_layout(arrays, sim.state())
+    problem = check_layout(arrays, sim.checkpoint_arrays())
     if problem is not None:
         raise _unreadable(path, problem)
     try:

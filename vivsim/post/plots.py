@@ -59,7 +59,7 @@ def _switch_times(res: Result) -> dict[str, float]:
     (through the bounded scenario parser: the file may be anyone's)."""
     from vivsim.common.parameters import default_of
     from vivsim.common.yaml_input import parse_yaml
-    from vivsim.control.parameters import DEFAULT_START
+    from vivsim.control.base import DEFAULT_START
     from vivsim.control.uncertainty import UncertaintyParameters
 
     try:

@@ -10,9 +10,7 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-import yaml
 from pydantic import ValidationError
 
 from vivsim.common.errors import ScenarioError
@@ -79,16 +77,3 @@ def load(path: str | Path) -> LoadedScenario:
     except OSError as exc:
         raise ScenarioError(f"scenario file '{shown}' cannot be read: {exc.strerror}") from None
     return load_text(text, p)
-
-
-def with_overrides(loaded: LoadedScenario, **changes: Any) -> LoadedScenario:
-    """A copy with dotted-key overrides, e.g. {"time.end": 10.0}; re-validated, text re-dumped."""
-    data = loaded.scenario.model_dump(by_alias=True, exclude_unset=True)
-    for dotted, value in changes.items():
-        node = data
-        parts = dotted.split(".")
-        for part in parts[:-1]:
-            node = node.setdefault(part, {})
-        node[parts[-1]] = value
-    text = yaml.safe_dump(data, sort_keys=False)
-    return LoadedScenario(scenario_from_dict(data), text, loaded.path)

@@ -1,25 +1,24 @@
 """The scenario file's schema: each component's parameter model, composed.
 
-The sections are declared by the components that own them: `fluid.grid`, `fluid.cfl`,
-`fluid.convection` by the Navier-Stokes model (vivsim.fluid.ns_parameters), `fluid.wake`
-by the wake oscillator, `structure` by vivsim.structure, `controller` by
-vivsim.control.parameters, `uncertainty` by vivsim.control.uncertainty. This module adds
-the run's own sections (flow, time, output) and the checks that span sections.
+The sections are declared by the components that own them: the fluid models' keys by
+their registry entries (vivsim.fluid.registry: `fluid.grid`, `.cfl`, `.convection`,
+`.threads` by the Navier-Stokes model, `fluid.wake` by the wake oscillator), `structure`
+by vivsim.body.parameters, `controller` by vivsim.control.parameters (composed from the
+controllers' registry), `uncertainty` by vivsim.control.uncertainty. This module adds the
+run's own sections (flow, time, output) and the checks that span sections.
 """
 
 from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, create_model, model_validator
 
 from vivsim.body.parameters import StructureParameters
 from vivsim.common.parameters import NonNegative, Positive, Strict
 from vivsim.control.parameters import ControllerParameters
 from vivsim.control.uncertainty import UncertaintyParameters
-from vivsim.fluid import FLUID_MODELS
-from vivsim.fluid.navier_stokes.parameters import NavierStokesKeys
-from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
+from vivsim.fluid import registry as fluid_registry
 
 #: most time-series samples a run may ask for (time.end / time.sample_every)
 MAX_SAMPLES = 1e7
@@ -29,16 +28,26 @@ class Flow(Strict):
     reynolds: Positive = Field(description="Reynolds number U D / nu (-)")
 
 
-class Fluid(NavierStokesKeys):
-    """`fluid`: the model and its settings (grid, cfl, convection: vivsim.fluid.ns_parameters)."""
+def _fluid_section() -> type[Strict]:
+    """`fluid`: the model's name, dt, and every registered model's keys (the one model
+    whose keys sit at this level is the base class, its validators included)."""
+    entries = list(fluid_registry.entries().values())
+    names = tuple(e.name for e in entries)
+    base = next((e.parameters for e in entries if e.section is None), Strict)
+    fields = {
+        "model": (Literal[names], Field(names[0], description="fluid model")),
+        "dt": (Literal["auto"] | Positive, Field(
+            "auto", description="time step (s): auto = from the model's CFL/resolution target")),
+    }  # fmt: skip
+    for e in entries:
+        if e.section is not None:
+            fields[e.section] = (e.parameters, Field(default_factory=e.parameters,
+                                                     description=e.description))  # fmt: skip
+    return create_model("Fluid", __base__=base, __doc__="`fluid`: the model and its keys.",
+                        **fields)  # fmt: skip
 
-    model: Literal[FLUID_MODELS] = Field(FLUID_MODELS[0], description="fluid model")
-    dt: Literal["auto"] | Positive = Field(
-        "auto", description="time step (s): auto = from the model's CFL/resolution target"
-    )
-    wake: WakeOscillatorParameters = Field(
-        default_factory=WakeOscillatorParameters, description="wake-oscillator coefficients"
-    )
+
+Fluid = _fluid_section()
 
 
 class Time(Strict):

@@ -5,16 +5,13 @@
 whose memory estimate exceeds the memory available now. `vivsim validate` prints the
 estimate; `vivsim run`, `sweep` and `report` check it before building the solver.
 
-The time step is the solver's own, from the same functions (no solver is built):
-- navier-stokes, dt: auto: vivsim.fluid.ns_parameters.developed_time_step of the grid's
-  smallest cell in closed form (what NavierStokes.stable_dt gives before the first step;
-  a test checks that the two agree);
-- wake-oscillator, dt: auto: vivsim.fluid.wake_oscillator.resolution_time_step;
-- never shortened for the output: samples are interpolated (vivsim.sampling); the step
-  count is vivsim.simulation.step_count.
-Memory: a base for the interpreter and libraries, MEMORY_PER_CELL bytes per grid cell
-(measured: ~225 bytes of numpy arrays a cell at the peak, plus the solver factors), and
-MEMORY_PER_SAMPLE bytes per time-series sample held in memory (the summary needs them).
+The fluid model's share comes from its registry entry (vivsim.fluid.registry: its time
+step of `fluid.dt: auto` and its cost, from its keys without building it; a test checks
+that the time step is the one the built model takes); the loop's own share is below.
+The time step is never shortened for the output: samples are interpolated
+(vivsim.simulation.sampling); the step count is vivsim.simulation.schedules.step_count.
+Memory: a base for the interpreter and libraries, the model's, and MEMORY_PER_SAMPLE bytes
+per time-series sample held in memory (the summary needs them).
 """
 
 from __future__ import annotations
@@ -23,24 +20,23 @@ import math
 from dataclasses import dataclass
 
 from vivsim.common.errors import ScenarioError
+from vivsim.control import registry as controllers
+from vivsim.fluid import registry as fluids
 from vivsim.output.schema import TIMESERIES
+from vivsim.simulation.build import flow_of
+from vivsim.simulation.schedules import step_count
 
 #: most time steps a run may take (1e9 steps of the default grid are ~25 days)
 MAX_STEPS = 1e9
 #: interpreter, numpy, numba, h5py (measured ~150 MB) and headroom
 MEMORY_BASE = 200e6
-MEMORY_PER_CELL = 320.0
 #: a sample as Python floats in memory (~540 B), in the checkpoint array and its copy
 MEMORY_PER_SAMPLE = 800.0
-#: wall time, measured on the 2-core development machine: seconds per coupled step of the
-#: loop itself (structure RK4, controller, sampling: the wake oscillator's cost) and per
-#: cell-step of the CFD with its coupling (the step and the wall-velocity correction: 1.73
-#: ms a coupled step of the 45,056-cell 2-DOF paper case on one thread,
-#: benchmarks/bench_coupled.py in `make bench`, AMD EPYC host, 2026-12-17 15:25)
+#: wall time of the loop itself per coupled step (structure RK4, controller, sampling: the
+#: wake oscillator's cost), measured on the 2-core development machine
 SECONDS_PER_STEP = 4.0e-4
-SECONDS_PER_CELL_STEP = 3.0e-8
 #: how much slower each run is when several worker processes share the cores (the 13-point
-#: sweep on 2 workers in the same `make bench`: 11.8 min against 13 x 69.6 s / 2 = 7.5 min)
+#: sweep on 2 workers in `make bench`: 11.8 min against 13 x 69.6 s / 2 = 7.5 min)
 SHARED_CORES_SLOWDOWN = 1.55
 #: time-series datasets of a result file
 SERIES = len(TIMESERIES)
@@ -57,25 +53,24 @@ class Estimate:
     wall_seconds: float
 
 
+def model_cost(s):
+    """The fluid model's cost of scenario `s` (its registry entry, from its keys)."""
+    entry = fluids.entry(s.fluid.model)
+    return entry.cost(entry.parameters_of(s.fluid))
+
+
 def target_dt(s) -> float:
-    """The model's dt before it is fitted to sample_every."""
+    """The run's dt: `fluid.dt`, or the model's own for `auto` (its registry entry)."""
     if s.fluid.dt != "auto":
         return float(s.fluid.dt)
-    if s.fluid.model == "wake-oscillator":
-        from vivsim.fluid.wake_oscillator.parameters import resolution_time_step
-
-        return resolution_time_step(s.fluid.wake.strouhal)
-    from vivsim.fluid.navier_stokes.parameters import developed_time_step, log_polar_smallest_cell
-
-    g = s.fluid.grid
-    return developed_time_step(log_polar_smallest_cell(g.n_theta, g.n_r, g.r_outer), s.fluid.cfl)
+    entry = fluids.entry(s.fluid.model)
+    return entry.time_step(entry.parameters_of(s.fluid), flow_of(s))
 
 
 def _steps_error(s, dt: float, steps: float) -> ScenarioError:
     where = (
         f"fluid.dt: {s.fluid.dt:.6g}" if s.fluid.dt != "auto"
-        else f"fluid.grid: n_theta = {s.fluid.grid.n_theta}, n_r = {s.fluid.grid.n_r} "
-             f"(dt: auto = {dt:.3g} s)"
+        else f"{model_cost(s).source} (dt: auto = {dt:.3g} s)"
     )  # fmt: skip
     return ScenarioError(
         f"{where} gives {steps:.3g} time steps over time.end = {s.time.end:.6g} s, which is "
@@ -89,24 +84,30 @@ def fitted_dt(s) -> tuple[float, float]:
     wanted = s.time.end / target if target > 0 else math.inf
     if not wanted <= MAX_STEPS:  # also inf and nan: no int() of them below
         raise _steps_error(s, target, wanted)
-    steps = float(max(1, math.ceil(s.time.end / target - 1e-9)))  # simulation.step_count
+    steps = float(step_count(s.time.end, target))
     return target, steps
+
+
+def recorded_floats(s) -> int:
+    """Floats the controller records per sample beyond the time series (its weights)."""
+    c = s.controller
+    entry = controllers.entries().get(c.kind) if c is not None else None
+    return entry.recorded_floats(c) if entry is not None else 0
 
 
 def estimate(s) -> Estimate:
     """Cost of running scenario `s` (a validated Scenario)."""
     dt, steps = fitted_dt(s)
     samples = math.floor(s.time.end / s.time.sample_every) + 1.0
-    ns = s.fluid.model == "navier-stokes"
-    cells = float(s.fluid.grid.n_theta) * float(s.fluid.grid.n_r) if ns else 0.0
-    nn = s.controller is not None and s.controller.has_network
-    neurons = s.controller.network.neurons if nn else 0
-    per_sample = MEMORY_PER_SAMPLE + (24.0 * neurons + 112.0 if nn else 0.0)
-    memory = MEMORY_BASE + MEMORY_PER_CELL * cells + per_sample * samples
+    model = model_cost(s)
+    cells = model.cells
+    weights = recorded_floats(s)
+    per_sample = MEMORY_PER_SAMPLE + (24.0 * weights + 112.0 if weights else 0.0)
+    memory = MEMORY_BASE + model.memory_bytes + per_sample * samples
     every = s.output.fields_every
-    snapshots = math.floor(s.time.end / every) + 1 if ns and every else 0
-    disk = 8.0 * (SERIES + neurons) * samples + 8.0 * cells * snapshots + 64.0 * cells
-    wall = steps * (SECONDS_PER_STEP + SECONDS_PER_CELL_STEP * cells)
+    snapshots = math.floor(s.time.end / every) + 1 if model.snapshot_bytes and every else 0
+    disk = 8.0 * (SERIES + weights) * samples + model.snapshot_bytes * snapshots + 64.0 * cells
+    wall = steps * (SECONDS_PER_STEP + model.seconds_per_step)
     return Estimate(dt, steps, samples, cells, memory, disk, wall)
 
 
@@ -151,9 +152,9 @@ def check(s, available: float | None = None) -> Estimate:
     est = estimate(s)
     available = available_memory() if available is None else available
     if available is not None and est.memory_bytes > available:
-        if est.cells * MEMORY_PER_CELL >= est.memory_bytes / 2:
-            g = s.fluid.grid
-            where = f"fluid.grid: n_theta = {g.n_theta}, n_r = {g.n_r} ({est.cells:.3g} cells)"
+        model = model_cost(s)
+        if model.memory_bytes >= est.memory_bytes / 2:
+            where = f"{model.source} ({est.cells:.3g} cells)"
         else:
             where = (f"time.sample_every: {s.time.sample_every:.6g} over time.end = "
                      f"{s.time.end:.6g} s ({est.samples:.3g} samples)")  # fmt: skip

@@ -33,6 +33,7 @@ from vivsim.output.provenance import provenance, solver_revision
 from vivsim.scenario import DERIVED_QUANTITIES, LoadedScenario
 from vivsim.simulation import cost as resources
 from vivsim.simulation.loop import Simulation
+from vivsim.simulation.schedules import IterationInterval, TimeInterval
 
 
 def default_output(loaded: LoadedScenario, out: str | Path | None) -> Path:
@@ -240,7 +241,7 @@ def _run_locked(
 
         def write_checkpoint(s: Simulation) -> None:
             writer.flush()
-            save_checkpoint(ckpt, s.state())
+            save_checkpoint(ckpt, s.checkpoint_arrays())
             last_ckpt.update(path=ckpt, t=s.t)
 
         _advance(sim, writer, progress, write_checkpoint, last_ckpt)
@@ -257,15 +258,18 @@ def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dic
     what is left on disk: Ctrl-C (a checkpoint), divergence, a full disk, no memory."""
     with _interrupt_guard() as flag:
 
-        def tick(t, k):
+        def tick(s: Simulation) -> None:
             if progress is not None:
-                progress(t, k)
+                progress(s.t, s.step_index)
             if flag["hit"]:
                 raise KeyboardInterrupt
 
+        attach(sim, writer, write_checkpoint, tick)
         try:
             with _quiet_numerics():
-                sim.run(writer=writer, progress=tick, checkpoint=write_checkpoint)
+                sim.run()
+            if progress is not None:
+                progress(sim.t, sim.step_index)
         except MemoryError:
             raise VivsimError(
                 f"out of memory at t = {sim.t:.6g} s; partial time series kept in "
@@ -288,6 +292,26 @@ def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dic
                 f"{exc}{where}; partial time series kept in {writer.partial}",
                 t=exc.t, step=exc.step, cfl=exc.cfl,
             ) from None  # fmt: skip
+
+
+#: steps between progress reports (and checks for Ctrl-C)
+PROGRESS_EVERY = IterationInterval(16)
+
+
+def attach(sim: Simulation, writer, write_checkpoint, tick) -> None:
+    """The run's writers and callbacks, in their order around each step: samples into the
+    file, snapshots and checkpoints on the scenario's schedules, progress (Ctrl-C)."""
+    out = sim.scenario.output
+
+    def snapshot(s: Simulation) -> None:
+        fields = s.fluid.fields()
+        if fields is not None:
+            writer.snapshot(s.t, fields)
+
+    sim.sample_sinks.append(writer.sample)
+    sim.add_callback(snapshot, TimeInterval(out.fields_every), at_start=True)
+    sim.add_callback(write_checkpoint, TimeInterval(out.checkpoint_every))
+    sim.add_callback(tick, PROGRESS_EVERY)
 
 
 def _replay(sim: Simulation, writer, old_snapshots) -> None:

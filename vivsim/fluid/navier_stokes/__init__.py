@@ -1,0 +1,71 @@
+"""The Navier-Stokes model (`fluid.model: navier-stokes`): a polar-grid finite-volume
+solver of the flow around the moving cylinder (vivsim.fluid.navier_stokes.model).
+
+This module is its registry entry and is light on purpose: the scenario, `vivsim
+validate` and the cost estimate read the keys, the time step and the cost from here
+without importing the compiled kernels, which only `build` and `warm_up` load.
+"""
+
+from __future__ import annotations
+
+from vivsim.fluid.base import Cost, Flow, FluidEntry
+from vivsim.fluid.navier_stokes.parameters import (
+    MIN_GRID,
+    NavierStokesParameters,
+    developed_time_step,
+    log_polar_smallest_cell,
+)
+
+#: wall time of one coupled step per cell on one core (the step and the wall-velocity
+#: correction: 1.73 ms a coupled step of the 45,056-cell 2-DOF paper case on one thread,
+#: benchmarks/bench_coupled.py in `make bench`, AMD EPYC host, 2026-12-17 15:25)
+SECONDS_PER_CELL_STEP = 3.0e-8
+#: bytes a cell costs at the peak of a run: ~225 of numpy arrays plus the solver factors
+MEMORY_PER_CELL = 320.0
+#: what the report's quick mode runs: a coarse grid
+COARSE_GRID = {"fluid.grid.n_theta": 64, "fluid.grid.n_r": 48, "fluid.grid.r_outer": 15.0}
+
+
+def build(p: NavierStokesParameters, flow: Flow):
+    from vivsim.fluid.navier_stokes.model import NavierStokes
+
+    return NavierStokes.from_parameters(p, flow)
+
+
+def time_step(p: NavierStokesParameters, flow: Flow) -> float:
+    """dt: auto before the first step (NavierStokes.stable_dt), from the grid in closed form."""
+    g = p.grid
+    return developed_time_step(log_polar_smallest_cell(g.n_theta, g.n_r, g.r_outer), p.cfl)
+
+
+def cost(p: NavierStokesParameters) -> Cost:
+    g = p.grid
+    cells = float(g.n_theta) * float(g.n_r)
+    return Cost(cells=cells, seconds_per_step=SECONDS_PER_CELL_STEP * cells,
+                memory_bytes=MEMORY_PER_CELL * cells, snapshot_bytes=8.0 * cells,
+                source=f"fluid.grid: n_theta = {g.n_theta}, n_r = {g.n_r}")  # fmt: skip
+
+
+def warm_up() -> None:
+    """One step of a tiny grid: compiles every kernel for the argument types of any grid."""
+    from vivsim.body.base import BodyMotion
+    from vivsim.fluid.navier_stokes.model import NavierStokes
+
+    model = NavierStokes(reynolds=100.0, n_theta=2 * MIN_GRID["n_theta"],
+                         n_r=2 * MIN_GRID["n_r"], r_outer=10.0)  # fmt: skip
+    model.set_time_step(model.stable_dt())
+    model.advance(0.0, model.stable_dt(), BodyMotion())
+
+
+ENTRY = FluidEntry(
+    name="navier-stokes",
+    description="2D incompressible Navier-Stokes on a body-fitted polar grid",
+    parameters=NavierStokesParameters,
+    section=None,
+    build=build,
+    time_step=time_step,
+    cost=cost,
+    threaded=True,
+    coarse=COARSE_GRID,
+    warm_up=warm_up,
+)

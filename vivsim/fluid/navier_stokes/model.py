@@ -113,6 +113,13 @@ class NavierStokes(FluidModelBase):
         self._work: tuple | None = None  # projection_step's work space, made at the first step
         self._init_fields()
 
+    @classmethod
+    def from_parameters(cls, p, flow) -> NavierStokes:
+        """The model of a scenario's Navier-Stokes keys (NavierStokesParameters) and flow."""
+        g = p.grid
+        return cls(reynolds=flow.reynolds, n_theta=g.n_theta, n_r=g.n_r, r_outer=g.r_outer,
+                   cfl=p.cfl, convection=p.convection, threads=p.threads)  # fmt: skip
+
     # ------------------------------------------------------------------ set-up
     def _init_fields(self) -> None:
         """Potential flow past the cylinder plus a weak bound circulation (shedding trigger).

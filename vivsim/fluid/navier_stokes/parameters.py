@@ -53,8 +53,9 @@ class Grid(Strict):
         return self
 
 
-class NavierStokesKeys(Strict):
-    """The `fluid` keys that only the Navier-Stokes model reads."""
+class NavierStokesParameters(Strict):
+    """The Navier-Stokes model's keys (at `fluid`'s own level: fluid.grid, .cfl, .convection,
+    .threads)."""
 
     grid: Grid = Field(default_factory=Grid, description="polar O-grid (navier-stokes only)")
     cfl: Annotated[float, Field(gt=0, le=CFL_LIMIT)] = Field(

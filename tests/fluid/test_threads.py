@@ -52,7 +52,7 @@ def _steps(sim: Simulation, n: int) -> Simulation:
 def _outcome(sim: Simulation) -> dict[str, np.ndarray]:
     out = {f"timeseries/{k}": np.asarray(v) for k, v in sim.timeseries().items()}
     out.update({f"fluid/{k}": v for k, v in sim.fluid.state().items()})
-    out["q"] = sim.q
+    out["q"] = sim.state.body
     return out
 
 
@@ -209,7 +209,7 @@ def test_checkpoint_of_two_threads_resumes_on_one_exactly():
     straight = _steps(_simulation(1), 30)
     first = _steps(_simulation(2), 15)
     resumed = _simulation(1)
-    resumed.restore(first.state())
+    resumed.restore(first.checkpoint_arrays())
     _assert_identical(_outcome(straight), _outcome(_steps(resumed, 15)))
 
 

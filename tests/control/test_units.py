@@ -6,18 +6,15 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from control_plant import OMEGA_N, PAPER_PLANT, simulate
+from plant import OMEGA_N, PAPER_PLANT, make, simulate
 from hypothesis import given
 from hypothesis import strategies as st
 
-from vivsim.control import (
-    CONTROLLER_KINDS,
-    DEFAULT_GAINS,
-    Controller,
-    NominalPlant,
-    make_controller,
-    sliding_surface,
-)
+from vivsim.control.base import Controller, NominalPlant, controllability_determinant
+from vivsim.control.parameters import CONTROLLER_KINDS
+from vivsim.control.registry import entries
+from vivsim.control.sliding_parameters import DEFAULT_GAINS
+from vivsim.control.smc import SlidingModeController, sliding_surface
 from vivsim.control.controllability import (
     controllability_det,
     controllability_matrix,
@@ -32,7 +29,7 @@ B = 1.0 / 1.571
 
 def _make(kind, **kw):
     kw.setdefault("variant", "paper")
-    return make_controller(kind, plant=PAPER_PLANT, start=0.0, gains=kw.pop("gains", {}), **kw)
+    return make(kind, **kw)
 
 
 # -- registry ------------------------------------------------------------------------------
@@ -40,11 +37,10 @@ def test_registry_kinds_and_defaults():
     """The defaults are the paper's table (vivsim/data/reference.yaml, paper.gains); k_SE
     is the variant's (None), which is the paper's 0.01 in the paper variant."""
     from vivsim.common.reference import load_reference
-    from vivsim.control import CONTROLLERS
     from vivsim.control.smc import resolve_gains
 
     paper = load_reference()["paper"]
-    assert set(CONTROLLER_KINDS) == {"none", *CONTROLLERS}
+    assert set(CONTROLLER_KINDS) == {"none", *entries()}
     assert DEFAULT_GAINS["k_SE"] is None
     assert resolve_gains({}) == paper["gains"]
     assert (PAPER_PLANT.mass, PAPER_PLANT.stiffness) == tuple(paper["plant"].values())
@@ -64,8 +60,8 @@ def test_registry_kinds_and_defaults():
 def test_registry_rejects_unknown_names():
     with pytest.raises(ValueError, match="nn-composite"):
         _make("mpc")
-    with pytest.raises(ValueError, match="k_C"):
-        _make("smc", gains={"kc": 1.0})
+    with pytest.raises(ValueError, match="k_C"):  # the law's own check, beyond the scenario's
+        SlidingModeController(PAPER_PLANT, start=0.0, gains={"kc": 1.0})
     with pytest.raises(ValueError, match="sigma_max"):
         _make("nn-simple", input_scales={"velocity": 1.0})
     with pytest.raises(ValueError):
@@ -108,14 +104,14 @@ def test_soft_start_reference_hand_values():
 
 
 def test_off_before_start_and_composite_initial_state():
-    """Before Structure.switch_on the controller is not evaluated: u = 0, z frozen."""
+    """Before the body's switch_on the controller is not evaluated: u = 0, z frozen."""
     from vivsim.body.base import LinearForce
-    from vivsim.body.spring import Axis, Structure
+    from vivsim.body.spring import Axis, SpringMountedCylinder
 
-    c = make_controller("nn-composite", plant=PAPER_PLANT, start=100.0, gains={}, variant="paper")
+    c = make("nn-composite", start=100.0, variant="paper")
     z = c.initial_state(y=0.4, vy=-0.3)
     np.testing.assert_array_equal(z, np.r_[np.zeros(15), 0.4, -0.3])
-    st = Structure(PAPER_PLANT.mass, Axis(False, 0.0, 0.0), Axis(True, PAPER_PLANT.stiffness, 0.0),
+    st = SpringMountedCylinder(PAPER_PLANT.mass, Axis(False, 0.0, 0.0), Axis(True, PAPER_PLANT.stiffness, 0.0),
                    controller=c)  # fmt: skip
     q = np.array([0.0, 0.4, 0.0, -0.3])
     _, z1, values = st.advance(50.0, 0.01, q, z, LinearForce.constant(0.0, 1.0), 1.0)
@@ -231,7 +227,9 @@ def test_controllability_symbolic_closed_form():
 
 @given(st.floats(0.01, 10.0), st.floats(-3.0, 3.0))
 def test_controllability_det_numeric(b, a):
-    assert controllability_det(b, a) == pytest.approx(-((b * (1 + a)) ** 2), rel=1e-12, abs=1e-15)
+    """sympy's det M equals the closed form the runs and the report use (written once)."""
+    assert controllability_det(b, a) == pytest.approx(controllability_determinant(b, a),
+                                                       rel=1e-12, abs=1e-15)  # fmt: skip
 
 
 def test_controllable_unless_actuator_lost():

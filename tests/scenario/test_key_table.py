@@ -6,12 +6,12 @@ from pathlib import Path
 
 from vivsim.scenario.key_table import BEGIN, END, all_keys, scenario_key_table
 
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
 
 
 def test_key_table_is_current():
     start, stop = README.index(BEGIN), README.index(END) + len(END)
-    assert README[start:stop] == scenario_key_table(), "run: python -m vivsim.docs"
+    assert README[start:stop] == scenario_key_table(), "run: python -m vivsim.scenario.key_table"
 
 
 def test_every_key_is_in_the_readme():

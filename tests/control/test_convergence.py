@@ -1,6 +1,6 @@
 """The controlled residual converges as dt -> 0 (time-consistent sensing, vivsim.control.base).
 
-Synthetic plant (vivsim's Structure): paper structure, lift 0.8 sin(w_n t) with the
+Synthetic plant (vivsim's SpringMountedCylinder): paper structure, lift 0.8 sin(w_n t) with the
 potential added mass (the sensed lift goes through the loop that the structure resolves),
 the paper's uncertainty, controller from t = 0 at y = 0.6 D, 30 s. Error: max |y(t) -
 y_ref(t)| on a common 0.04 s grid against dt = 0.0025 s. Measured today, robust variant,
@@ -12,10 +12,9 @@ lag's, not the controller's).
 
 import numpy as np
 import pytest
-from control_plant import OMEGA_N, PAPER_PLANT, simulate
+from plant import OMEGA_N, PAPER_PLANT, make, simulate
 
 from vivsim.common.units import DISPLACED_MASS
-from vivsim.control import make_controller
 from vivsim.control.uncertainty import Uncertainty
 
 DTS = (0.02, 0.01, 0.005)
@@ -24,7 +23,7 @@ GRID = 0.04
 
 
 def _y(kind, variant, dt):
-    c = make_controller(kind, plant=PAPER_PLANT, start=0.0, gains={}, variant=variant)
+    c = make(kind, variant=variant)
     r = simulate(c, t_end=30.0, dt=dt, y0=0.6, lift=lambda t: 0.8 * np.sin(OMEGA_N * t),
                  uncertainty=Uncertainty(start=0.0), added_mass=DISPLACED_MASS)  # fmt: skip
     return r.y[:: int(round(GRID / dt))]

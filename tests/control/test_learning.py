@@ -1,4 +1,4 @@
-"""Learning of the uncertainty on the synthetic plant (vivsim's Structure, prescribed lift).
+"""Learning of the uncertainty on the synthetic plant (vivsim's SpringMountedCylinder, prescribed lift).
 
 Plant: paper structure (m = 1.571 kg, K = 2.48 N/m), lift G = 0.8 sin(w_n t) with the
 potential added mass m_a = rho pi D^2 / 4 (so the sensed lift goes through the loop that the
@@ -12,10 +12,9 @@ Measured today (seed 1, dt = 0.01 s, window 40-60 s), RMS of Delta_hat - Delta a
 
 import numpy as np
 import pytest
-from control_plant import OMEGA_N, PAPER_PLANT, simulate
+from plant import OMEGA_N, PAPER_PLANT, make, simulate
 
 from vivsim.common.units import DISPLACED_MASS
-from vivsim.control import make_controller
 from vivsim.control.uncertainty import Uncertainty
 
 PAPER_UNC = Uncertainty(start=0.0)
@@ -28,7 +27,7 @@ def _lift(t):
 
 
 def _run(kind, uncertainty, **kw):
-    c = make_controller(kind, plant=PAPER_PLANT, start=0.0, gains=kw.pop("gains", {}), **kw)
+    c = make(kind, **kw)
     return simulate(c, t_end=60.0, y0=0.6, lift=_lift, uncertainty=uncertainty,
                     added_mass=DISPLACED_MASS)  # fmt: skip
 

@@ -11,7 +11,8 @@ import pytest
 from conftest import ROOT, WAKE_FREE
 
 from vivsim.common.errors import ScenarioError
-from vivsim.control import allowed_kinds, controller_from_parameters
+from vivsim.control.parameters import allowed_kinds
+from vivsim.control.registry import build
 from vivsim.control.base import PAPER_PLANT, Controller
 from vivsim.control.parameters import ControllerParameters
 from vivsim.scenario import load_text
@@ -45,7 +46,7 @@ def test_a_plugin_kind_is_unknown_until_installed():
 
 def test_an_installed_plugin_runs_a_wake_oscillator_scenario(installed):
     assert allowed_kinds()[-1] == "toy-damper"
-    c = controller_from_parameters(
+    c = build(
         ControllerParameters(kind="toy-damper", start=0.0, options={"gain": 3.0}), PAPER_PLANT
     )
     assert isinstance(c, Controller) and c.c == pytest.approx(3.0 * 1.571 * PAPER_PLANT.omega_n)

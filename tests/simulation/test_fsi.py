@@ -80,7 +80,7 @@ def _y_from(start_state: Simulation, t0: float, end: float, dt: float) -> np.nda
     while sim.step_index < sim.n_steps:
         sim.step()
         if sim.step_index % every == 0:
-            ys.append(sim.q[1])
+            ys.append(sim.state.y)
     return np.array(ys)
 
 
@@ -101,16 +101,16 @@ def test_energy_exchanged_with_the_fluid_balances_the_structure():
     m, k = sim.derived.mass, sim.derived.stiffness_y
 
     def energy():
-        x, y, vx, vy = sim.q
+        x, y, vx, vy = sim.state.body
         return 0.5 * m * (vx**2 + vy**2) + 0.5 * k * (x**2 + y**2)
 
     e0, work = energy(), 0.0
     sim.run(end=sim.dt)  # the impulsive first step holds its force: start after it
     e1 = energy()
-    p_prev = sim.forces.fx * sim.q[2] + sim.forces.fy * sim.q[3]
+    p_prev = sim.state.forces.fx * sim.state.vx + sim.state.forces.fy * sim.state.vy
     while sim.step_index < sim.n_steps:
         sim.step()
-        p = sim.forces.fx * sim.q[2] + sim.forces.fy * sim.q[3]
+        p = sim.state.forces.fx * sim.state.vx + sim.state.forces.fy * sim.state.vy
         work += 0.5 * sim.dt * (p + p_prev)
         p_prev = p
     change = energy() - e1

@@ -1,9 +1,9 @@
-"""A synthetic plant for controller tests: vivsim's own `Structure`, no CFD.
+"""A synthetic plant for controller tests: vivsim's own `SpringMountedCylinder`, no CFD.
 
 The fluid is replaced by a prescribed force history G(t) (e.g. A sin(w_n t)), linear over
 each 'fluid step' of length dt exactly as the real coupling hands it to the structure
 (`LinearForce`), with an optional added mass m_a (the body then feels G - m_a y'' and the
-controller senses that, through the loop that `Structure.resolve_lift` resolves). The
+controller senses that, through the loop that `SpringMountedCylinder.resolve_lift` resolves). The
 controller and the structure are integrated together by the structure's RK4.
 """
 
@@ -15,11 +15,45 @@ from dataclasses import dataclass
 import numpy as np
 
 from vivsim.body.base import AxisValues, LinearForce
-from vivsim.body.spring import Axis, Structure
+from vivsim.body.spring import Axis, SpringMountedCylinder
 from vivsim.control.base import NominalPlant
+from vivsim.control.nn import NNCompositeController, NNSimpleController
+from vivsim.control.parameters import ControllerParameters
+from vivsim.control.registry import make_controller
+from vivsim.control.sliding_parameters import gains_of, variant_of
+from vivsim.control.smc import SlidingModeController
+from vivsim.control.variants import Variant
 
 PAPER_PLANT = NominalPlant(mass=1.571, stiffness=2.48)
 OMEGA_N = PAPER_PLANT.omega_n  # 1.256 rad/s
+
+
+def make(kind: str, plant: NominalPlant = PAPER_PLANT, *, neurons: int | None = None,
+         seed: int | None = None, input_scales: dict | None = None, **keys):
+    """The controller of `kind` from scenario keys (start defaults to 0 here), with the
+    network's `neurons` and `seed` given directly, and its `input_scales` (no scenario
+    key: the network's constructor takes them)."""
+    network = dict(keys.pop("network", {}))
+    if neurons is not None:
+        network["neurons"] = neurons
+    if seed is not None:
+        network["seed"] = seed
+    keys.setdefault("start", 0.0)
+    variant = keys.get("variant")
+    if input_scales is None and not isinstance(variant, Variant):
+        return make_controller(kind, plant, network=network, **keys)
+    if isinstance(variant, Variant):  # a resolved row: its settings, not a name
+        keys.pop("variant")
+    c = ControllerParameters.model_validate({"kind": kind, "network": network, **keys})
+    v = variant if isinstance(variant, Variant) else variant_of(c)
+    if kind == "smc":
+        return SlidingModeController(plant, start=c.start, gains=gains_of(c, v),
+                                     max_force=c.max_force, sensor_noise=c.sensor_noise,
+                                     seed=c.network.seed, soft_start=v.soft_start)  # fmt: skip
+    cls = {"nn-simple": NNSimpleController, "nn-composite": NNCompositeController}[kind]
+    return cls(plant, start=c.start, gains=gains_of(c, v), neurons=c.network.neurons,
+               seed=c.network.seed, max_force=c.max_force, sensor_noise=c.sensor_noise,
+               input_scales=input_scales, variant=v)
 
 
 @dataclass
@@ -53,7 +87,7 @@ def simulate(
     """Integrate from t = 0 (or from `state`) over whole fluid steps (t = step * dt, so a
     continued run lands on the same times as a straight one). The controller switches on
     at controller.start with z = initial_state(y, vy, f_L)."""
-    st = Structure(
+    st = SpringMountedCylinder(
         mass=plant.mass,
         x=Axis(False, 0.0, 0.0),
         y=Axis(True, plant.stiffness, plant.damping),

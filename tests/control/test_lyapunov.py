@@ -11,9 +11,10 @@ Both variants are checked: the paper's, and the robust one without its e-modific
 
 import numpy as np
 import pytest
-from control_plant import OMEGA_N, PAPER_PLANT, simulate
+from plant import OMEGA_N, PAPER_PLANT, simulate
 
-from vivsim.control import resolve_variant, sliding_surface
+from vivsim.control.smc import sliding_surface
+from vivsim.control.variants import resolve_variant
 from vivsim.control.nn import NNCompositeController, NNSimpleController
 
 

@@ -27,7 +27,7 @@ def straight_and_resumed(text: str, split: float):
     straight.run()
     first = Simulation(load_text(text))
     first.run(end=split)
-    state = {k: np.array(v) for k, v in first.state().items()}
+    state = {k: np.array(v) for k, v in first.checkpoint_arrays().items()}
     resumed = Simulation(load_text(text))
     resumed.restore(state)
     resumed.run()
@@ -65,7 +65,7 @@ def test_checkpoint_of_another_scenario_is_refused():
     sim.run(end=1.0)
     other = Simulation(load_text(WAKE_FREE.replace("mass: 1.571", "mass: 2.0")))
     with pytest.raises(Exception, match="another scenario"):
-        other.restore(sim.state())
+        other.restore(sim.checkpoint_arrays())
 
 
 LONG_NN = WAKE_NN.replace("end: 60.0", "end: 2000.0").replace("checkpoint_every: 10.0", "checkpoint_every: 20.0")

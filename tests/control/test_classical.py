@@ -4,7 +4,9 @@ oscillator, anti-windup, and checkpoint/resume equality."""
 import numpy as np
 import pytest
 
-from vivsim.control import ControllerParameters, NominalPlant, controller_from_parameters
+from vivsim.control.base import NominalPlant
+from vivsim.control.parameters import ControllerParameters
+from vivsim.control.registry import build
 from vivsim.control.base import PAPER_PLANT
 from vivsim.control.classical import (
     lqr_gain,
@@ -20,7 +22,7 @@ PLANTS = [PAPER_PLANT, NominalPlant(mass=7.0, stiffness=40.0, damping=0.3)]
 
 
 def _controller(kind, plant, **keys):
-    return controller_from_parameters(ControllerParameters(kind=kind, start=0.0, **keys), plant)
+    return build(ControllerParameters(kind=kind, start=0.0, **keys), plant)
 
 
 def _closed_loop_matrix(c, plant):
@@ -138,7 +140,7 @@ def test_pid_run_resumes_from_a_checkpoint_bit_for_bit():
     straight.run()
     first = Simulation(sc)
     first.run(end=20.0)
-    arrays = {k: np.array(v, copy=True) for k, v in first.state().items()}
+    arrays = {k: np.array(v, copy=True) for k, v in first.checkpoint_arrays().items()}
     resumed = Simulation(sc)
     resumed.restore(arrays)
     resumed.run()
@@ -146,4 +148,4 @@ def test_pid_run_resumes_from_a_checkpoint_bit_for_bit():
     assert np.max(np.abs(a["u"])) > 0
     for name in a:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
-    np.testing.assert_array_equal(straight.z, resumed.z)
+    np.testing.assert_array_equal(straight.state.z, resumed.state.z)

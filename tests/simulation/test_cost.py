@@ -41,12 +41,12 @@ def test_memory_estimate_covers_what_a_run_allocates():
     # worker's thread count selects) are not the run's: one warm-up of the same run first
     warm = Simulation(loaded)
     warm.run(end=2 * warm.dt)
-    warm.state(), warm.fluid.fields()
+    warm.checkpoint_arrays(), warm.fluid.fields()
     del warm
     tracemalloc.start()
     sim = Simulation(loaded)
     sim.run(end=10 * sim.dt)
-    sim.state(), sim.fluid.fields()
+    sim.checkpoint_arrays(), sim.fluid.fields()
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     est = resources.estimate(loaded.scenario)

@@ -8,10 +8,10 @@ robust variant unless named. Suppression = 1 - max|y|(t >= 20 s) / 0.6.
 
 import numpy as np
 import pytest
-from control_plant import OMEGA_N, PAPER_PLANT, simulate, suppression
+from plant import OMEGA_N, PAPER_PLANT, make, simulate, suppression
 
 from vivsim.common.units import DISPLACED_MASS
-from vivsim.control import make_controller, resolve_variant
+from vivsim.control.variants import resolve_variant
 from vivsim.control.uncertainty import Uncertainty
 
 UNC = Uncertainty(start=0.0)
@@ -23,7 +23,7 @@ def _lift(t):
 
 
 def _run(kind, t_end=40.0, uncertainty=UNC, **kw):
-    c = make_controller(kind, plant=PAPER_PLANT, start=0.0, gains={}, **kw)
+    c = make(kind, **kw)
     return simulate(c, t_end=t_end, y0=0.6, lift=_lift, uncertainty=uncertainty,
                     added_mass=DISPLACED_MASS)  # fmt: skip
 
@@ -87,11 +87,11 @@ def test_checkpoint_resumes_bit_for_bit(kind, variant):
     kw = dict(plant=PAPER_PLANT, start=0.0, gains={}, sensor_noise=0.05, max_force=3.0, seed=2,
               variant=variant)  # fmt: skip
     sim = dict(t_end=1.0, dt=0.05, y0=0.6, lift=_lift, uncertainty=UNC, added_mass=0.5)
-    straight = simulate(make_controller(kind, **kw), steps=10, **sim)
-    first_ctrl = make_controller(kind, **kw)
+    straight = simulate(make(kind, **kw), steps=10, **sim)
+    first_ctrl = make(kind, **kw)
     first = simulate(first_ctrl, steps=5, **sim)
     saved = {k: v.copy() for k, v in first_ctrl.state().items()}
-    fresh = make_controller(kind, **kw)
+    fresh = make(kind, **kw)
     fresh.restore(saved)
     second = simulate(fresh, steps=5, state=first.final, **sim)
     for name in ("t", "y", "vy", "u", "delta_hat"):

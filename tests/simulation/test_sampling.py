@@ -78,6 +78,6 @@ def test_a_sample_on_a_step_end_is_that_steps_state():
     ys = []
     for k in range(1, 101):
         sim.run(end=0.05 * k)
-        ys.append(sim.q[1])
+        ys.append(sim.state.y)
     straight = _run(0.01).timeseries()
     np.testing.assert_array_equal(straight["y"][1:101], ys)

@@ -213,7 +213,7 @@ def test_resume_of_a_forced_rerun_needs_no_second_force(runner, write_scenario, 
     other = SHORT.replace("mass: 1.571", "mass: 2.0")
     sim = Simulation(load_text(other))  # a forced rerun of `other`, interrupted at t = 1
     sim.run(end=1.0)
-    save_checkpoint(checkpoint_path(out), sim.state())
+    save_checkpoint(checkpoint_path(out), sim.checkpoint_arrays())
     result = runner.invoke(app, ["run", str(write_scenario(other, "o.yaml")), "--out", str(out),
                                  "--resume", "-q"])  # fmt: skip
     assert result.exit_code == 0, result.output

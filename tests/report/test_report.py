@@ -26,7 +26,7 @@ from vivsim.report.assemble import KEPT_PREFIX, PROVENANCE_PREFIX, parse_section
 from vivsim.report.metrics import resampled_cost
 from vivsim.scenario import load
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 URS = [4.0, 5.0]
 N_PLAIN = 3 + 8 + 2 * len(URS)  # three grids, the eight paper runs, two sweeps

@@ -20,7 +20,7 @@ from vivsim.simulation.loop import Simulation
 def _state(text: str, t: float) -> dict:
     sim = Simulation(load_text(text))
     sim.run(end=t)
-    return sim.state()
+    return sim.checkpoint_arrays()
 
 
 def _npz_bytes(arrays: dict) -> bytes:

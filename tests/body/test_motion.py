@@ -50,11 +50,11 @@ def test_frequency_ratio_uses_the_given_or_williamsons_strouhal():
     fit = load_reference()["strouhal_fit"]["coefficients"]
     assert williamson_strouhal(100.0) == pytest.approx(fit[0] / 100 + fit[1] + fit[2] * 100)
     sim = Simulation(load_text(forced("{y: {amplitude: 0.2, frequency_ratio: 1.0}}")))
-    assert sim.motion.y_motion.omega == pytest.approx(2 * math.pi * williamson_strouhal(150.0))
+    assert sim.body.y_motion.omega == pytest.approx(2 * math.pi * williamson_strouhal(150.0))
     sim = Simulation(load_text(forced("{y: {amplitude: 0.2, frequency_ratio: 0.8}, "
                                       "strouhal: 0.2, ramp_periods: 2}")))  # fmt: skip
-    assert sim.motion.y_motion.omega == pytest.approx(2 * math.pi * 0.16)
-    assert sim.motion.steady_from == pytest.approx(2 / 0.16)
+    assert sim.body.y_motion.omega == pytest.approx(2 * math.pi * 0.16)
+    assert sim.body.steady_from == pytest.approx(2 / 0.16)
 
 
 def test_the_run_records_the_prescribed_motion_and_the_forces():
@@ -64,7 +64,7 @@ def test_the_run_records_the_prescribed_motion_and_the_forces():
     sim.run()
     ts = sim.timeseries()
     for k, t in enumerate(ts["t"]):
-        q, ax, ay = sim.motion.state(t)
+        q, ax, ay = sim.body.state(t)
         got = (ts["x"][k], ts["y"][k], ts["vx"][k], ts["vy"][k], ts["ax"][k], ts["ay"][k])
         assert got == pytest.approx((*q, ax, ay), rel=1e-12, abs=1e-15)  # t: k dt, rounded
     assert np.std(ts["cl"]) > 0 and np.all(np.isfinite(ts["cd"]))

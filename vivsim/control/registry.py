@@ -1,0 +1,68 @@
+"""The controller kinds: one module each (or a family in one), whose `ENTRIES`
+(vivsim.control.base.ControllerEntry) build them from the scenario's `controller`
+section and add their keys to it; plug-ins (vivsim.control.plugins) come on top.
+
+A new controller is a module with its class and its ENTRIES, plus one line here.
+"""
+
+from __future__ import annotations
+
+import importlib
+from functools import lru_cache
+
+MODULES = (
+    "vivsim.control.smc",
+    "vivsim.control.nn",
+    "vivsim.control.classical",
+    "vivsim.control.external",
+    "vivsim.control.policy",
+)
+
+
+@lru_cache(maxsize=1)
+def entries() -> dict:
+    """kind -> ControllerEntry, in the order of MODULES."""
+    found = {}
+    for module in MODULES:
+        for e in importlib.import_module(module).ENTRIES:
+            if e.kind in found or e.kind == "none":
+                raise RuntimeError(f"controller kind {e.kind!r} is registered twice")
+            found[e.kind] = e
+    return found
+
+
+def kinds() -> tuple[str, ...]:
+    """The built-in `controller.kind` values; 'none' is free vibration (nothing is built)."""
+    return ("none", *entries())
+
+
+def keys() -> dict:
+    """The `controller` keys the kinds add, name -> (type, Field), each once."""
+    out: dict = {}
+    for e in entries().values():
+        for name, spec in e.keys.items():
+            if name in out and out[name] is not spec:
+                raise RuntimeError(f"controller key {name!r} is declared by two kinds")
+            out[name] = spec
+    return out
+
+
+def build(c, plant):
+    """The controller a `controller` section describes on the nominal plant (None for
+    'none'); a plug-in kind through its factory."""
+    if c.kind == "none":
+        return None
+    entry = entries().get(c.kind)
+    if entry is not None:
+        return entry.build(c, plant)
+    from vivsim.control.plugins import build_plugin
+
+    return build_plugin(c, plant)
+
+
+def make_controller(kind: str, plant, **keys):
+    """The controller of `kind` on `plant` from `controller` keys as a scenario gives them
+    (start=0.0, variant="paper", gains={"Gamma": 0.0}, network={"neurons": 5}, ...)."""
+    from vivsim.control.parameters import ControllerParameters
+
+    return build(ControllerParameters.model_validate({"kind": kind, **keys}), plant)

@@ -1,0 +1,66 @@
+"""The one place a scenario becomes the parts of a run: its fluid model, its body, its
+controller and uncertainty, each built by its registry entry from its own parameters
+(vivsim.fluid.registry, vivsim.body.registry, vivsim.control.registry)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from vivsim.body import registry as bodies
+from vivsim.control import registry as controllers
+from vivsim.control.base import NominalPlant
+from vivsim.control.uncertainty import Uncertainty
+from vivsim.fluid import registry as fluids
+from vivsim.fluid.base import Flow
+from vivsim.scenario import Derived, Scenario, derive
+
+
+@dataclass(frozen=True)
+class Parts:
+    derived: Derived
+    fluid: object
+    body: object
+    controller: object | None
+    uncertainty: Uncertainty | None
+
+
+def flow_of(s: Scenario, d: Derived | None = None) -> Flow:
+    """What the fluid model is told of the scenario: Re and the structure's Ur."""
+    d = derive(s) if d is None else d
+    return Flow(reynolds=s.flow.reynolds, reduced_velocity=d.reduced_velocity)
+
+
+def fluid_model(s: Scenario, d: Derived | None = None):
+    """The fluid model `fluid.model` names, built from its keys (vivsim.fluid.registry)."""
+    entry = fluids.entry(s.fluid.model)
+    return entry.build(entry.parameters_of(s.fluid), flow_of(s, d))
+
+
+def nominal_plant(d: Derived) -> NominalPlant:
+    """What the controller knows of the cross-flow axis: m, K_y and c_y."""
+    return NominalPlant(mass=d.mass, stiffness=d.stiffness_y, damping=d.damping_y)
+
+
+def control_parts(s: Scenario, d: Derived):
+    """The runtime controller and uncertainty of a scenario (None where it has none)."""
+    controller = uncertainty = None
+    if s.controller is not None and s.controller.kind != "none":
+        controller = controllers.build(s.controller, nominal_plant(d))
+    if s.uncertainty is not None:
+        uncertainty = Uncertainty.from_parameters(s.uncertainty, d.stiffness_y, d.b)
+    return controller, uncertainty
+
+
+def parts(s: Scenario, fluid=None) -> Parts:
+    """Every part of a run of `s`; `fluid`: a model built already (a sweep's pool point)."""
+    d = derive(s)
+    fluid = fluid_model(s, d) if fluid is None else fluid
+    controller, uncertainty = control_parts(s, d)
+    body = bodies.entry_for(s.structure).build(s.structure, d, s.flow.reynolds, controller,
+                                               uncertainty)  # fmt: skip
+    return Parts(d, fluid, body, controller, uncertainty)
+
+
+def time_step(s: Scenario, fluid) -> float:
+    """The run's dt: the model's own target (`fluid.dt: auto`) or the scenario's."""
+    return fluid.stable_dt() if s.fluid.dt == "auto" else float(s.fluid.dt)
