@@ -15,9 +15,9 @@ from vivsim.control.parameters import CONTROLLER_KINDS, ControllerParameters
 from vivsim.control.registry import entries as controller_entries
 from vivsim.control.sliding_parameters import DEFAULT_GAINS, Gains
 from vivsim.control.uncertainty import DisturbanceParameters, Uncertainty, UncertaintyParameters
-from vivsim.fluid.registry import names as fluid_names
 from vivsim.fluid.navier_stokes import parameters as ns_parameters
 from vivsim.fluid.navier_stokes.model import NavierStokes
+from vivsim.fluid.registry import names as fluid_names
 from vivsim.fluid.wake_oscillator.model import WakeOscillator
 from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 from vivsim.scenario import DERIVED_QUANTITIES, Fluid
@@ -124,3 +124,172 @@ def test_files_and_functions_are_small():
                 if node.end_lineno - node.lineno + 1 > 60:
                     long_functions.append(f"{path.name}:{node.name}")
     assert long_files == [] and long_functions == []
+
+
+# -- the layout ----------------------------------------------------------------------------
+def _modules() -> dict[str, Path]:
+    out = {}
+    for path in PACKAGE.rglob("*.py"):
+        parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = path
+    return out
+
+
+def _import_graph() -> dict[str, set[str]]:
+    """module -> the vivsim modules it imports, function-level imports included (a name
+    imported from a package counts as the package, whose __init__ runs)."""
+    modules = _modules()
+    graph = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        edges = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    base = ".".join([*up, *([node.module] if node.module else [])])
+                for a in node.names:
+                    target = f"{base}.{a.name}"
+                    edges.add(target if target in modules else base)
+            elif isinstance(node, ast.Import):
+                edges.update(a.name for a in node.names)
+        graph[name] = {e for e in edges if e in modules and e != name}
+    return graph
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                out.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_no_import_cycle_function_level_imports_included():
+    assert _cycles(_import_graph()) == []
+
+
+def test_the_cycle_check_finds_a_cycle():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_no_internal_module_imports_the_package_root():
+    graph = _import_graph()
+    assert sorted(m for m, edges in graph.items() if "vivsim" in edges) == []
+
+
+def test_the_top_level_is_the_package_face():
+    """At most 10 top-level modules beside the subpackages, one folder per concept."""
+    top = sorted(p.name for p in PACKAGE.glob("*.py"))
+    assert len(top) <= 10, top
+    packages = sorted(p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file())
+    assert set(packages) >= {"common", "fluid", "body", "control", "scenario", "simulation",
+                             "output", "batch", "post", "calibration", "report", "cli"}
+
+
+def test_the_tests_mirror_the_package():
+    tests = Path(__file__).resolve().parent
+    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    assert {p.name for p in tests.iterdir() if p.is_dir() and any(p.glob("test_*.py"))} >= packages
+
+
+def test_the_layers_contract_lists_every_subpackage():
+    """pyproject's import-linter contract (checked by `lint-imports` in make lint) names
+    every subpackage and top-level module, so none escapes the layers."""
+    import tomllib
+
+    config = tomllib.loads((PACKAGE.parent / "pyproject.toml").read_text())
+    layers = config["tool"]["importlinter"]["contracts"][0]["layers"]
+    named = {m.strip() for layer in layers for m in layer.split("|")}
+    everything = {f"vivsim.{p.stem}" for p in PACKAGE.glob("*.py") if p.stem != "__init__"}
+    everything |= {f"vivsim.{p.name}" for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    assert named == everything
+
+
+def test_runtime_constructors_take_the_parameter_models_defaults():
+    """Every default a runtime class gives a key is the one its parameter model declares."""
+    from vivsim.body.parameters import StructureParameters
+    from vivsim.body.spring import SpringMountedCylinder
+    from vivsim.common.parameters import default_of
+    from vivsim.control.base import CommonKeys
+    from vivsim.control.classical import (
+        DEFAULT_PID_BANDWIDTH,
+        LQR,
+        PID,
+        LQRController,
+        lqr_gain,
+        pid_design,
+    )
+    from vivsim.control.nn import NNSimpleController
+    from vivsim.control.sliding_parameters import Network
+    from vivsim.control.smc import SlidingModeController
+
+    def defaults(f):
+        return {k: p.default for k, p in inspect.signature(f).parameters.items()}
+
+    assert defaults(SpringMountedCylinder)["substeps"] == default_of(StructureParameters,
+                                                                     "substeps")
+    for cls in (SlidingModeController, NNSimpleController):
+        d = defaults(cls)
+        assert d["sensor_noise"] == default_of(CommonKeys, "sensor_noise")
+        assert d["seed"] == default_of(Network, "seed")
+    assert defaults(NNSimpleController)["neurons"] == default_of(Network, "neurons")
+    for f in (LQRController, lqr_gain):
+        d = defaults(f)
+        assert all(d[k] == default_of(LQR, k) for k in ("q_y", "q_v", "r"))
+    assert defaults(pid_design)["bandwidth"] == DEFAULT_PID_BANDWIDTH == default_of(PID,
+                                                                                     "bandwidth")
+
+
+def _code_strings(path: Path) -> list[tuple[int, str]]:
+    """The string constants of a module that are not docstrings."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    docs = {id(n.body[0].value) for n in ast.walk(tree)
+            if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+            and n.body and isinstance(n.body[0], ast.Expr)
+            and isinstance(n.body[0].value, ast.Constant)}  # fmt: skip
+    return [(n.lineno, n.value) for n in ast.walk(tree) if isinstance(n, ast.Constant)
+            and isinstance(n.value, str) and id(n) not in docs]  # fmt: skip
+
+
+def test_no_dispatch_on_fluid_model_names_outside_their_entries():
+    """A fluid model's name is written in its own folder only (and as a `--model` alias of
+    the report): nothing else branches on it, so a new model needs no edit elsewhere."""
+    from vivsim.fluid import registry
+
+    names = set(registry.names())
+    found = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        rel = path.relative_to(PACKAGE).as_posix()
+        if rel.startswith(("fluid/navier_stokes/", "fluid/wake_oscillator/")) or rel == (
+                "report/mode.py"):
+            continue
+        found += [f"{rel}:{line}" for line, value in _code_strings(path) if value in names]
+    assert found == []

@@ -1,7 +1,7 @@
 """The Python API: `vivsim.run` and `vivsim.load`.
 
     import vivsim
-    res = vivsim.run("demo", time__end=150, out="results/demo.h5")   # -> vivsim.io.Result
+    res = vivsim.run("demo", time__end=150, out="results/demo.h5")   # -> a Result
     res.summary["y_max"], res["y"]                                   # summary, time series
     tree = vivsim.load(res.path)                                     # -> xarray.DataTree
     tree["timeseries"].ds["y"].plot()
@@ -33,12 +33,12 @@ def _scenario(scenario):
 
 def run(scenario, out: str | Path | None = None, *, overrides: dict | None = None,
         force: bool = True, resume: bool = False, progress: bool = False, **keys: Any):
-    """Run a scenario to its HDF5 file and return the file as a `vivsim.io.Result`.
+    """Run a scenario to its HDF5 file and return the file as a `vivsim.output.result_file.Result`.
 
     out: the .h5 file or a directory (default results/NAME.h5); force (default True in
     Python): replace an existing file; resume: continue from its checkpoint; progress:
     show the progress bar (or plain lines off a terminal). Errors raise
-    vivsim.errors.ScenarioError (bad scenario) or another VivsimError (a failed run)."""
+    vivsim.common.errors.ScenarioError (bad scenario) or another VivsimError (a failed run)."""
     from vivsim.output.result_file import Result
     from vivsim.scenario import with_overrides
     from vivsim.simulation import runner

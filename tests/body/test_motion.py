@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from vivsim.body.motion import PrescribedMotion, Sinusoid, smoothstep, williamson_strouhal
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.reference import load_reference
 from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation

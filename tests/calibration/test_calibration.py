@@ -41,7 +41,7 @@ from vivsim.calibration.fit import (
     unresolved_intervals,
 )
 from vivsim.calibration.runs import jumps
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.fluid.wake_oscillator.calibration_files import read_calibration
 from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from conftest import WAKE_FREE
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 
 
 def test_run_prints_summary_and_plot_writes_pngs(runner, write_scenario, tmp_path):

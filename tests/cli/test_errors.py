@@ -15,7 +15,7 @@ import h5py
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.output.result_file import Result
 
 SHORT = WAKE_FREE.replace("end: 40.0", "end: 3.0")

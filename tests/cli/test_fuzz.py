@@ -10,7 +10,7 @@ from conftest import WAKE_NN
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load_text, parse_yaml
 from vivsim.scenario.key_table import all_keys

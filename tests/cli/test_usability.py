@@ -17,7 +17,7 @@ import pytest
 from conftest import ROOT, WAKE_FREE
 
 from vivsim._version import __version__
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.scenario import packaged as examples
 from vivsim.simulation.progress import CountLines, RunLines
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load, load_text
 

@@ -18,8 +18,7 @@ from vivsim.body.base import AxisValues, LinearForce
 from vivsim.body.spring import Axis, SpringMountedCylinder
 from vivsim.control.base import NominalPlant
 from vivsim.control.nn import NNCompositeController, NNSimpleController
-from vivsim.control.parameters import ControllerParameters
-from vivsim.control.registry import make_controller
+from vivsim.control.parameters import ControllerParameters, make_controller
 from vivsim.control.sliding_parameters import gains_of, variant_of
 from vivsim.control.smc import SlidingModeController
 from vivsim.control.variants import Variant

@@ -4,10 +4,7 @@ oscillator, anti-windup, and checkpoint/resume equality."""
 import numpy as np
 import pytest
 
-from vivsim.control.base import NominalPlant
-from vivsim.control.parameters import ControllerParameters
-from vivsim.control.registry import build
-from vivsim.control.base import PAPER_PLANT
+from vivsim.control.base import PAPER_PLANT, NominalPlant
 from vivsim.control.classical import (
     lqr_gain,
     lqr_matrices,
@@ -15,6 +12,8 @@ from vivsim.control.classical import (
     pid_design,
     pid_design_poles,
 )
+from vivsim.control.parameters import ControllerParameters
+from vivsim.control.registry import build
 from vivsim.scenario import load, with_overrides
 from vivsim.simulation.loop import Simulation
 

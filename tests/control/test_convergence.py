@@ -12,7 +12,7 @@ lag's, not the controller's).
 
 import numpy as np
 import pytest
-from plant import OMEGA_N, PAPER_PLANT, make, simulate
+from plant import OMEGA_N, make, simulate
 
 from vivsim.common.units import DISPLACED_MASS
 from vivsim.control.uncertainty import Uncertainty

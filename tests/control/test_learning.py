@@ -12,7 +12,7 @@ Measured today (seed 1, dt = 0.01 s, window 40-60 s), RMS of Delta_hat - Delta a
 
 import numpy as np
 import pytest
-from plant import OMEGA_N, PAPER_PLANT, make, simulate
+from plant import OMEGA_N, make, simulate
 
 from vivsim.common.units import DISPLACED_MASS
 from vivsim.control.uncertainty import Uncertainty

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from plant import OMEGA_N, PAPER_PLANT, simulate
 
+from vivsim.control.nn import NNCompositeController, NNSimpleController
 from vivsim.control.smc import sliding_surface
 from vivsim.control.variants import resolve_variant
-from vivsim.control.nn import NNCompositeController, NNSimpleController
 
 
 def _recording(cls):

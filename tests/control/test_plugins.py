@@ -11,10 +11,9 @@ import pytest
 from conftest import ROOT, WAKE_FREE
 
 from vivsim.common.errors import ScenarioError
-from vivsim.control.parameters import allowed_kinds
-from vivsim.control.registry import build
 from vivsim.control.base import PAPER_PLANT, Controller
-from vivsim.control.parameters import ControllerParameters
+from vivsim.control.parameters import ControllerParameters, allowed_kinds
+from vivsim.control.registry import build
 from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation
 

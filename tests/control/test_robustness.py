@@ -11,8 +11,8 @@ import pytest
 from plant import OMEGA_N, PAPER_PLANT, make, simulate, suppression
 
 from vivsim.common.units import DISPLACED_MASS
-from vivsim.control.variants import resolve_variant
 from vivsim.control.uncertainty import Uncertainty
+from vivsim.control.variants import resolve_variant
 
 UNC = Uncertainty(start=0.0)
 KINDS = ("smc", "nn-simple", "nn-composite")

@@ -6,22 +6,21 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from plant import OMEGA_N, PAPER_PLANT, make, simulate
 from hypothesis import given
 from hypothesis import strategies as st
+from plant import OMEGA_N, PAPER_PLANT, make, simulate
 
 from vivsim.control.base import Controller, NominalPlant, controllability_determinant
-from vivsim.control.parameters import CONTROLLER_KINDS
-from vivsim.control.registry import entries
-from vivsim.control.sliding_parameters import DEFAULT_GAINS
-from vivsim.control.smc import SlidingModeController, sliding_surface
 from vivsim.control.controllability import (
     controllability_det,
     controllability_matrix,
     is_controllable,
 )
+from vivsim.control.parameters import CONTROLLER_KINDS
 from vivsim.control.rbf import RBFNetwork, fill_distance, plant_scales
-from vivsim.control.smc import soft_reference
+from vivsim.control.registry import entries
+from vivsim.control.sliding_parameters import DEFAULT_GAINS
+from vivsim.control.smc import SlidingModeController, sliding_surface, soft_reference
 from vivsim.control.uncertainty import Uncertainty
 
 B = 1.0 / 1.571

@@ -13,7 +13,7 @@ from numba import njit
 
 from vivsim.batch.sweep import threads_per_worker, with_pool_threads
 from vivsim.body.base import BodyMotion
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.cores import available_cores
 from vivsim.common.errors import ScenarioError
 from vivsim.fluid.navier_stokes import convection as ns_convection

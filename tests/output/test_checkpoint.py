@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.output.checkpoint import save_checkpoint
 from vivsim.output.result_file import checkpoint_path
 from vivsim.scenario import load_text

@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.output.result_file import Result
-from vivsim.report import SECTIONS, build_report
+from vivsim.report import SECTIONS, build_report, runs_validation
+from vivsim.report import mode as report_mode
 from vivsim.report import runs as report_runs
 from vivsim.report.assemble import KEPT_PREFIX, PROVENANCE_PREFIX, parse_sections, renumber, splice
 from vivsim.report.metrics import resampled_cost
@@ -31,16 +32,16 @@ SCENARIOS = ROOT / "scenarios"
 URS = [4.0, 5.0]
 N_PLAIN = 3 + 8 + 2 * len(URS)  # three grids, the eight paper runs, two sweeps
 # forced oscillation, the fixed cylinder at four more Re, the moving-body study (2 x 6)
-N_PLAIN += len(report_runs.FORCED_RATIOS) + len(report_runs.REYNOLDS) - 1 + 2 * 6
+N_PLAIN += len(runs_validation.FORCED_RATIOS) + len(runs_validation.REYNOLDS) - 1 + 2 * 6
 # forked: the four network cases at one more seed (quick mode), the eight at half the CFL
-N_FORKED = 4 * (len(report_runs.QUICK_SEEDS) - 1) + 8
+N_FORKED = 4 * (len(report_mode.QUICK_SEEDS) - 1) + 8
 N_RUNS = N_PLAIN + N_FORKED
-HAS_BENCHMARK = (ROOT / "benchmarks" / "robustness_draws.csv").is_file()
+ROBUSTNESS = ROOT / "results" / "robustness" / "draws.csv"
 TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "table3_free",
           "table4_estimation", "table5_suppression", "table6_cost", "table7_controllability",
           "table8_timing", "table8_machine", "table9_timestep", "table11_forced",
           "table12_reynolds", "table13_study", "table14_calibration")  # fmt: skip
-TABLES += ("table10_robustness",) if HAS_BENCHMARK else ()
+TABLES += ("table10_robustness",)  # the committed draws of `make robustness`
 FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
            "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
            "fig13_study", "fig14_calibration")  # fmt: skip
@@ -48,7 +49,8 @@ FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit",
 
 def _build(out: Path, progress=None) -> Path:
     return build_report(out, quick=True, jobs=2, scheduler=None, scenarios=SCENARIOS,
-                        progress=progress, models="wake", urs=URS)  # fmt: skip
+                        progress=progress, models="wake", urs=URS,
+                        robustness=ROBUSTNESS)  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +76,7 @@ def test_every_section_table_and_figure_is_written(report):
     out, path, wall, calls = report
     assert path == out / "REPORT.md"
     text = path.read_text()
-    positions = [text.index(h) for h in SECTIONS]
+    positions = [text.index(s.heading(n)) for n, s in enumerate(SECTIONS, start=1)]
     assert positions == sorted(positions), "sections out of order"
     assert "QUICK MODE" in text.split("## 1.")[0], "quick mode not labelled at the top"
     captions = re.findall(r"^\*\*Table \d+\..*$|^\*Figure \d+\..*$", text, flags=re.M)
@@ -163,13 +165,13 @@ def test_table_numbers_are_the_run_files_summaries(report):
 
 def test_quick_mode_shortens_and_full_mode_keeps_the_scenarios():
     loaded = load(SCENARIOS / "paper-nn-composite-uncertain.yaml")
-    quick = report_runs.prepare(loaded, report_runs.resolve_mode(True, None, None))
+    quick = report_mode.prepare(loaded, report_mode.resolve_mode(True, None, None))
     s = quick.scenario
     assert (s.time.end, s.controller.start, s.uncertainty.start) == (60.0, 30.0, 35.0)
     assert (s.fluid.grid.n_theta, s.fluid.grid.n_r, s.fluid.grid.r_outer) == (64, 48, 15.0)
-    full = report_runs.prepare(loaded, report_runs.resolve_mode(False, None, None))
+    full = report_mode.prepare(loaded, report_mode.resolve_mode(False, None, None))
     assert full.content_hash == loaded.content_hash  # the full report runs them as written
-    plan = report_runs.plan_runs(SCENARIOS, report_runs.resolve_mode(False, None, None))
+    plan = report_runs.plan_runs(SCENARIOS, report_mode.resolve_mode(False, None, None))
     assert plan.mode.urs == tuple(3.0 + 0.5 * k for k in range(13))
     grids = [plan.points[n].scenario.fluid.grid for n in plan.grids.values()]
     assert [(g.n_theta, g.n_r) for g in grids] == [(168, 116), (256, 176), (384, 264)]
@@ -193,13 +195,13 @@ def test_validation_sections_render_and_say_the_wake_model_has_no_grid(report):
     out = report[0]
     text = (out / "REPORT.md").read_text()
     forced = _csv(out, "table11_forced")
-    assert [float(r["ratio"]) for r in forced] == list(report_runs.FORCED_RATIOS)
+    assert [float(r["ratio"]) for r in forced] == list(runs_validation.FORCED_RATIOS)
     for row in forced:
         s = _summary(out, row["run"])
         assert float(row["cd_mean"]) == pytest.approx(s["cd_mean"], rel=1e-5)
         assert float(row["cl_rms"]) == pytest.approx(s["cl_rms"], rel=1e-5)
         assert row["cd_status"] in ("inside", "outside")
-    assert [float(r["re"]) for r in _csv(out, "table12_reynolds")] == list(report_runs.REYNOLDS)
+    assert [float(r["re"]) for r in _csv(out, "table12_reynolds")] == list(runs_validation.REYNOLDS)
     study = _csv(out, "table13_study")
     grid_rows = [r for r in study if r["study"].startswith("grid")]
     assert len(grid_rows) == 6 and all(r["order"] == "nan" for r in grid_rows)
@@ -244,7 +246,7 @@ def test_partial_regeneration_runs_only_its_sections_runs(report, tmp_path, monk
     monkeypatch.setattr(report_runs, "run_many", recording)
     build_report(out, quick=True, jobs=1, scenarios=SCENARIOS, models="wake", urs=URS,
                  sections=[12, 14])  # fmt: skip
-    plan = report_runs.plan_runs(SCENARIOS, report_runs.resolve_mode(True, "wake", URS))
+    plan = report_runs.plan_runs(SCENARIOS, report_mode.resolve_mode(True, "wake", URS))
     assert sorted(asked) == sorted(plan.reynolds.values())  # section 14 reads no run
     assert len(asked) < N_RUNS
     text = (out / "REPORT.md").read_text()

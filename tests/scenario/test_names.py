@@ -11,7 +11,7 @@ import pytest
 from conftest import WAKE_FREE
 
 from vivsim.batch.sweep import parse_range, run_many, sweep_points
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.output.lock import lock_path
 from vivsim.output.result_file import Result, checkpoint_path, partial_path

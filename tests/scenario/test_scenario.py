@@ -7,7 +7,7 @@ import math
 import pytest
 from conftest import WAKE_FREE
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.units import DISPLACED_MASS
 from vivsim.scenario import derive, load_text
 

@@ -10,7 +10,7 @@ import tracemalloc
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load_text
 from vivsim.simulation import cost as resources

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from conftest import WAKE_FREE, WAKE_NN
 
-from vivsim.cli.commands import app
+from vivsim.cli import app
 from vivsim.output.lock import lock_path
 from vivsim.output.result_file import Result, checkpoint_path, partial_path
 from vivsim.scenario import load_text

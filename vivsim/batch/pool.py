@@ -1,7 +1,7 @@
 """Where the runs of a sweep or the report execute: this process, a process pool, or Dask.
 
 A pool of W workers starts each Navier-Stokes point on max(1, cores // W) threads
-(vivsim.sweep.with_pool_threads), so that the workers never oversubscribe the cores. At
+(vivsim.batch.sweep.with_pool_threads), so that the workers never oversubscribe the cores. At
 the end of a sweep fewer points than workers are left, and the cores of the idle workers
 would wait. So the pool counts the points that are running (a shared counter) and a point
 whose thread count the pool chose follows it (`FreeCores`): every 16 steps it takes

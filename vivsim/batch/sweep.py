@@ -11,7 +11,7 @@ Threads: a pool of W workers never oversubscribes the cores. A Navier-Stokes poi
 `fluid.threads` is unset runs on `threads_per_worker(W, cores)` = max(1, cores // W)
 threads; one that sets it keeps it, with one warning if W x threads exceeds the cores.
 When fewer points than workers are left, the running ones take the idle cores
-(vivsim.pool). The thread count changes no result and is not in the scenario hash
+(vivsim.batch.pool). The thread count changes no result and is not in the scenario hash
 (reuse still works).
 """
 
@@ -174,7 +174,7 @@ def with_pool_threads(points: list[LoadedScenario], workers: int,
 def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
     """Run one scenario (given as YAML text) to `out`; never raises for a failed run.
     follow_cores: its thread count is the pool's choice, so in a pool worker it follows
-    the cores the pool's other points leave free (vivsim.pool.FreeCores)."""
+    the cores the pool's other points leave free (vivsim.batch.pool.FreeCores)."""
     from vivsim.batch import pool
     from vivsim.simulation import runner
 
@@ -336,7 +336,7 @@ def write_csv(rows: list[dict], path: Path) -> Path:
 
 
 def plot_sweep(rows: list[dict], path: Path, base) -> Path:
-    """Amplitude response y_max/D against Ur (PNG and PDF, vivsim.style), titled with the
+    """Amplitude response y_max/D against Ur (PNG and PDF, vivsim.post.style), titled with the
     base scenario's m*, dof and Re; the literature's points only where their m* matches."""
     from vivsim.common.reference import load_reference
     from vivsim.post.style import amplitude_response, figure, legend_below, save, styled

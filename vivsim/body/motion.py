@@ -78,7 +78,7 @@ class MotionParameters(Strict):
 
 @dataclass(frozen=True)
 class Sinusoid:
-    """A D sin(omega (t - t_0) + phase) in metres (D = vivsim.units.DIAMETER)."""
+    """A D sin(omega (t - t_0) + phase) in metres (D = vivsim.common.units.DIAMETER)."""
 
     amplitude: float
     omega: float

@@ -1,5 +1,5 @@
 """`structure`: the spring-mounted cylinder's keys, or the prescribed motion that replaces
-its springs (vivsim.body.motion), declared once here (per metre of span; vivsim.units)."""
+its springs (vivsim.body.motion), declared once here (per metre of span; vivsim.common.units)."""
 
 from __future__ import annotations
 
@@ -25,8 +25,8 @@ SPRING_KEYS = ("mass", "mass_ratio", "stiffness", "reduced_velocity", "damping_r
 
 
 class StructureParameters(Strict):
-    """`structure`: the spring-mounted cylinder (per metre of span; vivsim.units), or its
-    prescribed motion (`motion`, vivsim.motion): then dof is [] or absent."""
+    """`structure`: the spring-mounted cylinder (per metre of span; vivsim.common.units), or its
+    prescribed motion (`motion`, vivsim.body.motion): then dof is [] or absent."""
 
     dof: list[Literal["x", "y"]] = Field(
         description="free degrees of freedom: [x, y], [y] or []; [] or absent with motion"

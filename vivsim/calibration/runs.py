@@ -18,7 +18,7 @@ import numpy as np
 import yaml
 
 from vivsim._version import __version__
-from vivsim.calibration.fit import Targets
+from vivsim.calibration.fit import COUPLINGS, Targets
 from vivsim.common.errors import OutputError, ScenarioError
 
 
@@ -164,7 +164,7 @@ def plot_calibration(doc: dict, path: Path) -> Path:
 
 
 def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=None,
-              reuse_any_revision=False, force=False, starts=None, coupling="table",
+              reuse_any_revision=False, force=False, starts=None, coupling=COUPLINGS[0],
               refine=None, min_spacing=None, edge_spacing=None, command="", progress=None,
               log=None) -> dict:  # fmt: skip
     """Run (or reuse) the Navier-Stokes runs, refine the sweep where it is steep (`refine`,

@@ -1,6 +1,23 @@
-"""The `vivsim` command line (Typer): the commands are in vivsim.cli.commands, what they
-share in vivsim.cli.common."""
+"""The `vivsim` command line (Typer): the application and its shared options in
+vivsim.cli.app, the commands of one run in vivsim.cli.commands (run, validate, plot,
+animate, scenarios, init), those of many in vivsim.cli.studies (sweep, calibrate, report),
+what they share in vivsim.cli.common."""
 
-from vivsim.cli.commands import app, main
+import sys
+
+try:  # Ctrl-C while the libraries load: no traceback
+    from vivsim.cli import commands, studies  # noqa: F401 - they register the commands
+    from vivsim.cli.app import app
+except KeyboardInterrupt:
+    sys.stderr.write("interrupted\n")
+    raise SystemExit(130) from None
 
 __all__ = ["app", "main"]
+
+
+def main() -> None:  # console-script entry point
+    try:
+        app()
+    except KeyboardInterrupt:  # between Typer's own steps
+        sys.stderr.write("interrupted\n")
+        raise SystemExit(130) from None

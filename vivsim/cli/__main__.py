@@ -1,5 +1,5 @@
 """`python -m vivsim.cli`: the `vivsim` command."""
 
-from vivsim.cli.commands import main
+from vivsim.cli import main
 
 main()

@@ -79,7 +79,7 @@ def exit_codes():
     """Map every failure to its exit code and one line on stderr (never a traceback)."""
     try:
         yield
-    except KeyboardInterrupt as exc:  # vivsim.runner.Interrupted carries its checkpoint
+    except KeyboardInterrupt as exc:  # vivsim.simulation.runner.Interrupted carries its checkpoint
         _state["interrupt_reported"] = True
         checkpoint = getattr(exc, "checkpoint", None)
         if checkpoint is not None:

@@ -9,7 +9,7 @@ from vivsim.cli.common import console, say
 
 def announce(base, loaded, points: list, jobs: int | None, scheduler: str | None, out) -> str:
     """Say, before anything runs, the base, its model and mass ratio, the points and the
-    estimated wall time (vivsim.resources, from the scenario alone); returns the text."""
+    estimated wall time (vivsim.simulation.cost, from the scenario alone); returns the text."""
     from vivsim.scenario import derive
     from vivsim.scenario.packaged import resolve
     from vivsim.simulation import cost as resources

@@ -1,10 +1,10 @@
 """The base of every component's parameter model (pydantic), and shared field types.
 
 Each component declares its scenario keys once, in its own module, as a `Strict` model:
-the fluid models (vivsim.fluid.ns_parameters, vivsim.fluid.wake_oscillator), the
-structure (vivsim.structure), the controllers (vivsim.control.parameters) and the
+the fluid models (vivsim.fluid.navier_stokes.parameters, vivsim.fluid.wake_oscillator), the
+structure (vivsim.body.spring), the controllers (vivsim.control.parameters) and the
 uncertainty (vivsim.control.uncertainty). vivsim.scenario composes them into the scenario
-file's schema, and vivsim.docs generates the README's key table from it.
+file's schema, and vivsim.scenario.key_table generates the README's key table from it.
 """
 
 from __future__ import annotations

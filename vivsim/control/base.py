@@ -8,10 +8,10 @@ estimator, filters) are integrated together with the structure.
 What the controller senses (time-consistent, so the closed loop converges as dt -> 0):
 - y, y' at the stage (plus optional sensor noise, drawn once per fluid step);
 - f_L at the stage: the fluid force the body feels at that instant, G(t) - m_a y'', with
-  G the step's force history (vivsim.structure). The command depends on f_L (it cancels
+  G the step's force history (vivsim.body.spring). The command depends on f_L (it cancels
   it) and f_L on the command through the added mass, an algebraic loop that the
   structure resolves exactly: the command is affine in f_L with slope
-  `ControlOutput.du_dlift` (vivsim.structure.Structure.resolve_lift);
+  `ControlOutput.du_dlift` (vivsim.body.spring.SpringMountedCylinder.resolve_lift);
 - the network's own inputs u and f_L either through a low-pass filter (controller states:
   no algebraic loop) or, in the paper variant, sampled at the start of the fluid step.
 
@@ -84,8 +84,8 @@ class ControlOutput:
 @runtime_checkable
 class Controller(Protocol):
     kind: str
-    #: time (s) the controller switches on (vivsim.structure.Structure.switch_on); before
-    #: it u = 0 and z is frozen, and `evaluate` is not called
+    #: time (s) the controller switches on (the body's `switch_on`); before it u = 0 and z
+    #: is frozen, and `evaluate` is not called
     start: float
     #: length of the state vector z
     n_states: int
@@ -111,7 +111,7 @@ class Controller(Protocol):
 
     def recorded_sizes(self) -> dict[str, int]:
         """The states a run records at each sample, name -> width; the names are
-        vivsim.schema.CONTROLLER_STATES' (e.g. {"w_hat": n})."""
+        vivsim.output.schema.CONTROLLER_STATES' (e.g. {"w_hat": n})."""
 
     def recorded(self, z: np.ndarray) -> dict[str, np.ndarray]:
         """The values of `recorded_sizes()`' states in z."""

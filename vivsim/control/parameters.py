@@ -89,3 +89,9 @@ def _section():
 ControllerParameters = _section()
 #: the built-in kinds; "none" is free vibration (no controller is built)
 CONTROLLER_KINDS: tuple[str, ...] = registry.kinds()
+
+
+def make_controller(kind: str, plant, **keys):
+    """The controller of `kind` on `plant` from `controller` keys as a scenario gives them
+    (start=0.0, variant="paper", gains={"Gamma": 0.0}, network={"neurons": 5}, ...)."""
+    return registry.build(ControllerParameters.model_validate({"kind": kind, **keys}), plant)

@@ -47,8 +47,6 @@ PAPER_INPUT_SCALES: dict[str, float] = {
     "sigma_min": 0.5,
     "sigma_max": 1.5,
 }
-#: kept for users' code of the first milestone
-DEFAULT_INPUT_SCALES = PAPER_INPUT_SCALES
 INPUT_NAMES = ("y", "vy", "u", "lift")
 
 

@@ -58,11 +58,3 @@ def build(c, plant):
     from vivsim.control.plugins import build_plugin
 
     return build_plugin(c, plant)
-
-
-def make_controller(kind: str, plant, **keys):
-    """The controller of `kind` on `plant` from `controller` keys as a scenario gives them
-    (start=0.0, variant="paper", gains={"Gamma": 0.0}, network={"neurons": 5}, ...)."""
-    from vivsim.control.parameters import ControllerParameters
-
-    return build(ControllerParameters.model_validate({"kind": kind, **keys}), plant)

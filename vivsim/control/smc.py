@@ -171,7 +171,7 @@ class SlidingModeController:
         self, t: float, y: float, vy: float, lift: float, z: np.ndarray, rates: bool = True
     ) -> ControlOutput:
         """`rates=False` skips dz/dt (a trial evaluation of the command alone). Called only
-        once the structure has switched the controller on (vivsim.structure.switch_on)."""
+        once the body has switched the controller on (its `switch_on`)."""
         ym, vym = y + self._noise[0], vy + self._noise[1]
         yd, vd, ad = self.reference(t, z)
         e, de = ym - yd, vym - vd
@@ -191,7 +191,7 @@ class SlidingModeController:
         return None
 
     def recorded_sizes(self) -> dict[str, int]:
-        """The states a run records per sample (vivsim.schema.CONTROLLER_STATES): none."""
+        """The states a run records per sample (vivsim.output.schema.CONTROLLER_STATES): none."""
         return {}
 
     def recorded(self, z: np.ndarray) -> dict[str, np.ndarray]:

@@ -69,7 +69,7 @@ sweep:
 strouhal_fit:
   # Williamson's fit of parallel (not oblique) laminar shedding from a fixed cylinder,
   # St = a / Re + b + c Re, measured for 49 < Re < 178 (outside: an extrapolation).
-  # vivsim.motion uses it for f_s = St U / D when structure.motion.strouhal is not given.
+  # vivsim.body.motion uses it for f_s = St U / D when structure.motion.strouhal is not given.
   citation: >-
     C.H.K. Williamson, Vortex dynamics in the cylinder wake, Annu. Rev. Fluid Mech. 28 (1996)
     477-539

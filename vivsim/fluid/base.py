@@ -46,7 +46,7 @@ class FluidForces:
 @runtime_checkable
 class FluidModel(Protocol):
     """What the time loop needs from a fluid model: every phase it calls, in the order of
-    a step (vivsim.simulation.Simulation.step). `FluidModelBase` gives the optional
+    a step (vivsim.simulation.loop.Simulation.step). `FluidModelBase` gives the optional
     phases (set_time_step, initial_force, correct, fields, grid) no-op defaults."""
 
     #: short name written to the output file ("wake-oscillator", "navier-stokes")
@@ -152,6 +152,9 @@ class FluidEntry:
     #: the time step of `fluid.dt: auto` (s)
     time_step: Callable[[Any, Flow], float]
     cost: Callable[[Any], Cost]
+    #: whether the model solves the flow, so that its forces are predictions (False: a
+    #: reduced model whose force coefficients are inputs)
+    solves_flow: bool = False
     #: whether the model runs on `fluid.threads` threads (a pool shares the cores out)
     threaded: bool = False
     #: scenario overrides that make a run of this model cheap (the report's quick mode)

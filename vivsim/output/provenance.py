@@ -55,34 +55,90 @@ def provenance() -> dict[str, str]:
                                                      *sys.argv[1:]])}  # fmt: skip
 
 
-#: the modules whose code determines a run's numbers (solver_revision hashes them)
-NUMERICS = (
-    "fluid",
-    "control",
-    "body",
-    "simulation",
-    "scenario",
-    "common",
-    "post/metrics.py",
-    "output/schema.py",
-)
+#: the module that writes a result: what it imports, at any depth, decides the numbers
+RESULT_WRITER = "vivsim.simulation.runner"
 
 
-def solver_revision() -> str:
-    """Hash of the code that determines a run's numbers: results cached by `vivsim sweep`
-    and `vivsim report` are reused only while it holds. It hashes the syntax tree, so
-    comments and formatting do not count, code and docstrings do."""
+def _module_files(root: Path) -> dict[str, Path]:
+    """vivsim's modules by dotted name -> file."""
+    out = {}
+    for path in root.rglob("*.py"):
+        parts = list(path.relative_to(root.parent).with_suffix("").parts)
+        if parts[-1] == "__init__":
+            parts = parts[:-1]
+        out[".".join(parts)] = path
+    return out
+
+
+def _imports(name: str, path: Path, modules: dict[str, Path]) -> set[str]:
+    """The vivsim modules `name` imports anywhere (function-level included), names as
+    strings (the registries' MODULES), and the packages above each."""
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*up, *([node.module] if node.module else [])])
+            found.add(base)
+            found.update(f"{base}.{a.name}" for a in node.names)
+        elif isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            found.add(node.value)
+    out = set()
+    for m in found & set(modules):
+        parts = m.split(".")
+        out.update(".".join(parts[:k]) for k in range(1, len(parts) + 1))
+    return out & set(modules)
+
+
+def result_sources(root: Path | None = None) -> list[Path]:
+    """The source files a result depends on: every module reachable from RESULT_WRITER by
+    imports or registry entries, derived from the code (nothing is listed by hand)."""
+    root = Path(__file__).resolve().parents[1] if root is None else Path(root)
+    modules = _module_files(root)
+    seen, todo = set(), [RESULT_WRITER]
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        todo.extend(_imports(name, modules[name], modules) - seen)
+    return sorted(modules[m] for m in seen)
+
+
+def result_data(root: Path | None = None) -> list[Path]:
+    """The package's data files (reference values, calibrations, packaged scenarios)."""
+    root = Path(__file__).resolve().parents[1] if root is None else Path(root)
+    return sorted(p for p in (root / "data").rglob("*") if p.is_file())
+
+
+def solver_revision(root: Path | None = None) -> str:
+    """Hash of what determines a run's numbers: the sources of `result_sources` (their
+    syntax trees: comments and formatting do not count, code and docstrings do) and the
+    bytes of the data files. Results cached by `vivsim sweep` and `vivsim report` are
+    reused only while it holds."""
+    if root is None and "revision" in _CACHE:
+        return _CACHE["revision"]
     import ast
     import hashlib
 
     from vivsim._version import __version__
 
-    root = Path(__file__).resolve().parents[1]
+    base = Path(__file__).resolve().parents[1] if root is None else Path(root)
     h = hashlib.sha256(__version__.encode())
-    for name in NUMERICS:
-        for path in (
-            sorted((root / name).rglob("*.py")) if (root / name).is_dir() else [root / name]
-        ):
-            h.update(str(path.relative_to(root)).encode())
-            h.update(ast.dump(ast.parse(path.read_text(encoding="utf-8"))).encode())
-    return h.hexdigest()[:16]
+    for path in result_sources(base):
+        h.update(str(path.relative_to(base)).encode())
+        h.update(ast.dump(ast.parse(path.read_text(encoding="utf-8"))).encode())
+    for path in result_data(base):
+        h.update(str(path.relative_to(base)).encode())
+        h.update(path.read_bytes())
+    revision = h.hexdigest()[:16]
+    if root is None:
+        _CACHE["revision"] = revision
+    return revision

@@ -1,4 +1,4 @@
-"""HDF5 output (layout and names: vivsim.schema), its one reader, and checkpoints.
+"""HDF5 output (layout and names: vivsim.output.schema), its one reader, and checkpoints.
 
 A run writes `NAME.h5.partial` and renames it to `NAME.h5` only when complete, so a
 crash or kill never leaves a half-written file under the final name. Time series are
@@ -103,7 +103,7 @@ class ResultWriter:
                  grid: dict | None = None, omit: tuple[str, ...] = ()):  # fmt: skip
         self.final = Path(final)
         self.partial = partial_path(self.final)
-        #: recorded controller states, name -> width (vivsim.schema.CONTROLLER_STATES)
+        #: recorded controller states, name -> width (vivsim.output.schema.CONTROLLER_STATES)
         self.states = dict(states or {})
         #: the series written (those in `omit` are zero throughout and left out)
         self.names = [n for n in TIMESERIES if n == "t" or n not in omit]
@@ -271,7 +271,7 @@ class ResultWriter:
             for k, v in summary.items():
                 key = safe_name(k)
                 s.attrs[key] = v
-                if key != k:  # the old name too, deprecated (vivsim.schema)
+                if key != k:  # the old name too, deprecated (vivsim.output.schema)
                     s.attrs[k] = v
                 if key in SUMMARY:
                     units[key], names[key] = SUMMARY[key]

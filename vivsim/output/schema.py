@@ -7,7 +7,7 @@ the group that uses it, so xarray (h5netcdf) opens every group with named dimens
 
 Names are HDF5/netCDF-safe ([A-Za-z0-9_]): the summary's frequency ratio is
 `f_y_over_f_n`; older files called it `f_y/f_n`, and
-vivsim.io.Result gives both names for files of either age (`f_y/f_n` is deprecated).
+vivsim.output.result_file.Result gives both names for files of either age (`f_y/f_n` is deprecated).
 """
 
 from __future__ import annotations

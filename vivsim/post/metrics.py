@@ -220,7 +220,7 @@ def forced_metrics(ts: dict, steady_from: float) -> dict:
 def summarize(ts: dict, natural_frequency: float, controller_start: float | None,
               forced_from: float | None = None) -> dict:
     """The /summary attributes of a run (README, 'Output file'); `forced_from`: the end of a
-    prescribed motion's ramp-up (vivsim.motion), for a forced run."""
+    prescribed motion's ramp-up (vivsim.body.motion), for a forced run."""
     t = ts["t"]
     if forced_from is not None:
         return forced_metrics(ts, forced_from)

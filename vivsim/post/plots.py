@@ -3,7 +3,7 @@
 A result file is untrusted input: its datasets are checked before plotting (a missing or
 misshapen one is a ScenarioError, exit 2), and figure names are made from its `name`
 attribute reduced to [A-Za-z0-9_.-], so that every figure lands inside the output directory.
-Figures follow vivsim.style (single column, 8 pt, legends below the axes, PNG + PDF).
+Figures follow vivsim.post.style (single column, 8 pt, legends below the axes, PNG + PDF).
 """
 
 from __future__ import annotations

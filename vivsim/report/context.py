@@ -5,8 +5,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from vivsim.report.runs import Mode, Plan, Run
+from vivsim.fluid import registry as fluids
+from vivsim.report.mode import Mode
+from vivsim.report.runs import Plan, Run
 from vivsim.report.tables import Table
+
+
+def solves_flow(run: Run) -> bool:
+    """Whether the run's fluid model solves the flow (its forces are predictions), not a
+    reduced model whose force coefficients are inputs (vivsim.fluid.base.FluidEntry)."""
+    return fluids.entry(run.scenario.fluid.model).solves_flow
 
 
 @dataclass
@@ -16,6 +24,10 @@ class Context:
     runs: dict[str, Run]
     mode: Mode
     ref: dict
+    #: time.perf_counter() when the report started (its wall time, section 8)
+    started: float = 0.0
+    #: the randomised benchmark's draws (section 10)
+    robustness: Path = Path("results/robustness/draws.csv")
     tables: list[Path] = field(default_factory=list)
     figures: list[Path] = field(default_factory=list)
 

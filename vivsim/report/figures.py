@@ -1,6 +1,6 @@
 """Report figures of the flow (sections 1-3): convergence, amplitude response, free vibration.
 
-Every figure follows vivsim.style: single-column width (3.5 in), 8 pt text, legends below
+Every figure follows vivsim.post.style: single-column width (3.5 in), 8 pt text, legends below
 the axes, saved as a 300-dpi PNG and a vector PDF of the same name. Each puts the paper's
 values and the literature's points on the same axes as vivsim's, marks the controller and
 uncertainty switch-on times, and carries the quick-mode label when the report is not on

@@ -1,6 +1,6 @@
 """Report figures of the control (sections 4-7): estimation, suppression, SMC, controllability.
 
-vivsim.style throughout (single column, 8 pt, legends below the axes, PNG + PDF). Controlled
+vivsim.post.style throughout (single column, 8 pt, legends below the axes, PNG + PDF). Controlled
 amplitudes span five decades, so the comparisons of controllers plot |y| on a log scale:
 on a linear scale every suppressed run is the same flat line at zero.
 """

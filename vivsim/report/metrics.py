@@ -1,7 +1,7 @@
 """Numbers the report derives from the runs: grid-convergence order, resampled costs, ...
 
 The run's own metrics (y_max windows, suppression, SSE/MSE/RMSE/MAE, frequencies) are
-defined once, in vivsim.analysis, and read from each file's /summary; this module only
+defined once, in vivsim.post.metrics, and read from each file's /summary; this module only
 adds what compares runs with each other or with the paper's sampling.
 """
 
@@ -41,7 +41,7 @@ FLAGS = {
 }
 #: the fixed cylinder's statistics start once the lift envelope reaches this of its final level
 LIFT_SATURATION_LEVEL = 0.99
-#: ... and never in the run's first fifth (the impulsive start), as vivsim.analysis does
+#: ... and never in the run's first fifth (the impulsive start), as vivsim.post.metrics does
 SKIP_FRACTION = 0.2
 
 
@@ -111,7 +111,7 @@ def observed_order(f1: float, f2: float, f3: float, h1: float, h2: float, h3: fl
 def fixed_cylinder_window(t: np.ndarray, cl: np.ndarray) -> tuple[float, float]:
     """[start, end] of a fixed cylinder's statistics: from the saturation of the lift.
 
-    start: vivsim.analysis.saturation_time of C_L (about its mean) at LIFT_SATURATION_LEVEL
+    start: vivsim.post.metrics.saturation_time of C_L (about its mean) at LIFT_SATURATION_LEVEL
     of its final envelope, searched after the first SKIP_FRACTION of the run (the free-
     vibration rule, applied to the lift; the run's /summary uses the whole of [20 %, end]).
     """
@@ -122,7 +122,7 @@ def fixed_cylinder_window(t: np.ndarray, cl: np.ndarray) -> tuple[float, float]:
 
 
 def fixed_cylinder_values(ts: dict, start: float, end: float) -> dict:
-    """Mean C_D, C_L amplitude and St over [start, end] (vivsim.analysis definitions)."""
+    """Mean C_D, C_L amplitude and St over [start, end] (vivsim.post.metrics definitions)."""
     w = window(ts["t"], start, end)
     return {"cd_mean": float(np.mean(ts["cd"][w])), "cl_amplitude": extrema_amplitude(ts["cl"][w]),
             "strouhal": dominant_frequency(ts["t"][w], ts["cl"][w])}  # fmt: skip

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from vivsim.report.mode import GRID_FACTORS, prepare, scaled_grid
 from vivsim.scenario import load, with_overrides
 
 #: forcing frequencies f / f_0 of the forced runs (those of reference.yaml 'forced')
@@ -39,8 +40,6 @@ def radius_grid(grid, factor: float) -> dict:
 
 def plan_validation(plan, scenarios: Path, mode) -> None:
     """Add sections 11-13's runs to `plan` (after the paper's, the sweeps' and the grids')."""
-    from vivsim.report.runs import GRID_FACTORS, prepare, scaled_grid
-
     forced = prepare(load(Path(scenarios) / "forced-re185.yaml"), mode)
     for ratio in FORCED_RATIOS:
         name = f"{forced.scenario.name}-f{ratio:.2f}"

@@ -52,7 +52,7 @@ def compare(a: float, b: float, name_a: str, name_b: str, lower_is_better: bool 
 
 
 def section4(ctx: Context) -> str:
-    out = ["## 4. Uncertainty estimate and network weights\n"]
+    out = []
     runs = {k: ctx.paper(f"{k}-uncertain") for k in NN}
     if any(r is None for r in runs.values()):
         return "\n".join(out + [ctx.missing(*(ctx.plan.paper[f"{k}-uncertain"] for k in NN))])
@@ -146,7 +146,7 @@ def variant_note(ctx: Context) -> str:
 
 
 def section5(ctx: Context) -> str:
-    out = ["## 5. Suppression of the vibration\n", variant_note(ctx)]
+    out = [variant_note(ctx)]
     paper = ctx.ref["paper"]["suppression"]
     rows = _suppression_rows(ctx)
     t = Table("table5_suppression", "Comparison of suppression results (y_max in m, D = 1 m)",
@@ -239,7 +239,7 @@ def _cost_rows(t: Table, pairs: dict) -> dict:
 
 
 def section6(ctx: Context) -> str:
-    out = ["## 6. NN composite learning against sliding-mode control\n"]
+    out = []
     pairs = {s: (ctx.paper("nn-composite" + s), ctx.paper("smc" + s)) for s in ("-uncertain", "")}
     if any(r is None for r in pairs["-uncertain"]):
         return "\n".join(out + [ctx.missing(ctx.plan.paper["nn-composite-uncertain"],
@@ -298,7 +298,7 @@ def _nn_vs_smc_figure(ctx: Context, pairs: dict) -> str:
 
 
 def section7(ctx: Context) -> str:
-    out = ["## 7. Controllability along the controlled runs\n"]
+    out = []
     runs = {n: ctx.paper(n) for n in ctx.plan.paper if not n.startswith("free")}
     runs = {ctx.plan.paper[k]: r for k, r in runs.items() if r is not None}
     if not runs:

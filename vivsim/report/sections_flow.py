@@ -8,7 +8,7 @@ import numpy as np
 
 from vivsim.batch.sweep import sweep_table
 from vivsim.report import figures
-from vivsim.report.context import Context
+from vivsim.report.context import Context, solves_flow
 from vivsim.report.metrics import (
     FLAGS,
     FORMAL_ORDER,
@@ -27,12 +27,8 @@ from vivsim.report.tables import Table, fmt, pct
 FIXED_KEYS = {"cd_mean": "mean C_D", "cl_amplitude": "C_L amplitude", "strouhal": "St"}
 
 
-def _is_wake(run) -> bool:
-    return run.result.attrs.get("fluid_model") == "wake-oscillator"
-
-
 def _inputs_note(run) -> str:
-    if _is_wake(run):
+    if not solves_flow(run):
         return (" These runs use the wake-oscillator model, whose C_D0, C_L0 and St are inputs"
                 " (Facchinetti et al. 2004), so this table checks the set-up, not a prediction.")
     return ""
@@ -61,7 +57,7 @@ def _closer(run, lit: dict, paper: dict) -> str:
 
 
 def section1(ctx: Context) -> str:
-    out = ["## 1. Fixed cylinder at Re = 150\n"]
+    out = []
     fixed = ctx.run(ctx.plan.grids["default"])
     if fixed is None:
         return "\n".join(out + [ctx.missing(ctx.plan.grids["default"])])
@@ -127,7 +123,7 @@ def _convergence_caption(runs, studies, fine, default, coarse) -> str:
            f"the window uncertainty, monotone, with {P_MIN:g} <= p <= "
            f"{P_MAX_FACTOR * FORMAL_ORDER:g}." if flagged else "")
         + (" The runs use the wake-oscillator model, which has no grid: the three values are "
-           "the same by construction." if _is_wake(runs["default"]) else "")
+           "the same by construction." if not solves_flow(runs["default"]) else "")
     )  # fmt: skip
 
 
@@ -179,13 +175,13 @@ def _convergence(ctx: Context) -> str:
 
 
 def _indicative(*rows) -> str:
-    """The summaries' window warnings (vivsim.analysis), labelled by DOF ('' if none)."""
+    """The summaries' window warnings (vivsim.post.metrics), labelled by DOF ('' if none)."""
     labels = ("2-DOF", "1-DOF")
     return "; ".join(f"{lab}: {r['warnings']}" for lab, r in zip(labels, rows) if r.get("warnings"))
 
 
 def section2(ctx: Context) -> str:
-    out = ["## 2. Validation sweep: amplitude response at m* = 2.56\n"]
+    out = []
     urs = list(ctx.mode.urs)
     rows = {label: sweep_table(urs, [ctx.runs[n].point for n in names])
             for label, names in ctx.plan.sweep.items()}  # fmt: skip

@@ -19,7 +19,7 @@ SETTLE = 20.0
 
 
 def window_metrics(run, start: float, end: float) -> dict:
-    """Free-vibration metrics of `run` over [start, end] (vivsim.analysis definitions, the
+    """Free-vibration metrics of `run` over [start, end] (vivsim.post.metrics definitions, the
     saturation test applied inside the window) and a flag if it holds < MIN_PERIODS."""
     ts = {k: v[(run.result.timeseries["t"] >= start - 1e-9)
                & (run.result.timeseries["t"] <= end + 1e-9)]
@@ -34,7 +34,7 @@ def window_metrics(run, start: float, end: float) -> dict:
 
 
 def section3(ctx: Context) -> str:
-    out = ["## 3. Free vibration without and with uncertainty\n"]
+    out = []
     fixed = ctx.run(ctx.plan.grids["default"])
     free, unc = ctx.paper("free"), ctx.paper("free-uncertain")
     if free is None or unc is None:

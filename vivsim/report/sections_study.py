@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import csv
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -63,7 +62,7 @@ def _classify(y5: float, y25: float, y_free: float) -> tuple[str, float]:
 
 
 def section9(ctx: Context) -> str:
-    out = ["## 9. Time-step study of the paper's cases\n"]
+    out = []
     pairs = {k: (ctx.paper(k), ctx.run(ctx.plan.cfl.get(k))) for k in ctx.plan.paper}
     if any(a is None or b is None for a, b in pairs.values()):
         missing = [ctx.plan.cfl.get(k) for k, (a, b) in pairs.items() if b is None]
@@ -118,9 +117,9 @@ def section9(ctx: Context) -> str:
     return "\n".join(out)
 
 
-def section10(ctx: Context, benchmarks: Path) -> str:
-    out = ["## 10. Randomised robustness benchmark\n"]
-    path = benchmarks / "robustness_draws.csv"
+def section10(ctx: Context) -> str:
+    out = []
+    path = ctx.robustness
     if not path.is_file():
         return "\n".join(out + [f"Not available: `{path}` is missing; run `make robustness`.\n"])
     with open(path, newline="") as f:
@@ -138,7 +137,7 @@ def section10(ctx: Context, benchmarks: Path) -> str:
     caption = (
         f"From `make robustness` ({path.name}, copied here as it was measured and not rerun "
         f"by `vivsim report`: its date, and so the solver version it ran, are those in "
-        f"benchmarks/ROBUSTNESS.md, with the definitions, the fixed cases and the wall time). "
+        f"ROBUSTNESS.md beside it, with the definitions, the fixed cases and the wall time). "
         + robustness_sentences(s)
     )
     out.append(ctx.table(t, caption))

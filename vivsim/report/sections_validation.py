@@ -10,7 +10,7 @@ import numpy as np
 from vivsim.body.motion import williamson_strouhal
 from vivsim.post.metrics import dominant_frequency, window
 from vivsim.report import figures
-from vivsim.report.context import Context
+from vivsim.report.context import Context, solves_flow
 from vivsim.report.metrics import FLAGS, grid_spacing, observed_order, percent_difference
 from vivsim.report.runs_validation import STUDY_RADII
 from vivsim.report.tables import Table, fmt, pct
@@ -28,10 +28,6 @@ def _inside(value: float, lo: float, hi: float) -> str:
     if not math.isfinite(value):
         return "n/a"
     return "inside" if lo <= value <= hi else "outside"
-
-
-def _no_grid(run) -> bool:
-    return run.result.attrs.get("fluid_model") == "wake-oscillator"
 
 
 def _secondhand(ref: dict, runs: dict) -> str:
@@ -53,7 +49,7 @@ def _secondhand(ref: dict, runs: dict) -> str:
 
 
 def section11(ctx: Context) -> str:
-    out = ["## 11. Forced oscillation\n"]
+    out = []
     names = list(ctx.plan.forced.values())
     runs = {ratio: ctx.run(name) for ratio, name in ctx.plan.forced.items()}
     if any(r is None for r in runs.values()):
@@ -82,14 +78,15 @@ def section11(ctx: Context) -> str:
         f"The cylinder's motion is prescribed, y = A sin(2 pi f t) after a {ramp:g}-period C2 "
         f"ramp (structure.motion); f_0 = St_0 U / D with the source's St_0 = "
         f"{ref['strouhal_fixed']:g}. Mean C_D and the r.m.s. of C_L about its mean are taken "
-        f"after the lift saturates (vivsim.analysis); f_L/f is the lift's frequency over the "
+        f"after the lift saturates (vivsim.post.metrics); f_L/f is the lift's frequency over the "
         f"forcing's (1 = locked on). {inside} of {total} values lie inside the literature's "
         f"bands. The bands are APPROXIMATE and wide (recalled from the paper's table and "
         f"figures, with the spread to Lu & Dalton 1996; vivsim/data/reference.yaml 'forced' "
         f"says what is certain): a value inside is consistent with the literature, not a "
         f"precise match. {_secondhand(ref, runs)}"
         + (" These runs use the wake-oscillator model, which has no wake to lock: the table "
-           "only checks that the section renders." if _no_grid(runs[next(iter(runs))]) else "")
+           "only checks that the section renders."
+           if not solves_flow(runs[next(iter(runs))]) else "")
     )  # fmt: skip
     out.append(ctx.table(t, caption))
     return "\n".join(out)
@@ -105,7 +102,7 @@ def _fixed_references(ctx: Context, re: float) -> tuple[list, str, bool]:
 
 
 def section12(ctx: Context) -> str:
-    out = ["## 12. Fixed cylinder over Re = 60-200\n"]
+    out = []
     runs = {re: ctx.run(name) for re, name in ctx.plan.reynolds.items()}
     if any(r is None for r in runs.values()):
         return "\n".join(out + [ctx.missing(*ctx.plan.reynolds.values())])
@@ -134,7 +131,7 @@ def section12(ctx: Context) -> str:
               cd_source=source + (" (approximate)" if approx else ""),
               cd_status=_inside(run.value("cd_mean"), *band))  # fmt: skip
     caption = (
-        f"St is the lift's frequency D/U, mean C_D over the run's window (vivsim.analysis). "
+        f"St is the lift's frequency D/U, mean C_D over the run's window (vivsim.post.metrics). "
         f"Rule: St is 'inside' when within {100 * ST_TOLERANCE:g} % of Williamson's (1996) "
         f"parallel-shedding fit St = -3.3265/Re + 0.1816 + 1.6e-4 Re (for "
         f"{lo_re:g} < Re < {hi_re:g}); mean C_D is 'inside' when within the literature's band "
@@ -142,14 +139,14 @@ def section12(ctx: Context) -> str:
         f"Henderson's 1995 fit, vivsim/data/reference.yaml 'fixed_low_re'). "
         f"{'; '.join(notes)}."
         + (" These runs use the wake-oscillator model, whose St and C_D are inputs: no "
-           "prediction is checked." if _no_grid(runs[next(iter(runs))]) else "")
+           "prediction is checked." if not solves_flow(runs[next(iter(runs))]) else "")
     )  # fmt: skip
     out.append(ctx.table(t, caption))
     return "\n".join(out)
 
 
 def moving_values(ts: dict, start: float, natural_frequency: float) -> dict:
-    """y_max/D, x'/D and f_y/f_n over [start, end] (vivsim.analysis definitions)."""
+    """y_max/D, x'/D and f_y/f_n over [start, end] (vivsim.post.metrics definitions)."""
     w = window(ts["t"], start, ts["t"][-1])
     f = dominant_frequency(ts["t"][w], ts["y"][w]) / natural_frequency
     return {"y_max": float(np.max(np.abs(ts["y"][w]))),
@@ -212,7 +209,7 @@ def _study_rows(t: Table, dof: str, levels: dict) -> tuple[list[str], str]:
 
 
 def section13(ctx: Context) -> str:
-    out = ["## 13. Moving-body convergence study (Re 150, m* = 2.56, Ur = 5)\n"]
+    out = []
     names = [n for study in ctx.plan.study.values() for n in study.values()]
     if any(ctx.run(n) is None for n in names):
         return "\n".join(out + [ctx.missing(*names)])
@@ -224,7 +221,7 @@ def section13(ctx: Context) -> str:
     verdicts, all_levels, no_grid, cfls = [], {}, False, []
     for dof, study in ctx.plan.study.items():
         runs = {lv: ctx.run(n) for lv, n in study.items()}
-        no_grid |= _no_grid(runs["default"])
+        no_grid |= not solves_flow(runs["default"])
         levels = {lv: _study_level(r) for lv, r in runs.items()}
         all_levels[dof] = levels
         cfls, verdict = _study_rows(t, dof, levels)
@@ -232,7 +229,7 @@ def section13(ctx: Context) -> str:
     flags = "; ".join(f"{k}: {v}" for k, v in FLAGS.items() if k != "n/a")
     radii_text = ", ".join(f"{f:g}" for f in STUDY_RADII)
     caption = (
-        f"Each value is over its run's saturated free-vibration window (vivsim.analysis; the "
+        f"Each value is over its run's saturated free-vibration window (vivsim.post.metrics; the "
         f"window uncertainty is the change over the window's second half). Grids scale n_theta "
         f"and n_r by 2/3, 1, 3/2 (r_outer kept); time steps are CFL 0.5 (default), "
         f"{', '.join(c[3:] for c in cfls)}; outer radii are 1, {radii_text} "

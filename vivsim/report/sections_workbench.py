@@ -26,7 +26,7 @@ CALIBRATION = "paper-re150"
 
 
 def section14(ctx: Context) -> str:
-    out = ["## 14. Calibrated wake oscillator (`vivsim calibrate`)\n"]
+    out = []
     doc = read_calibration(CALIBRATION)
     targets = Targets.from_document(doc)
     hold = doc.get("holdout") or {"ur": [], "navier_stokes_y_max": []}

@@ -6,9 +6,10 @@ import math
 import os
 import platform
 import sys
+import time
 
 from vivsim._version import __version__
-from vivsim.report.context import Context
+from vivsim.report.context import Context, solves_flow
 from vivsim.report.tables import Table, fmt
 
 
@@ -32,8 +33,9 @@ def machine() -> dict[str, str]:
     }
 
 
-def section8(ctx: Context, report_wall_s: float) -> str:
-    out = ["## 8. Run times and the machine\n"]
+def section8(ctx: Context) -> str:
+    report_wall_s = time.perf_counter() - ctx.started
+    out = []
     t = Table("table8_timing", "Wall time of each run (from the run file's summary)",
               {"run": "run", "model": "fluid model", "grid": "grid", "dt": "dt (s)",
                "steps": "steps", "simulated_s": "simulated (s)", "wall_s": "wall (s)",
@@ -63,7 +65,7 @@ def section8(ctx: Context, report_wall_s: float) -> str:
               status=status)  # fmt: skip
     fixed = ctx.run(ctx.plan.grids["default"])
     speed = ""
-    if fixed is not None and fixed.result.attrs.get("fluid_model") == "navier-stokes":
+    if fixed is not None and solves_flow(fixed):
         speed = _versus_openfoam(fixed, ctx.ref["openfoam"])
     caption = (
         f"{ran} runs ran now, {reused} were reused from the cache (their wall time is that of "

@@ -11,7 +11,7 @@ scenarios and the key table (README, 'A scenario, walked through').
 - `packaged`: the scenarios shipped in the package; `key_table`: the docs' key table.
 
 Every key is declared once, with its default, unit and description; the README's key
-table is generated from the models (`vivsim.docs.scenario_key_table`).
+table is generated from the models (`vivsim.scenario.key_table.scenario_key_table`).
 """
 
 from __future__ import annotations

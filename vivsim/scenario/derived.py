@@ -2,7 +2,7 @@
 
 f_n is the natural frequency in vacuum, sqrt(K/m) / (2 pi), as in the paper; m* is
 m / (rho pi D^2 / 4). Structural damping c = 2 zeta sqrt(K m) on each axis. Everything
-is per metre of span (vivsim.units.UNITS).
+is per metre of span (vivsim.common.units.UNITS).
 """
 
 from __future__ import annotations

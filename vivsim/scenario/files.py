@@ -2,7 +2,7 @@
 
 Unknown keys, wrong types, NaN/inf and out-of-range values are errors, reported as one
 line naming the key path, the value and what is allowed (`ScenarioError`, from
-vivsim.loading), before anything runs.
+vivsim.common.yaml_input), before anything runs.
 """
 
 from __future__ import annotations
@@ -13,15 +13,13 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from vivsim.common.errors import ScenarioError
-from vivsim.common.yaml_input import parse_yaml, short  # noqa: F401 - re-exported
+from vivsim.common.errors import ScenarioError, one_line
+from vivsim.common.yaml_input import MAX_SCENARIO_CHARS, parse_yaml, validation_message
+from vivsim.scenario.limits import check_limits
 from vivsim.scenario.model import Scenario
 
 
 def scenario_from_dict(data: dict) -> Scenario:
-    from vivsim.common.yaml_input import validation_message
-    from vivsim.scenario.limits import check_limits
-
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
@@ -60,9 +58,6 @@ def load_text(text: str, path: Path | None = None) -> LoadedScenario:
 
 
 def load(path: str | Path) -> LoadedScenario:
-    from vivsim.common.errors import one_line
-    from vivsim.common.yaml_input import MAX_SCENARIO_CHARS
-
     p = Path(path)
     shown = one_line(p)
     try:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 
 from vivsim.common.errors import ScenarioError
+from vivsim.scenario.derived import derive
 
 #: m* = m / (rho pi D^2 / 4): below, b = 1/m overflows the control law; above, nothing moves
 MASS_RATIO = (1e-6, 1e9)
@@ -36,8 +37,6 @@ def _range_error(key: str, value: float, bounds: tuple[float, float], what: str 
 
 
 def _check_structure(s) -> None:
-    from vivsim.scenario import derive
-
     st = s.structure
     if not math.isfinite(st.frequency_ratio) or not (
         FREQUENCY_RATIO[0] <= st.frequency_ratio <= FREQUENCY_RATIO[1]

@@ -45,7 +45,7 @@ def default_output(loaded: LoadedScenario, out: str | Path | None) -> Path:
 
 
 def omitted(sim: Simulation) -> tuple[str, ...]:
-    """The series this run leaves out of its file: zero throughout (vivsim.schema)."""
+    """The series this run leaves out of its file: zero throughout (vivsim.output.schema)."""
     s = sim.scenario
     return schema.omitted_series(sim.controller is not None, s.uncertainty is not None)
 

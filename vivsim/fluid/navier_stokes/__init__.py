@@ -65,6 +65,7 @@ ENTRY = FluidEntry(
     build=build,
     time_step=time_step,
     cost=cost,
+    solves_flow=True,
     threaded=True,
     coarse=COARSE_GRID,
     warm_up=warm_up,

@@ -1,9 +1,9 @@
 """2D incompressible Navier-Stokes around a translating circular cylinder.
 
-Finite volumes on a body-fitted polar O-grid (vivsim.fluid.grid), staggered u_r, u_theta,
-p. The mesh is fixed to the cylinder; the unknowns are the absolute (inertial-frame)
+Finite volumes on a body-fitted polar O-grid (vivsim.fluid.navier_stokes.grid), staggered
+u_r, u_theta, p. The mesh is fixed to the cylinder; the unknowns are the absolute (inertial-frame)
 velocity and the true pressure, advected by the velocity relative to the mesh
-(formulation (b), see vivsim.fluid.ns_convection). The far field therefore sees the
+(formulation (b), see vivsim.fluid.navier_stokes.convection). The far field therefore sees the
 constant free stream, the wall the body velocity V(t), and the force integrated over the
 wall is the inertial-frame force with no frame correction.
 
@@ -86,7 +86,7 @@ class NavierStokes(FluidModelBase):
             raise ValueError(f"cfl must be in (0, {CFL_LIMIT}], got {cfl}")
         if convection not in CONVECTION_SCHEMES:
             raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
-        #: threads of the step's kernels (vivsim.fluid.threads; None: the available cores)
+        #: threads of the step's kernels (navier_stokes.threads; None: the available cores)
         self.threads = usable_threads(threads)
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
         self.cfl_target, self.convection = float(cfl), convection

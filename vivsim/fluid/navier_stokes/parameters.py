@@ -92,7 +92,8 @@ def log_polar_smallest_cell(n_theta: int, n_r: int, r_outer: float) -> float:
 
 
 def smallest_cell(grid) -> float:
-    """The smallest cell side of a vivsim.fluid.grid.PolarGrid (radial or r dtheta)."""
+    """The smallest cell side of a PolarGrid (vivsim.fluid.navier_stokes.grid): radial or
+    r dtheta."""
     import numpy as np
 
     return float(np.minimum(grid.dr, grid.r_c * grid.dtheta).min())

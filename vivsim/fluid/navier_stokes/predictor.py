@@ -5,10 +5,10 @@ For each velocity component (interior unknowns only),
     rhs = u^n + dt (-(c1 H^n - c2 H^(n-1)) - grad p^(n-1/2)) + a L u^n + a L_b u_b^(n+1)
 
 with a = dt nu / 2, L the separable viscous operator (coefficients lo, mid, hi, eth as in
-vivsim.fluid.poisson) applied with the boundary values of t_n, and L_b u_b^(n+1) the part
-of L u* that involves the known boundary values of t_n+1. One fused loop per component
-instead of a dozen array temporaries; the rows run in parallel (prange), each row by the
-same code whatever the thread count.
+vivsim.fluid.navier_stokes.poisson) applied with the boundary values of t_n, and
+L_b u_b^(n+1) the part of L u* that involves the known boundary values of t_n+1. One fused
+loop per component instead of a dozen array temporaries; the rows run in parallel
+(prange), each row by the same code whatever the thread count.
 """
 
 from __future__ import annotations

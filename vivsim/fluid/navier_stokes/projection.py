@@ -2,8 +2,8 @@
 
 The divergence of the predicted velocity (the Poisson right-hand side), the correction
 u <- u - dt grad(phi) on the interior faces, and the pressure update p + phi. The discrete
-divergence and gradient are adjoint (vivsim.fluid.poisson.poisson_coefficients), so the
-projected field is divergence-free to round-off. Rows run in parallel (prange), each row
+divergence and gradient are adjoint (navier_stokes.poisson.poisson_coefficients), so
+the projected field is divergence-free to round-off. Rows run in parallel (prange), each row
 by the same code whatever the thread count.
 """
 

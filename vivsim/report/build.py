@@ -1,0 +1,146 @@
+"""`vivsim report`: every table and figure of the report, from the scenarios, cached.
+
+    build_report(target, quick, jobs, scheduler, scenarios, progress) -> target/REPORT.md
+
+Runs go to `target/runs/` through vivsim.batch.sweep.run_many (worker processes or Dask),
+which reuses a file whose scenario hash and solver version match: a second report with
+nothing changed reruns nothing. Tables are written as Markdown into REPORT.md and as CSV
+beside it, figures as PNG (300 dpi) with a vector PDF beside each (vivsim.post.style).
+`quick=True` runs coarse, short versions of the same scenarios (vivsim.report.mode);
+`models='wake'` (or VIVSIM_REPORT_MODEL=wake) swaps every scenario to the wake-oscillator
+model, for tests and for a look at the control part in seconds.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import time
+from pathlib import Path
+
+from vivsim._version import __version__
+from vivsim.common.errors import ScenarioError
+from vivsim.common.reference import load_reference
+from vivsim.output.provenance import solver_revision
+from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
+from vivsim.report.assemble import provenance, renumber, splice
+from vivsim.report.context import Context
+from vivsim.report.mode import resolve_mode
+from vivsim.report.runs import execute, plan_runs
+from vivsim.report.sections import SECTIONS, restrict
+
+#: the randomised robustness benchmark's draws (`make robustness` writes them; relative to
+#: the working directory, or `vivsim report --robustness FILE`)
+ROBUSTNESS = Path("results/robustness/draws.csv")
+
+def build_report(
+    target: Path,
+    quick: bool = False,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    scenarios: Path = Path("scenarios"),
+    progress=None,
+    models: str | None = None,
+    urs: list[float] | None = None,
+    sections: list[int] | None = None,
+    robustness: Path | None = None,
+) -> Path:
+    """Run (or reuse) every run the report needs and write target/REPORT.md; returns its path.
+
+    models: None (each scenario's own fluid model), 'wake' or 'navier-stokes' to swap every
+    scenario to one model; defaults to the VIVSIM_REPORT_MODEL environment variable.
+    urs: the sweep's reduced velocities (default 3..9 step 0.5, quick: whole numbers).
+    sections: regenerate only these (numbers of SECTIONS), with only the runs they read,
+    into the existing target/REPORT.md (vivsim.report.assemble); None: all of them.
+    robustness: the draws of the randomised benchmark (default ROBUSTNESS).
+    """
+    start = time.perf_counter()
+    target = Path(target)
+    numbers = sorted(set(sections)) if sections else list(range(1, len(SECTIONS) + 1))
+    old = _existing_report(target, sections)
+    target.mkdir(parents=True, exist_ok=True)
+    mode = resolve_mode(quick, models, urs)
+    plan = plan_runs(Path(scenarios), mode)  # all scenarios validated before anything runs
+    runs = execute(restrict(plan, numbers), target / "runs", jobs, scheduler, progress)
+    robustness = ROBUSTNESS if robustness is None else Path(robustness)
+    ctx = Context(target, plan, runs, mode, load_reference(), started=start,
+                  robustness=robustness)  # fmt: skip
+    now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
+    stamp = provenance(now, __version__, solver_revision())
+    new = {n: _section(n, ctx) + "\n\n" + stamp for n in numbers}
+    kept = []
+    if old is not None:
+        new, kept = splice(old, new)
+    text = _header(ctx, Path(scenarios), now, numbers if old is not None else None, kept)
+    text = renumber(text + "\n" + "\n".join(new.values()))
+    path = target / "REPORT.md"
+    tmp = path.with_name(f"REPORT.md.tmp{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)  # a reader never sees half a report
+    return path
+
+
+def _section(number: int, ctx: Context) -> str:
+    section = SECTIONS[number - 1]
+    return section.heading(number) + "\n\n" + section.write(ctx).rstrip("\n")
+
+
+def _existing_report(target: Path, sections: list[int] | None) -> str | None:
+    """The REPORT.md that `sections` update (None for a whole report)."""
+    if not sections:
+        return None
+    bad = [n for n in sections if not 1 <= n <= len(SECTIONS)]
+    if bad:
+        raise ScenarioError(f"--sections: {bad[0]} is not a section of the report: allowed "
+                            f"1-{len(SECTIONS)}")  # fmt: skip
+    path = Path(target) / "REPORT.md"
+    if not path.is_file():
+        raise ScenarioError(f"--sections: there is no {path} to update; run `vivsim report` "
+                            f"without --sections first")  # fmt: skip
+    return path.read_text(encoding="utf-8")
+
+
+def _header(ctx: Context, scenarios: Path, now: str, updated: list[int] | None = None,
+            kept: list[int] | None = None) -> str:
+    cite = " ".join(ctx.ref["paper"]["citation"].split())
+    lines = [
+        "# vivsim report: VIV of a spring-mounted cylinder and its active control\n",
+        f"Generated {now} by vivsim {__version__} from the scenarios in `{scenarios}`; it "
+        f"reproduces {cite}.\n",
+    ]
+    if updated is not None:
+        lines.append(
+            f"> **Partly regenerated** (`vivsim report --sections`): {_sections(updated)} "
+            f"generated now; {_sections(kept or [])} kept as they were. Each section's last "
+            "line gives the date and solver revision that produced it; `vivsim report` "
+            "without --sections regenerates all of them.\n"
+        )
+    if ctx.mode.label:
+        lines.append(
+            f"> **{ctx.mode.label}.** "
+            "Every number and figure below comes from these reduced runs, not from the "
+            "scenarios as written; they show that the pipeline works and the trends, not "
+            "converged values. Run `vivsim report` without `--quick` for the real report.\n"
+        )
+    failed = [r for r in ctx.runs.values() if not r.ok]
+    reused = sum(r.point.reused for r in ctx.runs.values())
+    lines.append(
+        f"{len(ctx.runs)} runs{' for the regenerated sections' if updated else ''} "
+        f"({reused} reused from `runs/`, {len(failed)} failed). Metric "
+        f"windows (vivsim.post.metrics): free-vibration y_max is the largest |y| after the "
+        f"amplitude has saturated (95 % of its final envelope), up to the controller's start; a "
+        f"controlled run's y_max is the largest |y| from {CONTROLLED_WINDOW_DELAY:g} s after "
+        f"the controller starts to the end; SSE, MSE, RMSE and MAE are of y against y_d = 0 "
+        f"over [controller start, end]. Lengths are in D = 1 m, times in D/U = 1 s.\n"
+    )
+    for r in failed:
+        lines.append(f"- run `{r.name}` failed: {r.point.error.splitlines()[0][:300]}")
+    return "\n".join(lines) + "\n"
+
+
+def _sections(numbers: list[int]) -> str:
+    """'section 2 was', 'sections 1, 3 were', 'no section was'."""
+    if not numbers:
+        return "no section was"
+    return (f"section {numbers[0]} was" if len(numbers) == 1 else
+            f"sections {', '.join(str(n) for n in numbers)} were")  # fmt: skip
