@@ -5,7 +5,8 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: run demo scenarios test lint bench compare robustness report report-quick clean
+.PHONY: run demo scenarios test lint bench bench-quick compare robustness validation-quick \
+	report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -29,20 +30,30 @@ scenarios:
 	cp scenarios/*.yaml vivsim/data/scenarios/ && cp scenarios/wake/*.yaml vivsim/data/scenarios/wake/
 
 lint: $(STAMP)
-	$(BIN)/ruff check vivsim tests benchmarks
+	$(BIN)/ruff check vivsim tests benchmarks validation
 
 # one pytest worker per core (pytest-xdist); the slowest tests are listed at the end
 test: $(STAMP) lint
 	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
 
+# every benchmark (hours): results/benchmarks/RESULTS.md, THREADS.md, FAIR.md, and the
+# headline figures appended to results/benchmarks/history.csv
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
+# every benchmark in --quick (seconds each, numbers meaningless), into results/quick/bench
+bench-quick: $(STAMP)
+	$(BIN)/python benchmarks/run_all.py --quick --out-dir results/quick/bench
+
 compare: $(STAMP)
-	$(BIN)/python benchmarks/compare_controllers.py --policy examples/ppo_policy.npz --draws 0 --jobs 2
+	$(BIN)/python validation/compare_controllers.py --policy examples/ppo_policy.npz --draws 0 --jobs 2
 
 robustness: $(STAMP)
-	$(BIN)/python benchmarks/robustness.py --out benchmarks/ROBUSTNESS.md
+	$(BIN)/python validation/robustness.py --out results/robustness/ROBUSTNESS.md
+
+# every script of benchmarks/ and validation/ in --quick (tests/benchmarks/test_scripts.py)
+validation-quick: $(STAMP)
+	$(BIN)/python -m pytest -q tests/benchmarks
 
 report: $(STAMP)
 	$(BIN)/vivsim report

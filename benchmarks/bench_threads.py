@@ -8,10 +8,11 @@ then `--warmup` steps (compilation and the start's transient; a developed wake i
 needed for the cost of a step), then `--repeats` blocks of `--steps` timed steps, the
 thread counts taking turns so that the host's slow spells (a shared virtual machine's
 speed drifts by tens of per cent) hit every count alike; the best and the median block
-are reported. Compile time is not in the step time (it is reported apart). Also checks
-that every thread count ends with the same fields as one thread, bit for bit. Prints
-Markdown. Timings mean something only on an otherwise idle machine; --quick (2 steps)
-only shows that the script runs.
+are reported (benchmarks/harness.py: interleaved rounds). Compile time is not in the step
+time (it is reported apart). Also checks that every thread count ends with the same
+fields as one thread, bit for bit. Prints Markdown. Timings mean something only on an
+otherwise idle machine; --quick (the tiny grid, 2 steps, 1 block) only shows that the
+script runs.
 
 --pair: two processes at once, each a model taking `--steps` x `--repeats` steps, first
 both on 1 thread, then both on all the cores (oversubscribed): what the waiting policy of
@@ -21,13 +22,11 @@ vivsim.fluid.threads costs when runs share a machine.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 
+import harness
 import numpy as np
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def thread_counts(cores: int) -> list[int]:
@@ -63,8 +62,6 @@ def time_block(model, steps: int) -> float:
 
 def pair(args) -> None:
     """Two child processes at once per thread count; prints each one's ms per step."""
-    import subprocess
-
     import numba
 
     from vivsim.common.cores import available_cores
@@ -78,9 +75,13 @@ def pair(args) -> None:
         cmd = [sys.executable, __file__, "--child", str(threads), "--steps",
                str(args.steps * args.repeats), "--warmup", str(args.warmup),
                "--n-theta", str(args.n_theta), "--n-r", str(args.n_r)]  # fmt: skip
-        runs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(2)]
-        times = [float(r.communicate()[0].split()[-1]) for r in runs]
+        runs = harness.run_children_at_once([cmd, cmd])
+        for r in runs:
+            if not r.ok:
+                raise SystemExit(r.failure())
+        times = [float(r.stdout.split()[-1]) for r in runs]
         print(f"| {threads} | {times[0]:.2f} | {times[1]:.2f} |")
+        harness.figure(f"pair_{threads}_threads_ms_per_step", max(times), "ms")
 
 
 def main(argv=None) -> None:
@@ -91,16 +92,17 @@ def main(argv=None) -> None:
     ap.add_argument("--warmup", type=int, default=20)
     ap.add_argument("--repeats", type=int, default=5,
                     help="timed blocks per thread count, the counts taking turns")
-    ap.add_argument("--quick", action="store_true", help="2 warm-up and 2 timed steps")
+    ap.add_argument("--quick", action="store_true",
+                    help="the tiny grid, 2 warm-up and 2 timed steps, 1 block")
     ap.add_argument("--pair", action="store_true", help="two runs at once (module docstring)")
     ap.add_argument("--child", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
-    sys.path.insert(0, ROOT)
     if args.child:  # one run of --pair: prints its ms per step
         print(time_block(warmed_model(args.child, args), args.steps))
         return
     if args.quick:
         args.steps, args.warmup, args.repeats = 2, 2, 1
+        args.n_theta, args.n_r = harness.QUICK_GRID["n_theta"], harness.QUICK_GRID["n_r"]
     if args.pair:
         return pair(args)
     import numba
@@ -111,12 +113,10 @@ def main(argv=None) -> None:
     t0 = time.perf_counter()
     models = [warmed_model(n, args) for n in thread_counts(cores)]  # the first compiles
     setup_s = time.perf_counter() - t0
-    blocks = [[] for _ in models]
-    for _ in range(args.repeats):  # taking turns: a slow spell of the host hits every count
-        for model, times in zip(models, blocks):
-            times.append(time_block(model, args.steps))
-    best = [min(t) for t in blocks]
-    median = [float(np.median(t)) for t in blocks]
+    # taking turns: a slow spell of the host hits every count
+    blocks = harness.interleaved({m.threads: (lambda m=m: time_block(m, args.steps))
+                                  for m in models}, args.repeats)
+    best, median = zip(*(harness.best_median(t) for t in blocks.values()))
     ref = models[0].state()
     print(f"grid {args.n_theta} x {args.n_r} = {models[0].mesh.cells} cells; {cores} cores "
           f"available to the process; set-up of the models incl. Numba compile/cache load "
@@ -131,6 +131,9 @@ def main(argv=None) -> None:
         same = all(np.array_equal(state[k], ref[k]) for k in ref)
         print(f"| {model.threads} | {b:.2f} | {m:.2f} | {best[0] / b:.2f}; {median[0] / m:.2f} | "
               f"{model.mesh.cells / b / 1e3:.1f} | {'bit-identical' if same else 'DIFFER'} |")
+        harness.figure(f"threads_{model.threads}_ms_per_step", b, "ms")
+    if len(models) > 1:
+        harness.figure(f"threads_speedup_{models[-1].threads}", best[0] / best[-1], "x")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """A memory roofline of the Navier-Stokes step (issue 13): how near the machine's limit?
 
-    python benchmarks/roofline.py [--n-theta 256 --n-r 176] [--steps 200]
+    python benchmarks/roofline.py [--n-theta 256 --n-r 176] [--steps 200] [--quick]
 
 1. The machine's bandwidth, one core: a STREAM triad a = b + s c (Numba, one thread),
    counted as STREAM does (24 bytes per element), best of 5 passes, at two sizes:
@@ -14,21 +14,19 @@
    and, for the solvers, their stored factors). A lower bound on the traffic, so the
    achieved bandwidth below is a lower bound too.
 3. The achieved fraction of each limit per kernel and for the whole step.
+
+--quick: the tiny grid, 10 steps, one pass of a 1 M-element "DRAM" triad (it is not).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
-import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import numpy as np  # noqa: E402
-from numba import njit  # noqa: E402
+import harness
+import numpy as np
+from numba import njit
 
 
 @njit(cache=True)
@@ -37,19 +35,14 @@ def triad(a, b, c, s):
         a[i] = b[i] + s * c[i]
 
 
-def stream_bandwidth(n: int, passes: int = 5) -> float:
-    """Best triad bandwidth (bytes/s) over `passes` repetitions (each >= 0.2 s)."""
+def stream_bandwidth(n: int, passes: int = 5, elements: float = 2e7) -> float:
+    """Best triad bandwidth (bytes/s) over `passes` blocks of ~`elements` elements (each
+    >= 0.2 s at the default)."""
     b, c = np.random.default_rng(0).random(n), np.random.default_rng(1).random(n)
     a = np.empty(n)
-    triad(a, b, c, 3.0)
-    reps = max(1, int(2e7 // n))
-    best = 0.0
-    for _ in range(passes):
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            triad(a, b, c, 3.0)
-        best = max(best, 24.0 * n * reps / (time.perf_counter() - t0))
-    return best
+    reps = max(1, int(elements // n))
+    best = harness.best_of(lambda: triad(a, b, c, 3.0), reps, passes)
+    return 24.0 * n / best
 
 
 def _nbytes(*values) -> int:
@@ -112,11 +105,12 @@ def _bytes_moved(name: str, args) -> int:
     return table[name]
 
 
-def profile(n_theta: int, n_r: int, steps: int, threads: int = 1) -> tuple[dict, dict, float, int]:
+def profile(n_theta: int, n_r: int, steps: int, threads: int = 1, passes: int = 5,
+            warmup: int = 50) -> tuple[dict, dict, float, int]:
     """(ms per step per kernel, bytes per step per kernel, ms per whole step, cells).
 
     The whole step is timed over `steps` steps of a developing flow (from rest + 50 steps);
-    each kernel apart, on the arguments of the last of them, best of 5 blocks."""
+    each kernel apart, on the arguments of the last of them, best of `passes` blocks."""
     import numba
 
     import vivsim.fluid.navier_stokes.model as ns
@@ -125,11 +119,11 @@ def profile(n_theta: int, n_r: int, steps: int, threads: int = 1) -> tuple[dict,
     model = ns.NavierStokes(150, n_theta=n_theta, n_r=n_r, threads=threads)
     dt = model.stable_dt()
     model.set_time_step(dt)
-    for n in range(50):  # compile, and past the impulsive start
+    for n in range(warmup):  # compile, and past the impulsive start
         model.advance(n * dt, dt, BodyMotion())
     t0 = time.perf_counter()
     for n in range(steps):
-        model.advance((50 + n) * dt, dt, BodyMotion())
+        model.advance((warmup + n) * dt, dt, BodyMotion())
     total = (time.perf_counter() - t0) / steps
     captured = []
     step = ns.projection_step
@@ -142,22 +136,12 @@ def profile(n_theta: int, n_r: int, steps: int, threads: int = 1) -> tuple[dict,
     numba.set_num_threads(model.threads)
     try:
         calls = _kernel_calls(captured[0])
-        ms = {k: _best_ms(call, max(20, steps // 4)) for k, call in calls.items()}
+        n = max(min(20, steps), steps // 4)
+        ms = {k: 1e3 * harness.best_of(call, n, passes) for k, call in calls.items()}
     finally:
         numba.set_num_threads(before)
     moved = {k: _bytes_moved(k, captured[0]) for k in ms}
     return ms, moved, 1e3 * total, model.mesh.cells
-
-
-def _best_ms(call, n: int) -> float:
-    call()
-    best = math.inf
-    for _ in range(5):
-        t0 = time.perf_counter()
-        for _ in range(n):
-            call()
-        best = min(best, (time.perf_counter() - t0) / n)
-    return 1e3 * best
 
 
 def main(argv=None) -> None:
@@ -166,11 +150,17 @@ def main(argv=None) -> None:
     ap.add_argument("--n-r", type=int, default=176)
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--threads", type=int, default=1, help="the step's threads (the triad: 1)")
+    ap.add_argument("--quick", action="store_true", help="tiny grid, 10 steps, 1 pass")
     a = ap.parse_args(argv)
-    ms, moved, total_ms, cells = profile(a.n_theta, a.n_r, a.steps, a.threads)
-    dram = stream_bandwidth(50_000_000)
-    cache = stream_bandwidth(cells)
-    print(f"STREAM triad, one core: DRAM {dram / 1e9:.1f} GB/s (3 x 400 MB); in-cache "
+    passes, dram_n, warmup = 5, 50_000_000, 50
+    if a.quick:
+        a.n_theta, a.n_r = harness.QUICK_GRID["n_theta"], harness.QUICK_GRID["n_r"]
+        a.steps, passes, dram_n, warmup = 10, 1, 1_000_000, 5
+    ms, moved, total_ms, cells = profile(a.n_theta, a.n_r, a.steps, a.threads, passes, warmup)
+    dram = stream_bandwidth(dram_n, passes, 2e7 if not a.quick else 2e6)
+    cache = stream_bandwidth(cells, passes, 2e7 if not a.quick else 2e6)
+    print(f"STREAM triad, one core: DRAM {dram / 1e9:.1f} GB/s (3 x {8 * dram_n / 1e6:.0f} MB"
+          f"{', --quick: not beyond the caches' if a.quick else ''}); in-cache "
           f"{cache / 1e9:.1f} GB/s (3 x {8 * cells / 1e6:.2f} MB, the grid's array size)\n")
     print(f"grid {a.n_theta} x {a.n_r} = {cells} cells; {total_ms:.2f} ms per step "
           f"({a.steps} steps, {a.threads} thread{'s' if a.threads > 1 else ''})\n")
@@ -190,6 +180,10 @@ def main(argv=None) -> None:
     whole = sum(moved.values()) / (total_ms / 1e3)
     print(f"| **whole step** | {total_ms:.3f} | 100 % | {sum(moved.values()) / cells:.0f} | "
           f"{whole / 1e9:.2f} | {100 * whole / dram:.0f} % | {100 * whole / cache:.0f} % |")
+    harness.figure("triad_dram", dram / 1e9, "GB/s")
+    harness.figure("triad_in_cache", cache / 1e9, "GB/s")
+    harness.figure("roofline_step_ms", total_ms, "ms")
+    harness.figure("roofline_step_of_dram", 100 * whole / dram, "%")
     working = model_bytes(a.n_theta, a.n_r)
     caches = cache_sizes()
     l2, l3 = caches.get(2, 0), caches.get(3, 0)
@@ -242,6 +236,7 @@ def cache_sizes() -> dict[int, int]:
         scale = {"K": 1024, "M": 1024**2}.get(size[-1], 1)
         out[level] = int(size.rstrip("KM")) * scale
     return out
+
 
 if __name__ == "__main__":
     main()

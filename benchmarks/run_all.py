@@ -1,16 +1,27 @@
-"""`make bench`: every benchmark, results written to benchmarks/RESULTS.md.
+"""`make bench`: every benchmark, results written to results/benchmarks/RESULTS.md.
 
-    python benchmarks/run_all.py [--quick] [--skip-sweep]
+    python benchmarks/run_all.py [--quick] [--skip-sweep] [--only SECTION,...]
+        [--out-dir results/benchmarks] [--history results/benchmarks/history.csv]
 
-Sections: the machine; the Navier-Stokes solver (bench_navier_stokes.py bench: cells,
-dt, cell-updates/s, wall s per simulated s, cold-cache compile, warm start-up, peak
-memory); the step's roofline (roofline.py); cost growth over 11k-406k cells and the peak
-memory of a run (cost_growth.py); ms per step on 1, 2, ... threads and two runs sharing the
-machine (bench_threads.py); vivsim against OpenFOAM in developed flow on the same cores
-(openfoam/fair.py; skipped where OpenFOAM is not installed);
-the wake-oscillator model; the coupled runs (one 200 s free-vibration run on the default
-grid and the Ur 3..9 sweep with --jobs 2, from bench_coupled.py).
-Setup, warm-up (compilation) and run time are reported separately.
+Sections (--only takes their names): the machine; navier-stokes, the solver
+(bench_navier_stokes.py bench: cells, dt, cell-updates/s, wall s per simulated s,
+cold-cache compile, warm start-up, peak memory); roofline, the step's (roofline.py);
+cost-growth over 11k-406k cells and the peak memory of a run (cost_growth.py); threads,
+ms per step on 1, 2, ... threads and two runs sharing the machine (bench_threads.py, also
+written to THREADS.md); fair, vivsim against OpenFOAM in developed flow on the same cores
+(openfoam_fair.py, also written to FAIR.md; skipped where OpenFOAM is not installed);
+from-rest, the first milestone's side-by-side (validation/openfoam/compare.py); wake, the
+wake-oscillator model (bench_wake.py); coupled, one 200 s free-vibration run on the
+default grid and the Ur 3..9 sweep with --jobs 2 (bench_coupled.py).
+Setup, warm-up (compilation) and run time are reported separately. Each benchmark runs in
+a child process of its own.
+
+The headline figures of every benchmark (benchmarks/harness.py `figure`) are appended to
+the history file, one row per figure: date, commit, host_cpu, figure, value, unit.
+
+--quick passes --quick to every benchmark (seconds each, numbers meaningless) and writes
+RESULTS.md, THREADS.md, FAIR.md and history.csv into --out-dir or a temporary directory,
+never into results/.
 """
 
 from __future__ import annotations
@@ -18,136 +29,145 @@ from __future__ import annotations
 import argparse
 import datetime
 import os
-import platform
-import subprocess
 import sys
-import time
+import tempfile
 from pathlib import Path
 
+import harness
+
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parent
+NS_RESULTS = harness.RESULTS / "validation" / "NS_RESULTS.md"
+SECTIONS = ("navier-stokes", "roofline", "cost-growth", "threads", "fair", "from-rest", "wake",
+            "coupled")
 
 
-def machine() -> str:
-    import numba
-    import numpy
-    import scipy
+class Runner:
+    """Runs the benchmarks as children, collecting the figures each records."""
 
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (
-        f"- date: {datetime.datetime.now().isoformat(timespec='seconds')}\n"
-        f"- CPU: {cpu}, {os.cpu_count()} cores; Python {platform.python_version()}, "
-        f"numpy {numpy.__version__}, scipy {scipy.__version__}, numba {numba.__version__}\n"
-    )
+    def __init__(self, figures_file: Path):
+        self.figures_file = figures_file
 
-
-def run(cmd: list[str], timeout: float) -> str:
-    """The command's output (for RESULTS.md); says on stderr when it starts and ends."""
-    env = dict(os.environ, PYTHONUNBUFFERED="1")
-    name = " ".join(Path(c).name if i < 2 else c for i, c in enumerate(cmd[1:], 1))
-    start = time.perf_counter()
-    print(f"[{time.strftime('%H:%M:%S')}] {name} ...", file=sys.stderr, flush=True)
-    try:
-        res = subprocess.run(
-            cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout, env=env
-        )
-    except subprocess.TimeoutExpired:
-        return f"(timed out after {timeout:.0f} s: {' '.join(cmd)})\n"
-    out = res.stdout.strip()
-    if res.returncode != 0:
-        out += f"\n(exit {res.returncode}) {res.stderr.strip()[-2000:]}"
-    print(f"[{time.strftime('%H:%M:%S')}] {name}: done in {time.perf_counter() - start:.0f} s "
-          f"(exit {res.returncode})", file=sys.stderr, flush=True)
-    return out + "\n"
+    def __call__(self, cmd: list[str], timeout: float) -> str:
+        """The command's output (for RESULTS.md); says on stderr when it starts and ends."""
+        env = harness.child_env(**{harness.FIGURES_ENV: str(self.figures_file)})
+        res = harness.run_child(cmd, timeout, env=env, log=True)
+        if res.timed_out:
+            return f"(timed out after {timeout:.0f} s: {' '.join(cmd)})\n"
+        out = res.stdout.strip()
+        if res.returncode != 0:
+            out += f"\n(exit {res.returncode}) {res.stderr.strip()[-2000:]}"
+        return out + "\n"
 
 
 def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--quick", action="store_true", help="short runs only")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     ap.add_argument("--skip-sweep", action="store_true", help="no 13-point sweep")
+    ap.add_argument("--only", default=",".join(SECTIONS),
+                    help=f"comma-separated sections, of {', '.join(SECTIONS)} (default all)")
+    ap.add_argument("--out-dir", type=Path, default=None,
+                    help="RESULTS.md, THREADS.md, FAIR.md (default results/benchmarks)")
+    ap.add_argument("--history", type=Path, default=None,
+                    help="the figures' history CSV (default OUT_DIR/history.csv)")
     args = ap.parse_args(argv)
+    only = [s.strip() for s in args.only.split(",") if s.strip()]
+    unknown = sorted(set(only) - set(SECTIONS))
+    if unknown:
+        ap.error(f"--only: unknown section(s) {', '.join(unknown)}; of {', '.join(SECTIONS)}")
+    q = args.quick
+    if q and args.history and harness._under_results(args.history):
+        ap.error(f"--quick appends nothing under {harness.RESULTS}: --history {args.history}")
+    out_dir = harness.output_dir(args.out_dir, harness.RESULTS / "benchmarks", q, "bench")
+    history = args.history or out_dir / "history.csv"
+    date = datetime.datetime.now().isoformat(timespec="seconds")
     py = sys.executable
-    parts = [
-        "# vivsim benchmarks\n",
-        "Produced by `make bench` (`python benchmarks/run_all.py`).\n",
-        "## Machine\n",
-        machine(),
-    ]
-    ns = [py, "benchmarks/bench_navier_stokes.py", "bench"]
-    parts += [
-        "\n## Navier-Stokes solver, default grid (one core)\n",
-        f"`{' '.join(ns[1:])}`\n\n```\n",
-        run(ns, 1800),
-        "```\n",
-    ]
-    roof = [py, "benchmarks/roofline.py"] + (["--steps", "50"] if args.quick else [])
-    parts += [
-        "\n## Roofline of the step (one core)\n",
-        f"`{' '.join(roof[1:])}`\n\n",
-        run(roof, 1800),
-    ]
-    growth = [py, "benchmarks/cost_growth.py"] + (["--quick"] if args.quick else [])
-    parts += [
-        "\n## Cost growth with the grid, and peak memory\n",
-        f"`{' '.join(growth[1:])}`\n\n",
-        run(growth, 3600),
-    ]
-    threads = [py, "benchmarks/bench_threads.py"] + (["--quick"] if args.quick else [])
-    one_run, two_runs = run(threads, 1800), run(threads + ["--pair"], 1800)
-    pair_text = "\nTwo runs sharing the machine (the waiting policy's cost, `--pair`):\n\n"
-    parts += [
-        "\n## Threads in one run (`fluid.threads`, `--threads`), default grid\n",
-        f"`{' '.join(threads[1:])}`\n\n", one_run, pair_text, two_runs,
-    ]
-    _write(HERE / "THREADS.md", "# Threads in one run (`fluid.threads`, `--threads`), default "
-           f"grid\n\nFrom `make bench` on {time.strftime('%Y-%m-%d %H:%M')} "
-           f"(`{' '.join(threads[1:])}` and `--pair`)\n\n" + one_run + pair_text + two_runs)
-    fair = [py, "benchmarks/openfoam/fair.py"] + (["--of-ends", "0.5,1", "--vivsim-ends",
-                                                   "2,4", "--repeats", "1"] if args.quick else [])
-    parts += [
-        "\n## Side by side with OpenFOAM, developed flow, same cores (the fair way)\n",
-        f"`{' '.join(fair[1:])}` (also written to `benchmarks/openfoam/FAIR.md`)\n\n",
-        run(fair, 3600),
-    ]
-    of = [py, "benchmarks/openfoam/compare.py", "--end", "2" if args.quick else "5"]
-    parts += [
-        "\n## Side by side with OpenFOAM from rest (same flow, one core each; the first "
-        "milestone's measurement, kept for comparison)\n",
-        f"`{' '.join(of[1:])}`\n\n```\n",
-        run(of, 3600),
-        "```\n",
-    ]
-    parts += [
-        "\n## Wake oscillator and the structure/controller loop\n",
-        run([py, "benchmarks/bench_wake.py"], 600),
-    ]
-    coupled = [py, "benchmarks/bench_coupled.py"]
-    if args.quick:
-        coupled.append("--quick")
-    if args.skip_sweep or args.quick:
-        coupled.append("--skip-sweep")
-    parts += ["\n## Coupled fluid-structure runs\n", run(coupled, 6 * 3600)]
-    extra = HERE / "NS_RESULTS.md"
-    if extra.exists():
-        parts += ["\n---\n\n", extra.read_text()]
+    quick = ["--quick"] if q else []
+    timeout = 300 if q else None
+    with tempfile.TemporaryDirectory() as tmp:
+        run = Runner(Path(tmp) / "figures.jsonl")
+        parts = [
+            "# vivsim benchmarks\n",
+            "Produced by `make bench` (`python benchmarks/run_all.py"
+            + (" --quick" if q else "") + "`).\n",
+            "## Machine\n",
+            harness.host_markdown(date),
+        ]
+        if "navier-stokes" in only:
+            ns = [py, "benchmarks/bench_navier_stokes.py", "bench", *quick]
+            parts += [
+                "\n## Navier-Stokes solver, default grid (one core)\n",
+                f"`{' '.join(ns[1:])}`\n\n```\n",
+                run(ns, timeout or 1800),
+                "```\n",
+            ]
+        if "roofline" in only:
+            roof = [py, "benchmarks/roofline.py", *quick]
+            parts += [
+                "\n## Roofline of the step (one core)\n",
+                f"`{' '.join(roof[1:])}`\n\n",
+                run(roof, timeout or 1800),
+            ]
+        if "cost-growth" in only:
+            growth = [py, "benchmarks/cost_growth.py", *quick]
+            parts += [
+                "\n## Cost growth with the grid, and peak memory\n",
+                f"`{' '.join(growth[1:])}`\n\n",
+                run(growth, timeout or 3600),
+            ]
+        if "threads" in only:
+            threads = [py, "benchmarks/bench_threads.py", *quick]
+            one_run = run(threads, timeout or 1800)
+            two_runs = run(threads + ["--pair"], timeout or 1800)
+            pair_text = "\nTwo runs sharing the machine (the waiting policy's cost, `--pair`):\n\n"
+            title = "Threads in one run (`fluid.threads`, `--threads`), default grid"
+            parts += [f"\n## {title}\n", f"`{' '.join(threads[1:])}`\n\n", one_run, pair_text,
+                      two_runs]  # fmt: skip
+            harness.write_atomic(out_dir / "THREADS.md", (
+                f"# {title}\n\nFrom `make bench` on {date[:16].replace('T', ' ')} "
+                f"(`{' '.join(threads[1:])}` and `--pair`)\n\n" + one_run + pair_text + two_runs))
+        if "fair" in only:
+            fair = [py, "benchmarks/openfoam_fair.py", *quick, "--out", str(out_dir / "FAIR.md")]
+            parts += [
+                "\n## Side by side with OpenFOAM, developed flow, same cores (the fair way)\n",
+                f"`{' '.join(fair[1:-2])}` (also written to `{harness.shown(fair[-1])}`)\n\n",
+                run(fair, timeout or 3600),
+            ]
+        if "from-rest" in only:
+            of = [py, "validation/openfoam/compare.py", *(quick or ["--end", "5"])]
+            parts += [
+                "\n## Side by side with OpenFOAM from rest (same flow, one core each; the first "
+                "milestone's measurement, kept for comparison)\n",
+                f"`{' '.join(of[1:])}`\n\n```\n",
+                run(of, timeout or 3600),
+                "```\n",
+            ]
+        if "wake" in only:
+            parts += [
+                "\n## Wake oscillator and the structure/controller loop\n",
+                run([py, "benchmarks/bench_wake.py", *quick], timeout or 600),
+            ]
+        if "coupled" in only:
+            coupled = [py, "benchmarks/bench_coupled.py", *quick]
+            if args.skip_sweep:
+                coupled.append("--skip-sweep")
+            if q:
+                coupled += ["--out", str(out_dir / "bench")]
+            parts += ["\n## Coupled fluid-structure runs\n", run(coupled, timeout or 6 * 3600)]
+        figures = harness.read_figures(run.figures_file)
+    rows = harness.append_history(history, figures, date=date)
+    parts += ["\n## Headline figures\n",
+              f"Appended to `{harness.shown(history)}` ({rows} rows; commit "
+              f"{harness.git_commit()}).\n\n| figure | value | unit |\n| --- | --- | --- |\n",
+              *(f"| {f['figure']} | {f['value']:.4g} | {f['unit']} |\n" for f in figures)]
+    if NS_RESULTS.exists() and not q:
+        parts += ["\n---\n\n", NS_RESULTS.read_text()]
     text = "".join(parts)
-    _write(HERE / "RESULTS.md", text)
+    harness.write_atomic(out_dir / "RESULTS.md", text)
     print(text)
-
-
-def _write(path: Path, text: str) -> None:
-    """path <- text, atomically (a temporary name, then renamed)."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    print(f"wrote {harness.shown(out_dir / 'RESULTS.md')}; {rows} figures appended to "
+          f"{harness.shown(history)}", file=sys.stderr)
 
 
 if __name__ == "__main__":
+    os.chdir(harness.ROOT)
     main()

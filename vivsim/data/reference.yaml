@@ -48,8 +48,8 @@ openfoam:
   re150: {cd_mean: 1.336, cl_amplitude: 0.532, strouhal: 0.1843, wall_s_per_sim_s: 11.6}
   # same README: about 2.1 microseconds per cell and time step on one core; 43,800 cells
   cost: {us_per_cell_step: 2.1, cells: 43800}
-  # benchmarks/openfoam/oneDofRe150 (the reference mesh, a `line` constraint: y only),
-  # m* = 2.56, Ur 5, zeta 0, t = 10..150; benchmarks/openfoam/one_dof.py (max |y| after the
+  # validation/openfoam/oneDofRe150 (the reference mesh, a `line` constraint: y only),
+  # m* = 2.56, Ur 5, zeta 0, t = 10..150; validation/openfoam/one_dof.py (max |y| after the
   # saturation test of vivsim.analysis; f_y/f_n the FFT peak). Measured 2026-12-14.
   one_dof_re150: {ur: 5.0, mass_ratio: 2.56, y_max: 0.5629, f_ratio: 0.9697}
 sweep:
@@ -62,7 +62,7 @@ sweep:
     # 0.5234, 0.451, 0.371; 0.5286, 0.4894, 0.435, 0.381 at Ur 4-7, as tabulated in the
     # cuIBM validation scripts (Niemeyer group, validate_viv.py, labelled 'maximum
     # amplitude'), checked 2026-12-17; secondhand, the papers were not readable here. Their
-    # mass-ratio, Ur and amplitude definitions could not be read either (benchmarks/ONE_DOF.md)
+    # mass-ratio, Ur and amplitude definitions could not be read either (results/validation/ONE_DOF.md)
     ur: [4.0, 5.0, 6.0, 7.0]
     y_max_low: [0.5286, 0.4894, 0.435, 0.371]
     y_max_high: [0.5616, 0.5234, 0.451, 0.381]

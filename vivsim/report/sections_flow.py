@@ -235,14 +235,14 @@ CODES_AGREE = 0.05
 
 
 def _openfoam_one_dof(ctx: Context, rows: list[dict]) -> str:
-    """The OpenFOAM cross-check of the 1-DOF Ur 5 case (benchmarks/openfoam/ONE_DOF.md)."""
+    """The OpenFOAM cross-check of the 1-DOF Ur 5 case (results/validation/ONE_DOF.md)."""
     of = ctx.ref["openfoam"].get("one_dof_re150")
     one = next((r for r in rows if abs(r["ur"] - of["ur"]) < 1e-9), None) if of else None
     if one is None or not math.isfinite(one["y_max_over_D"]):
         return ""
     vivsim, lit = one["y_max_over_D"], ctx.ref["sweep"]["one_dof_m2"]
     text = (f" OpenFOAM on the same 1-DOF cylinder at Ur {of['ur']:g} "
-            f"(benchmarks/openfoam/ONE_DOF.md) gives y_max/D {of['y_max']:g}: vivsim's value is "
+            f"(results/validation/ONE_DOF.md) gives y_max/D {of['y_max']:g}: vivsim's value is "
             f"{pct(percent_difference(vivsim, of['y_max']))} from it.")
     if of["ur"] not in lit["ur"]:
         return text

@@ -990,7 +990,7 @@ provenance:
   vivsim_version: 0.1.0
   solver_revision: bc63974f6f1aa606
   created: '2026-12-17T20:56:05+00:00'
-  command: .venv/bin/vivsim calibrate --base benchmarks/calibration/validation-2dof.yaml
+  command: .venv/bin/vivsim calibrate --base validation/calibration/validation-2dof.yaml
     --ur 3:9:0.5 --refine 0.1 --holdout 3.25:8.75:0.5,3.1875,3.3125,3.4375,3.6875,5.125,6.625,7.8125,7.9375,8.1875,3.22,3.29,3.36,3.47,7.79,7.82,7.85
     --runs results/runs --reuse-any-revision --out results/calibration/paper-re150.yaml
     --force --jobs 2

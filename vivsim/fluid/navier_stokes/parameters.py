@@ -12,7 +12,7 @@ from pydantic import Field, model_validator
 
 from vivsim.common.parameters import Strict
 
-#: validated default grid (benchmarks/NS_RESULTS.md): log-polar cells, aspect ratio ~1
+#: validated default grid (results/validation/NS_RESULTS.md): log-polar cells, aspect ratio ~1
 DEFAULT_GRID = dict(n_theta=256, n_r=176, r_outer=40.0)
 #: coarsest grid the solver's kernels run on at all (QUICK stencils, FFT); not accurate
 MIN_GRID = dict(n_theta=16, n_r=8, r_outer=1.0)

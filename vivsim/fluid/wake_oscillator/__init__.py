@@ -23,6 +23,10 @@ def time_step(p: WakeOscillatorParameters, flow: Flow) -> float:
     return resolution_time_step(p.strouhal)
 
 
+#: what the report's quick mode runs: 100 steps a shedding period instead of 250
+COARSE = {"fluid.dt": 0.05}
+
+
 def cost(p: WakeOscillatorParameters) -> Cost:
     return Cost(source=f"fluid.wake.strouhal: {p.strouhal:g}")
 
@@ -35,4 +39,5 @@ ENTRY = FluidEntry(
     build=build,
     time_step=time_step,
     cost=cost,
+    coarse=COARSE,
 )

@@ -1,7 +1,7 @@
 """Randomised robustness benchmark of the controllers (issue 10), on the process pool.
 
-    python benchmarks/robustness.py [--draws 24] [--jobs 2] [--model navier-stokes]
-                                    [--out benchmarks/ROBUSTNESS.md]
+    python validation/robustness.py [--draws 24] [--jobs 2] [--model navier-stokes]
+                                    [--out results/robustness/ROBUSTNESS.md] [--quick]
 
 Each draw, from a fixed-seed distribution (`draw`): Re in [100, 200], Ur in [4, 7] (the
 paper's cylinder, m = 1.571 kg, 2-DOF), stiffness fraction in [-0.4, 0.4], actuator fraction
@@ -10,16 +10,21 @@ rad/s, controller on at t_on in [70, 90] s and the uncertainty at t_on - 5 ... t
 One free run from rest to t_on per draw; SMC, simple and composite learning (robust variant,
 the paper's gains) are forked from its state (`Simulation.fork`) and run for 50 s more.
 Metrics: the free y_max over its saturated window before the controller or the
-uncertainty acts, whichever is first (vivsim.analysis; the free run carries the uncertainty
+uncertainty acts, whichever is first (vivsim.post.metrics; the free run carries the uncertainty
 when it starts before t_on, as each controlled run's history does); the
-controlled y_max and RMS of y over [t_on + 20 s, end] (the steady controlled window); the
+controlled y_max and RMS of y over [t_on + SETTLE s, end] (the steady controlled window); the
 suppression 100 (1 - y_max,controlled / y_max,free); the peak |u| over the controlled run.
 
 Fixed cases from the paper's free run at t = 100 s: nominal, sensor noise of 1 and 5 % of
 the free y_max, saturation at 2x and 1x the free run's peak lift, for SMC and composite.
 
-Writes ROBUSTNESS.md, robustness_draws.csv and robustness.png beside it (the report's
-section 9 summarises the CSV). Prints a line per finished task.
+Writes ROBUSTNESS.md and, beside it, draws.csv and robustness.png (default
+results/robustness/; the report's section 9 summarises results/robustness/draws.csv).
+Prints a line per finished task. --jobs 1 runs in this process.
+
+--quick: one draw and two fixed cases on the tiny grid, every time scaled down (the
+controller on at 2 s, 2 s of control, the window from t_on + 1 s), in this process; the
+three files into --out's folder or a temporary directory.
 """
 
 from __future__ import annotations
@@ -36,9 +41,31 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+import harness  # noqa: E402
+
 CONTROLLERS = ("smc", "nn-simple", "nn-composite")
 CONTROLLED_TIME = 50.0
+#: the controlled window starts this long after the switch-on
+SETTLE = 20.0
+#: the fixed cases' free run ends (and their controller starts) here
+FIXED_START = 100.0
 SEED = 2026
+#: the fluid grid (None: the scenario's; --quick: harness.QUICK_GRID)
+GRID = None
+
+
+def quick_mode() -> None:
+    """Every time scaled down and the tiny grid, for --quick (compare_controllers too)."""
+    global CONTROLLED_TIME, SETTLE, FIXED_START, GRID
+    CONTROLLED_TIME, SETTLE, FIXED_START, GRID = 2.0, 1.0, 2.0, dict(harness.QUICK_GRID)
+
+
+def quick_draw(d: dict) -> dict:
+    """A draw's times moved for --quick: the controller at 2 s, the uncertainty a tenth of
+    its offset from it."""
+    return {**d, "t_on": 2.0, "t_uncertainty": 2.0 + 0.1 * (d["t_uncertainty"] - d["t_on"])}
 
 
 def draw(rng: np.random.Generator) -> dict:
@@ -60,26 +87,36 @@ def draw(rng: np.random.Generator) -> dict:
 _THREADS = None
 
 
-def _set_threads(threads: int) -> None:
+def _set_threads(threads: int, quick: bool = False) -> None:
+    """A worker's set-up (the pool's initializer): its runs' threads, and --quick's times."""
     global _THREADS
     _THREADS = threads
+    if quick:
+        quick_mode()
+
+
+def _fluid_keys(model: str) -> dict:
+    keys = {"fluid.model": model, "fluid.threads": _THREADS}
+    if GRID and model == "navier-stokes":
+        keys["fluid.grid"] = GRID
+    return keys
 
 
 def _base(model: str, d: dict):
     from vivsim.scenario import load, with_overrides
 
     return with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
-        "name": "robustness-free", "fluid.model": model, "flow.reynolds": d["reynolds"],
+        "name": "robustness-free", "flow.reynolds": d["reynolds"],
         "structure": {"dof": ["x", "y"], "mass": 1.571, "reduced_velocity": d["ur"]},
         "time.end": d["t_on"] + CONTROLLED_TIME, "output.fields_every": 0.0,
-        "output.checkpoint_every": 0.0, "fluid.threads": _THREADS})  # fmt: skip
+        "output.checkpoint_every": 0.0, **_fluid_keys(model)})  # fmt: skip
 
 
 def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
     sim = free_sim.fork(loaded)
     sim.run()
     ts = sim.timeseries()
-    w = ts["t"] >= t_on + 20.0 - 1e-9
+    w = ts["t"] >= t_on + SETTLE - 1e-9
     y_max = float(np.max(np.abs(ts["y"][w])))
     return {
         "y_max": y_max,
@@ -113,18 +150,20 @@ def run_draw(model: str, index: int, d: dict) -> dict:
 
 
 def run_fixed(model: str, cases: list[str]) -> list[dict]:
-    """The paper's free run to 100 s, then each fixed case for SMC and composite."""
+    """The paper's free run to FIXED_START (100 s), then each fixed case for SMC and
+    composite."""
     from vivsim.post.metrics import free_vibration_metrics
     from vivsim.scenario import load, with_overrides
     from vivsim.simulation.loop import Simulation
 
+    t0 = FIXED_START
     base = with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
-        "fluid.model": model, "output.fields_every": 0.0, "output.checkpoint_every": 0.0,
-        "fluid.threads": _THREADS})
+        "output.fields_every": 0.0, "output.checkpoint_every": 0.0, **_fluid_keys(model),
+        **({"time.end": t0 + CONTROLLED_TIME} if GRID else {})})  # --quick: shorter
     free = Simulation(base)
-    free.run(end=100.0)
+    free.run(end=t0)
     ts = free.timeseries()
-    ref = free_vibration_metrics(ts, free.derived.natural_frequency, 100.0)
+    ref = free_vibration_metrics(ts, free.derived.natural_frequency, t0)
     lift_peak = float(np.max(np.abs(ts["fy"][ts["t"] >= ref["saturation_time"]])))
     changes = {"nominal": {}, "noise 1 %": {"sensor_noise": 0.01 * ref["y_max"]},
                "noise 5 %": {"sensor_noise": 0.05 * ref["y_max"]},
@@ -134,9 +173,9 @@ def run_fixed(model: str, cases: list[str]) -> list[dict]:
     for case in cases:
         row = {"case": case, "y_free": ref["y_max"], "lift_peak": lift_peak}
         for kind in ("smc", "nn-composite"):
-            c = {"kind": kind, "start": 100.0, **changes[case]}
+            c = {"kind": kind, "start": t0, **changes[case]}
             loaded = with_overrides(base, name=f"fixed-{kind}", controller=c)
-            for key, v in _controlled(free, loaded, 100.0, ref["y_max"]).items():
+            for key, v in _controlled(free, loaded, t0, ref["y_max"]).items():
                 row[f"{kind}_{key}"] = v
         rows.append(row)
     return rows
@@ -144,36 +183,81 @@ def run_fixed(model: str, cases: list[str]) -> list[dict]:
 
 FIXED_CASES = ("nominal", "noise 1 %", "noise 5 %", "saturation 2x peak lift",
                "saturation 1x peak lift")  # fmt: skip
+QUICK_FIXED_CASES = ("nominal", "saturation 1x peak lift")
+
+
+class _InProcess:
+    """A stand-in for the pool with --jobs 1: each task runs when it is submitted."""
+
+    def __init__(self, threads: int, quick: bool):
+        _set_threads(threads, quick)
+
+    def submit(self, func, *args):
+        from concurrent.futures import Future
+
+        fut = Future()
+        try:
+            fut.set_result(func(*args))
+        except Exception as exc:  # noqa: BLE001 - handed over like the pool's
+            fut.set_exception(exc)
+        return fut
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+def pool(jobs: int, threads: int, quick: bool = False):
+    """Worker processes (spawned; each sets its fluid.threads) or, for one job, this one."""
+    if jobs <= 1:
+        return _InProcess(threads, quick)
+    return ProcessPoolExecutor(max_workers=jobs, mp_context=get_context("spawn"),
+                               initializer=_set_threads, initargs=(threads, quick))  # fmt: skip
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--draws", type=int, default=24)
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--draws", type=int, default=None, help="default 24 (--quick 1)")
+    ap.add_argument("--jobs", type=int, default=None,
+                    help="worker processes (default the cores, --quick 1: this process)")
     ap.add_argument("--model", default="navier-stokes",
                     choices=["navier-stokes", "wake-oscillator"])
-    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks/ROBUSTNESS.md")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="ROBUSTNESS.md (default results/robustness/ROBUSTNESS.md); "
+                         "draws.csv and robustness.png beside it")
     ap.add_argument("--no-fixed", action="store_true", help="skip the fixed cases")
+    ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     args = ap.parse_args(argv)
+    q = args.quick
+    args.draws = args.draws if args.draws is not None else (1 if q else 24)
+    args.jobs = args.jobs if args.jobs is not None else (1 if q else os.cpu_count() or 1)
+    out = harness.output_file(args.out, harness.RESULTS / "robustness" / "ROBUSTNESS.md", q)
+    if q:
+        quick_mode()
     rng = np.random.default_rng(SEED)
     draws = [draw(rng) for _ in range(args.draws)]
+    if q:
+        draws = [quick_draw(d) for d in draws]
     start = time.perf_counter()
-    _warm(args.model)
+    if args.jobs > 1:
+        _warm(args.model)
     rows: list = [None] * len(draws)
     fixed: list = []
     from vivsim.batch.sweep import threads_per_worker
     from vivsim.common.cores import available_cores
 
     threads = threads_per_worker(args.jobs, available_cores())  # no oversubscription
-    with ProcessPoolExecutor(max_workers=args.jobs, mp_context=get_context("spawn"),
-                             initializer=_set_threads, initargs=(threads,)) as pool:
+    with pool(args.jobs, threads, q) as workers:
         futures = {}
         if not args.no_fixed:  # long tasks first, so the pool ends together
             half = len(FIXED_CASES) // 2 + 1
-            for part in (FIXED_CASES[:half], FIXED_CASES[half:]):
-                futures[pool.submit(run_fixed, args.model, list(part))] = ("fixed", part)
+            parts = [QUICK_FIXED_CASES] if q else [FIXED_CASES[:half], FIXED_CASES[half:]]
+            for part in parts:
+                futures[workers.submit(run_fixed, args.model, list(part))] = ("fixed", part)
         for i, d in enumerate(draws):
-            futures[pool.submit(run_draw, args.model, i, d)] = ("draw", i)
+            futures[workers.submit(run_draw, args.model, i, d)] = ("draw", i)
         for n, fut in enumerate(as_completed(futures), start=1):
             kind, key = futures[fut]
             if kind == "fixed":
@@ -186,7 +270,7 @@ def main(argv=None) -> int:
                   flush=True)  # fmt: skip
     wall = time.perf_counter() - start
     fixed.sort(key=lambda r: FIXED_CASES.index(r["case"]))
-    write_outputs(args.out, rows, fixed, args, wall)
+    write_outputs(out, rows, fixed, args, wall)
     return 0
 
 
@@ -200,7 +284,7 @@ def _warm(model: str) -> None:
 
 def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
     out.parent.mkdir(parents=True, exist_ok=True)
-    csv_path = out.with_name("robustness_draws.csv")
+    csv_path = out.with_name("draws.csv")
     with open(csv_path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
@@ -213,8 +297,9 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
     lines = [
         "# Robustness of the controllers: randomised draws on the "
         f"{args.model} model\n",
-        f"`python benchmarks/robustness.py --draws {args.draws} --jobs {args.jobs} --model "
-        f"{args.model}`: {len(rows)} draws (seed {SEED}) and {len(fixed)} fixed cases, "
+        f"`python validation/robustness.py --draws {args.draws} --jobs {args.jobs} --model "
+        f"{args.model}{' --quick' if args.quick else ''}`: {len(rows)} draws (seed {SEED}) "
+        f"and {len(fixed)} fixed cases, "
         f"{wall:.0f} s wall on {args.jobs} worker processes "
         f"({time.strftime('%Y-%m-%d')}). Robust variant (the default), the paper's gains, "
         "network seed 1. Definitions in the script's docstring; y in D.\n",
@@ -239,9 +324,11 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         )
     if fixed:
         lines += [
-            "\n## Fixed cases (paper cylinder, Ur = 5, Re = 150, from the free state at 100 s)\n",
+            "\n## Fixed cases (paper cylinder, Ur = 5, Re = 150, from the free state at "
+            f"{FIXED_START:g} s)\n",
             f"Free y_max/D = {fixed[0]['y_free']:.4f}, peak lift {fixed[0]['lift_peak']:.3f} N/m."
-            " Controlled window 120-200 s.\n",
+            f" Controlled window {FIXED_START + SETTLE:g}-{FIXED_START + CONTROLLED_TIME:g} s."
+            "\n",
             "| case | SMC y_max | SMC % | composite y_max | composite % | composite RMS | "
             "composite peak u |",
             "| --- | --- | --- | --- | --- | --- | --- |",
@@ -253,10 +340,9 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
                 f"{r['nn-composite_rms']:.2e} | {r['nn-composite_u_peak']:.3f} |"
             )
     text = "\n".join(lines) + "\n"
-    tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, out)
+    harness.write_atomic(out, text)
     print(text)
+    print(f"wrote {out}, {csv_path} and {out.with_name('robustness.png')}")
 
 
 def figure(rows, path: Path) -> None:

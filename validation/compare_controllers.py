@@ -1,18 +1,23 @@
 """Every controller on the same cases, on the Navier-Stokes model: one table (issue 16).
 
-    python benchmarks/compare_controllers.py [--policy results/ppo/policy.npz] [--draws 0]
-        [--model navier-stokes] [--jobs 2] [--out benchmarks/COMPARISON.md]
+    python validation/compare_controllers.py [--policy results/ppo/policy.npz] [--draws 0]
+        [--model navier-stokes] [--jobs 2] [--out results/validation/COMPARISON.md] [--quick]
 
 Cases: the paper's uncertain case (Re 150, m = 1.571 kg, Ur 5, 2-DOF, Delta on at 105 s,
-controller at 100 s) and the listed draws of benchmarks/robustness_draws.csv (Re, Ur,
-Delta1-Delta3 and switch-on times drawn by benchmarks/robustness.py). Each case runs its
+controller at 100 s) and the listed draws of results/robustness/draws.csv (Re, Ur,
+Delta1-Delta3 and switch-on times drawn by validation/robustness.py). Each case runs its
 free vibration once to the controller's switch-on and forks every controller from that
-state (vivsim.simulation.Simulation.fork), for CONTROLLED_TIME s of control: none, pid,
+state (vivsim.simulation.loop.Simulation.fork), for CONTROLLED_TIME s of control: none, pid,
 lqr, smc, nn-simple, nn-composite (each with its documented defaults, no saturation) and
 the learned policy where --policy names one (saturated at its own action scale).
 Measures over t >= t_on + 20 s: suppression of y_max against the free vibration before
 either switch-on, y r.m.s.; over the control phase: u r.m.s., peak |u|, the control
-energy integral u^2 dt and the work done on the body integral u y' dt.
+energy integral u^2 dt and the work done on the body integral u y' dt. Writes
+COMPARISON.md and COMPARISON.csv beside it. --jobs 1 runs in this process.
+
+--quick: the paper's case alone (and the --draws given) on the tiny grid, every time
+scaled down as robustness.py --quick does (controller at 2 s, 2 s of control, window from
+t_on + 1 s), in this process; the files into --out's folder or a temporary directory.
 """
 
 from __future__ import annotations
@@ -30,23 +35,30 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(HERE))
 
+import harness  # noqa: E402
+import robustness  # noqa: E402
+
+DRAWS = harness.RESULTS / "robustness" / "draws.csv"
 KINDS = ("none", "pid", "lqr", "smc", "nn-simple", "nn-composite")
 CONTROLLED_TIME = 50.0
 PAPER = {"reynolds": 150.0, "ur": 5.0, "stiffness_fraction": -0.2, "actuator_fraction": -0.2,
          "amplitude": 0.5, "omega": math.pi / 2, "t_on": 100.0, "t_uncertainty": 105.0}  # fmt: skip
 
 
-def run_case(label: str, d: dict, model: str, policy: str | None) -> list[dict]:
-    import robustness
-
+def run_case(label: str, d: dict, model: str, policy: str | None, quick: bool = False
+             ) -> list[dict]:  # fmt: skip
     from vivsim.post.metrics import free_vibration_metrics
     from vivsim.scenario import with_overrides
     from vivsim.simulation.loop import Simulation
 
-    robustness.CONTROLLED_TIME = CONTROLLED_TIME
+    if quick:  # in this process, or in a spawned worker
+        robustness.quick_mode()
+        d = robustness.quick_draw(d)
+    else:
+        robustness.CONTROLLED_TIME = CONTROLLED_TIME
     robustness._set_threads(1)
     unc = {"start": d["t_uncertainty"], "stiffness_fraction": d["stiffness_fraction"],
            "actuator_fraction": d["actuator_fraction"],
@@ -69,7 +81,7 @@ def run_case(label: str, d: dict, model: str, policy: str | None) -> list[dict]:
         ts = sim.timeseries()
         t, y, vy = ts["t"], ts["y"], ts["vy"]
         u = ts["u"] if "u" in ts else np.zeros_like(t)
-        late, on = t >= d["t_on"] + 20.0 - 1e-9, t >= d["t_on"] - 1e-9
+        late, on = t >= d["t_on"] + robustness.SETTLE - 1e-9, t >= d["t_on"] - 1e-9
         y_max = float(np.max(np.abs(y[late])))
         rows.append({
             "case": label, "controller": kind, "y_free": ref["y_max"], "y_max": y_max,
@@ -86,28 +98,44 @@ def run_case(label: str, d: dict, model: str, policy: str | None) -> list[dict]:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--policy", default=None, help="a policy .npz (controller.kind: policy)")
-    ap.add_argument("--draws", default="0", help="robustness draws, comma-separated ('' none)")
+    ap.add_argument("--draws", default=None,
+                    help="robustness draws, comma-separated ('' none; default 0, --quick '')")
     ap.add_argument("--model", default="navier-stokes")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--out", type=Path, default=HERE / "COMPARISON.md")
+    ap.add_argument("--jobs", type=int, default=None, help="default 2 (--quick 1)")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="default results/validation/COMPARISON.md (and .csv)")
+    ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     a = ap.parse_args(argv)
-    draws = list(csv.DictReader(open(HERE / "robustness_draws.csv")))
+    q = a.quick
+    a.draws = a.draws if a.draws is not None else ("" if q else "0")
+    a.jobs = a.jobs if a.jobs is not None else (1 if q else 2)
+    out = harness.output_file(a.out, harness.RESULTS / "validation" / "COMPARISON.md", q)
+    with open(DRAWS, newline="") as f:
+        draws = list(csv.DictReader(f))
     cases = [("paper uncertain", PAPER)]
     for i in [int(x) for x in a.draws.split(",") if x.strip()]:
         keys = ("reynolds", "ur", "stiffness_fraction", "actuator_fraction", "amplitude",
                 "omega", "t_on", "t_uncertainty")  # fmt: skip
         cases.append((f"draw {i}", {k: float(draws[i][k]) for k in keys}))
     start = time.perf_counter()
-    with ProcessPoolExecutor(a.jobs, mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(run_case, label, d, a.model, a.policy) for label, d in cases]
-        rows = [r for f in futures for r in f.result()]
+    if a.jobs <= 1:
+        rows = [r for label, d in cases for r in run_case(label, d, a.model, a.policy, q)]
+    else:
+        with ProcessPoolExecutor(a.jobs, mp_context=get_context("spawn")) as pool:
+            futures = [pool.submit(run_case, label, d, a.model, a.policy, q)
+                       for label, d in cases]  # fmt: skip
+            rows = [r for f in futures for r in f.result()]
     wall = time.perf_counter() - start
+    control = robustness.CONTROLLED_TIME if q else CONTROLLED_TIME
+    settle = robustness.SETTLE if q else 20.0
     cols = ["case", "controller", "y_free", "y_max", "suppression_percent", "y_rms", "u_rms",
             "u_peak", "energy_u2", "work_u_vy"]  # fmt: skip
+    args_text = " ".join(sys.argv[1:] if argv is None else argv)
     lines = [f"# Controller comparison ({a.model})", "",
-             f"`python benchmarks/compare_controllers.py {' '.join(argv or sys.argv[1:])}` — "
-             f"{len(cases)} case(s), {CONTROLLED_TIME:g} s of control each, wall "
-             f"{wall / 60:.1f} min on {a.jobs} worker(s). Window: t >= t_on + 20 s.", "",
+             f"`python validation/compare_controllers.py {args_text}` — "
+             f"{len(cases)} case(s), {control:g} s of control each, wall "
+             f"{wall / 60:.1f} min on {a.jobs} worker(s). Window: t >= t_on + {settle:g} s.",
+             "",
              "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]  # fmt: skip
     for r in rows:
         lines.append("| " + " | ".join(r[c] if isinstance(r[c], str) else f"{r[c]:.4g}"
@@ -118,12 +146,13 @@ def main(argv=None) -> None:
         lines.append(f"\n- {label}: the largest suppression is {best['controller']}'s, "
                      f"{best['suppression_percent']:.2f} %, with peak |u| "
                      f"{best['u_peak']:.3g} N/m.")
-    with open(a.out.with_suffix(".csv"), "w", newline="") as f:
+    with open(out.with_suffix(".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols)
         w.writeheader()
         w.writerows({c: r[c] for c in cols} for r in rows)
-    a.out.write_text("\n".join(lines) + "\n")
+    harness.write_atomic(out, "\n".join(lines) + "\n")
     print("\n".join(lines))
+    print(f"\nwrote {out} and {out.with_suffix('.csv')}")
 
 
 if __name__ == "__main__":

@@ -1,62 +1,36 @@
 """Side-by-side speed of OpenFOAM (pimpleFoam) and vivsim on the same flow.
 
-    python benchmarks/openfoam/compare.py [--end 5] [--n-theta 256 --n-r 176]
+    python validation/openfoam/compare.py [--end 5] [--n-theta 256 --n-r 176] [--quick]
 
 Fixed cylinder at Re = 150 from rest for `--end` simulated seconds, one core each, one
 after the other: the OpenFOAM case in fixedRe150/ (a copy of the project's reference case,
 43,800 cells, dt = 0.008, endTime overridden) and vivsim's Navier-Stokes model on its
 default grid. Prints wall seconds per simulated second of both and their ratio; meshing
 and Numba compilation are excluded (reported separately). Without OpenFOAM on the machine
-(Debian: `apt-get install openfoam`) it says so and exits 0.
+(Debian: `apt-get install openfoam`) it says so and exits 0. --quick: 0.5 s on the tiny
+grid; without OpenFOAM vivsim's side alone, and one line that OpenFOAM's was skipped.
+Writes nothing.
 """
 
 from __future__ import annotations
 
 import argparse
-import re
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
+sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
+
+import harness  # noqa: E402
 
 
-def openfoam_available() -> bool:
-    probe = subprocess.run(["bash", "-c", ". ./ofenv.sh; command -v pimpleFoam"],
-                           cwd=HERE / "fixedRe150", capture_output=True, text=True)
-    return probe.returncode == 0 and bool(probe.stdout.strip())
-
-
-def run_openfoam(end: float) -> dict:
-    with tempfile.TemporaryDirectory() as tmp:
-        case = Path(tmp) / "fixedRe150"
-        shutil.copytree(HERE / "fixedRe150", case)
-        ctrl = case / "system" / "controlDict"
-        text = re.sub(r"endTime\s+[0-9.]+;", f"endTime         {end:g};", ctrl.read_text())
-        ctrl.write_text(text)
-
-        def sh(cmd: str) -> float:
-            t0 = time.perf_counter()
-            subprocess.run(["bash", "-c", f". ./ofenv.sh; {cmd}"], cwd=case, check=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-            return time.perf_counter() - t0
-
-        mesh = sh("blockMesh && rm -rf 0 && cp -r 0.orig 0 && setFields")
-        wall = sh("pimpleFoam > log.pimpleFoam 2>&1")
-    return {"mesh_s": mesh, "wall_s": wall, "wall_per_sim_s": wall / end}
-
-
-def run_vivsim(end: float, n_theta: int, n_r: int) -> dict:
-    sys.path.insert(0, str(ROOT))
+def run_vivsim(end: float, n_theta: int, n_r: int, r_outer: float = 40.0) -> dict:
     from vivsim.body.base import BodyMotion
     from vivsim.fluid.navier_stokes.model import NavierStokes
 
     t0 = time.perf_counter()
-    model = NavierStokes(150.0, n_theta=n_theta, n_r=n_r)
+    model = NavierStokes(150.0, n_theta=n_theta, n_r=n_r, r_outer=r_outer)
     dt = model.stable_dt()
     model.advance(0.0, dt, BodyMotion())  # compiles (or loads the Numba cache)
     startup = time.perf_counter() - t0
@@ -72,21 +46,36 @@ def run_vivsim(end: float, n_theta: int, n_r: int) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawTextHelpFormatter)
-    ap.add_argument("--end", type=float, default=5.0, help="simulated seconds (default 5)")
+    ap.add_argument("--end", type=float, default=None, help="simulated seconds (default 5)")
     ap.add_argument("--n-theta", type=int, default=256)
     ap.add_argument("--n-r", type=int, default=176)
+    ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     args = ap.parse_args(argv)
-    if not openfoam_available():
+    r_outer = 40.0
+    if args.quick:
+        g = harness.QUICK_GRID
+        args.n_theta, args.n_r, r_outer = g["n_theta"], g["n_r"], g["r_outer"]
+    end = args.end if args.end is not None else (0.5 if args.quick else 5.0)
+    have_openfoam = harness.openfoam_available(HERE / "fixedRe150")
+    if not have_openfoam and not args.quick:
         print("OpenFOAM (pimpleFoam) is not installed on this machine: comparison skipped. "
               "Install it with `apt-get install openfoam` (Debian, v1912) and rerun.")
         return 0
-    of = run_openfoam(args.end)
-    vs = run_vivsim(args.end, args.n_theta, args.n_r)
-    print(f"OpenFOAM pimpleFoam: {of['wall_per_sim_s']:.2f} wall s per simulated s "
-          f"(43,800 cells, dt 0.008; meshing {of['mesh_s']:.1f} s excluded)")
+    of = harness.run_openfoam_case(HERE / "fixedRe150", end) if have_openfoam else None
+    vs = run_vivsim(end, args.n_theta, args.n_r, r_outer)
+    if of:
+        print(f"OpenFOAM pimpleFoam: {of['wall_per_sim_s']:.2f} wall s per simulated s "
+              f"(43,800 cells, dt 0.008; meshing {of['mesh_s']:.1f} s excluded)")
+    else:
+        print("OpenFOAM (pimpleFoam) is not installed: the OpenFOAM side was skipped.")
     print(f"vivsim navier-stokes: {vs['wall_per_sim_s']:.3f} wall s per simulated s "
           f"({vs['cells']} cells, dt {vs['dt']:.5f}; start-up {vs['startup_s']:.1f} s excluded)")
-    print(f"speed-up: {of['wall_per_sim_s'] / vs['wall_per_sim_s']:.1f}x")
+    harness.figure("from_rest_vivsim_wall_per_sim_s", vs["wall_per_sim_s"], "s/s")
+    if of:
+        ratio = of["wall_per_sim_s"] / vs["wall_per_sim_s"]
+        print(f"speed-up: {ratio:.1f}x")
+        harness.figure("from_rest_openfoam_wall_per_sim_s", of["wall_per_sim_s"], "s/s")
+        harness.figure("from_rest_speedup", ratio, "x")
     return 0
 
 
