@@ -30,12 +30,10 @@ def _peak(t, x, start, end):
 
 @pytest.mark.parametrize("kind", ["nn-simple", "nn-composite"])
 def test_no_burst_and_bounded_weights_over_3000_s(kind):
-    # fluid.dt 0.08 s (~60 steps a shedding period) and one RK4 substep instead of auto
-    # (250 a period) and 4: the horizon, not the time step, is what is tested (max |y| and
-    # |u| over 300-400 s agree with dt 0.04 s and 4 substeps to 0.2 %; RK4 stays far
-    # inside its stability limit, |h lambda| <= 1 for the fastest rate, lambda = 12 1/s)
+    # fluid.dt 0.04 s (~120 steps a shedding period, RK4 far inside its stability limit)
+    # instead of auto (250 a period): the horizon, not the time step, is what is tested
     sim = _wake(f"{kind}-uncertain", **{"time.end": 3000.0, "time.sample_every": 0.1,
-                                        "fluid.dt": 0.08, "structure.substeps": 1})  # fmt: skip
+                                        "fluid.dt": 0.04})  # fmt: skip
     ts = sim.timeseries()
     t, end = ts["t"], ts["t"][-1]
     assert end == pytest.approx(3000.0)

@@ -112,7 +112,9 @@ def test_second_report_reuses_every_run(report, monkeypatch):
     monkeypatch.setattr(report_runs, "run_many", recording)
     monkeypatch.setattr(report_runs, "run_forked", recording_forked)
     mtimes = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.h5")}
-    _build(out)
+    # section 8 (the run times) reads every run: the whole plan, without redrawing figures
+    build_report(out, quick=True, jobs=2, scheduler=None, scenarios=SCENARIOS,
+                 models="wake", urs=URS, sections=[8], robustness=ROBUSTNESS)  # fmt: skip
     assert len(seen) == N_RUNS
     assert all(r.ok and r.reused for r in seen), [r.name for r in seen if not r.reused]
     assert {p: p.stat().st_mtime_ns for p in mtimes} == mtimes

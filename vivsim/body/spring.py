@@ -25,9 +25,11 @@ import numpy as np
 
 from vivsim.body.base import AxisValues, BodyEntry, LinearForce
 from vivsim.body.parameters import StructureParameters
-from vivsim.body.rk4 import free_vibration_rk4, rk4_step
+from vivsim.body.rk4 import controlled_rk4, free_vibration_rk4, rk4_step
 from vivsim.common.parameters import default_of
+from vivsim.control import kernels
 from vivsim.control.base import Controller
+from vivsim.control.uncertainty import Uncertainty
 
 
 @dataclass(frozen=True)
@@ -60,6 +62,8 @@ class SpringMountedCylinder:
         self.uncertainty = uncertainty
         #: q = [x, y, vx, vy] at t = 0 (held axes at rest)
         self.q0 = np.zeros(4) if initial is None else np.asarray(initial, dtype=float)
+        #: integrate a built-in controller's steps compiled (False: in Python; the same bits)
+        self.compiled = True
         self._active = False
 
     @classmethod
@@ -181,6 +185,16 @@ class SpringMountedCylinder:
         if not (self.x_axis.free or self.y_axis.free):  # held: RK4's slopes are all zero
             q, z = q + 0.0, z + 0.0  # what its substeps do (they turn -0.0 into 0.0)
         elif self.controller_active or self.uncertainty is not None:
+            kernel = self._kernel()
+            if kernel is not None:  # a built-in controller: the same RK4, compiled
+                q, z, ends = controlled_rk4(
+                    np.asarray(q, dtype=float), np.asarray(z, dtype=float), t, dt, n, self.mass,
+                    *self._axes(), (force.gx0, force.gy0, force.gx1, force.gy1),
+                    force.added_mass, self.controller_active, *kernel)  # fmt: skip
+                values = AxisValues(*ends)
+                if self.controller_active:
+                    self.controller.end_step(values.u)
+                return q, z, values
             for k in range(n):
                 q, z = rk4_step(self._rhs, t + k * h, h, k / n, 1.0 / n, q, z, force)
         else:  # free vibration: the same RK4, compiled (a few us a step, numpy's 340 us)
@@ -191,16 +205,38 @@ class SpringMountedCylinder:
             self.controller.end_step(values.u)
         return q, z, values
 
+    def _axes(self) -> tuple:
+        xa, ya = self.x_axis, self.y_axis
+        return (xa.free, xa.stiffness, xa.damping), (ya.free, ya.stiffness, ya.damping)
+
+    def _kernel(self) -> tuple | None:
+        """(controller constants, what it latched this step, uncertainty) for the compiled
+        RK4 (vivsim.body.rk4.controlled_rk4), or None: the Python RK4 (a plug-in
+        controller, or `compiled` off)."""
+        c = self.controller if self.controller_active else None
+        u = self.uncertainty
+        if not self.compiled or (c is not None and not kernels.has_kernel(c)) or (
+                u is not None and type(u) is not Uncertainty):
+            return None
+        ctrl = c.kernel() if c is not None else kernels.NO_CONTROLLER
+        latched = c.latched() if c is not None else kernels.NO_LATCHED
+        return ctrl, latched, self._uncertainty_array()
+
+    def _uncertainty_array(self) -> np.ndarray:
+        u = self.uncertainty
+        if u is None:
+            return kernels.NO_UNCERTAINTY
+        return np.array([1.0, u.start, u.stiffness_fraction, u.actuator_fraction, u.amplitude,
+                         u.angular_frequency, u.stiffness, u.b])  # fmt: skip
+
     def _free_rk4(self, h: float, n: int, q: np.ndarray, force: LinearForce) -> np.ndarray:
         """The n RK4 substeps of `advance` without a controller or an uncertainty, compiled
         (free_vibration_rk4): the arithmetic of `_rhs` and `_rk4` operation for operation
         (u = 0, Delta = 0 included), so the result is theirs bit for bit
         (tests/test_structure.py)."""
-        xa, ya = self.x_axis, self.y_axis
-        return free_vibration_rk4(
-            np.asarray(q, dtype=float), h, n, self.mass, force.added_mass,
-            (xa.free, xa.stiffness, xa.damping), (ya.free, ya.stiffness, ya.damping),
-            (force.gx0, force.gy0, force.gx1, force.gy1))  # fmt: skip
+        return free_vibration_rk4(np.asarray(q, dtype=float), h, n, self.mass,
+                                  force.added_mass, *self._axes(),
+                                  (force.gx0, force.gy0, force.gx1, force.gy1))  # fmt: skip
 
 
 ENTRY = BodyEntry(

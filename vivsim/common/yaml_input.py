@@ -34,12 +34,16 @@ SHOWN_CHARS = 60
 _YAML12_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
 
 
-class _ScenarioLoader(yaml.SafeLoader):
+#: libyaml's parser where PyYAML has it (~30x faster on a long document), else PyYAML's own
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _ScenarioLoader(_SAFE_LOADER):
     """SafeLoader that refuses duplicate keys (PyYAML silently keeps the last) and reads
     YAML 1.2 exponent floats (1e-3) as floats."""
 
 
-def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, deep: bool = False):
+def _construct_mapping(loader: _SAFE_LOADER, node: yaml.MappingNode, deep: bool = False):
     seen = set()
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)

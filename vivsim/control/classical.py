@@ -39,6 +39,7 @@ import numpy as np
 from pydantic import Field
 
 from vivsim.common.parameters import NonNegative, Positive, Strict, default_of
+from vivsim.control import kernels
 from vivsim.control.base import CommonKeys, ControllerEntry, ControlOutput, NominalPlant
 from vivsim.control.sliding_parameters import Network
 from vivsim.control.smc import _pack_rng, _unpack_rng
@@ -116,6 +117,18 @@ class _Feedback:
     def end_step(self, u: float) -> None:
         self._u_prev = float(u)
 
+    def latched(self) -> np.ndarray:
+        """What begin_step latched, for the compiled step (vivsim.control.kernels)."""
+        return np.array([self._noise[0], self._noise[1], 0.0, 0.0, 0.0])
+
+    def _limit(self) -> float:
+        return math.inf if self.max_force is None else self.max_force
+
+    def _kernel_of(self, code: int, floats: tuple) -> tuple:
+        return (code, np.array(floats, dtype=float),
+                np.array([int(self.max_force is not None)], dtype=np.int64),
+                kernels.NO_CENTRES, kernels.EMPTY, kernels.EMPTY)  # fmt: skip
+
     def saturate(self, u: float) -> float:
         if self.max_force is None:
             return u
@@ -177,6 +190,7 @@ class PIDController(_Feedback):
     """PID on e = y with a filtered derivative and back-calculation anti-windup. z = [I, d]."""
 
     kind = "pid"
+    compiled_law = True
     n_states = 2
 
     def __init__(self, plant, *, start, kp, ki, kd, derivative_filter, **common):
@@ -191,6 +205,11 @@ class PIDController(_Feedback):
 
     def initial_state(self, y: float = 0.0, vy: float = 0.0, lift: float = 0.0) -> np.ndarray:
         return np.array([0.0, vy])  # d starts on the measured rate: no derivative kick
+
+    def kernel(self) -> tuple:
+        """The law's constants for the compiled step (vivsim.control.kernels.PID)."""
+        return self._kernel_of(kernels.PID, (self.kp, self.ki, self.kd, self.derivative_filter,
+                                             self.tracking_time, self._limit()))
 
     def evaluate(self, t, y, vy, lift, z, rates: bool = True) -> ControlOutput:
         e, de = y + self._noise[0], vy + self._noise[1]
@@ -230,6 +249,7 @@ class LQRController(_Feedback):
     """u = -K_lqr [y, y'] (- f_L with cancel_lift); no controller state."""
 
     kind = "lqr"
+    compiled_law = True
     n_states = 0
 
     def __init__(self, plant, *, start, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
@@ -237,6 +257,11 @@ class LQRController(_Feedback):
         super().__init__(plant, start=start, **common)
         self.gain = lqr_gain(plant, q_y, q_v, r)[0]
         self.cancel_lift = bool(cancel_lift)
+
+    def kernel(self) -> tuple:
+        """The law's constants for the compiled step (vivsim.control.kernels.LQR)."""
+        return self._kernel_of(kernels.LQR, (self.gain[0], self.gain[1], self._limit(),
+                                             1.0 if self.cancel_lift else 0.0))
 
     def evaluate(self, t, y, vy, lift, z, rates: bool = True) -> ControlOutput:
         ym, vym = y + self._noise[0], vy + self._noise[1]

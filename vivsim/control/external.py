@@ -9,13 +9,17 @@ use the lift (du_dlift = 0) and starts at u = 0.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from vivsim.control import kernels
 from vivsim.control.base import ControllerEntry, ControlOutput
 
 
 class ExternalController:
     kind = "external"
+    compiled_law = True
     n_states = 0
 
     def __init__(self, plant, *, start: float, max_force: float | None = None, **_unused):
@@ -46,6 +50,15 @@ class ExternalController:
 
     def end_step(self, u: float) -> None:
         pass
+
+    def kernel(self) -> tuple:
+        """The constants for the compiled step (vivsim.control.kernels.HELD)."""
+        limit = math.inf if self.max_force is None else self.max_force
+        return (kernels.HELD, np.array([limit]), np.array([int(self.max_force is not None)]),
+                kernels.NO_CENTRES, kernels.EMPTY, kernels.EMPTY)  # fmt: skip
+
+    def latched(self) -> np.ndarray:
+        return np.array([0.0, 0.0, 0.0, 0.0, float(self.command)])
 
     def weights(self, z):
         return None

@@ -51,6 +51,7 @@ class NNSimpleController(SlidingModeController):
     the variant asks), W_hat' = Gamma (mu eps - nu |eps| W_hat), eps = s (- chi)."""
 
     kind = "nn-simple"
+    compiled_law = True
 
     def __init__(
         self,
@@ -109,6 +110,13 @@ class NNSimpleController(SlidingModeController):
             z[self.layout["filter"]] = u_nominal, lift
         return z
 
+    def _network_parameters(self) -> tuple:
+        net = self.network
+        return (self.variant.leakage, self.variant.input_filter or 1.0,
+                (np.ascontiguousarray(net.centres, dtype=float),
+                 np.ascontiguousarray(net.widths, dtype=float),
+                 np.ascontiguousarray(net.scales, dtype=float)))  # fmt: skip
+
     def weights(self, z: np.ndarray) -> np.ndarray:
         """W_hat, a view of the first n entries of z."""
         return z[self.layout["w"]]
@@ -157,6 +165,7 @@ class NNCompositeController(NNSimpleController):
     """`nn-composite`: a state estimator (y_hat, y_hat') drives the learning too."""
 
     kind = "nn-composite"
+    compiled_law = True
 
     def _estimator_states(self) -> None:
         self.layout.add("estimator", 2)

@@ -68,6 +68,7 @@ class PolicyController(ExternalController):
     """The external controller's held, saturated command, set by the policy itself."""
 
     kind = "policy"
+    compiled_law = True
 
     def __init__(self, plant, *, start: float, file: str, max_force: float | None = None,
                  **_unused):  # fmt: skip

@@ -30,6 +30,7 @@ import math
 import numpy as np
 
 from vivsim.common.parameters import default_of
+from vivsim.control import kernels
 from vivsim.control.base import CommonKeys, ControllerEntry, ControlOutput, NominalPlant
 from vivsim.control.sliding_parameters import (
     DEFAULT_GAINS,
@@ -103,6 +104,8 @@ class SlidingModeController:
     """
 
     kind = "smc"
+    #: its law is vivsim.control.kernels' (the compiled step uses it; not inherited)
+    compiled_law = True
 
     def __init__(
         self,
@@ -133,6 +136,7 @@ class SlidingModeController:
         self._noise = np.zeros(2)  # noise on (y, y') latched at begin_step
         self._u_prev = 0.0  # applied command at the end of the last fluid step
         self._u_in = 0.0  # u_prev latched at begin_step (the paper variant's network input)
+        self._kernel = None  # kernel(), made at its first call
         self.layout = StateLayout()
         self._build_layout()
         if self.reference_rate > 0:
@@ -186,6 +190,33 @@ class SlidingModeController:
 
     def end_step(self, u: float) -> None:
         self._u_prev = float(u)
+
+    def kernel(self) -> tuple:
+        """The law's constants for the compiled step (vivsim.control.kernels.SLIDING)."""
+        if self._kernel is None:
+            g, p, lay = self.gains, self.plant, self.layout
+            leakage, tau, network = self._network_parameters()
+            floats = (g["lambda"], g["k_C"], g["Gamma"], g["lambda_D"], g["k_SE"], g["k_D"],
+                      p.mass, p.stiffness, p.damping, p.b, self.start, self.reference_rate,
+                      math.inf if self.max_force is None else self.max_force, leakage, tau)
+
+            def offset(name):
+                return lay[name].start if name in lay else -1
+
+            ints = (int(self.max_force is not None), offset("w"),
+                    lay["w"].stop - lay["w"].start if "w" in lay else 0, offset("estimator"),
+                    offset("filter"), offset("chi"), offset("reference"), self.n_states)
+            self._kernel = (kernels.SLIDING, np.array(floats, dtype=float),
+                            np.array(ints, dtype=np.int64), *network)  # fmt: skip
+        return self._kernel
+
+    def _network_parameters(self) -> tuple:
+        """(leakage, input filter, (centres, widths, scales)): none for smc."""
+        return 0.0, 1.0, (kernels.NO_CENTRES, kernels.EMPTY, kernels.EMPTY)
+
+    def latched(self) -> np.ndarray:
+        """What begin_step latched, for the compiled step (vivsim.control.kernels)."""
+        return np.array([self._noise[0], self._noise[1], self._lift, self._u_in, 0.0])
 
     def weights(self, z: np.ndarray) -> np.ndarray | None:
         return None
