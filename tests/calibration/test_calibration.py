@@ -23,6 +23,7 @@ import numpy as np
 import pytest
 import yaml
 
+from vivsim.calibration import fit as calibration_fit
 from vivsim.calibration.fit import (
     AMPLITUDE_TOLERANCE,
     BAND_TOLERANCE,
@@ -305,9 +306,10 @@ def test_packaged_calibration_keeps_the_fixed_cylinders_wake():
     assert s["strouhal"] == pytest.approx(doc["targets"]["strouhal"], rel=0.01)
 
 
-def test_calibrate_command_end_to_end(tmp_path, runner):
-    """Coarse grid, 12 s runs: the plumbing (runs, fit, file, figure, reuse, no overwrite,
-    --refine); the numbers of so short a run are not a calibration."""
+def test_calibrate_command_end_to_end(tmp_path, runner, monkeypatch):
+    """Coarse grid, 12 s runs, 100 s model trials: the plumbing (runs, fit, file, figure,
+    reuse, no overwrite, --refine); the numbers of so short a run are not a calibration."""
+    monkeypatch.setattr(calibration_fit, "RESPONSE_TIME", 100.0)
     out = tmp_path / "cal.yaml"
     args = ["calibrate", "--ur", "4:6:1", "--end", "12", "--runs", str(tmp_path / "runs"),
             "--out", str(out), "--set", "fluid.grid.n_theta=32", "--set", "fluid.grid.n_r=16",

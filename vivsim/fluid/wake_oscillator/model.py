@@ -52,6 +52,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from vivsim.body.base import BodyMotion
 from vivsim.common.units import DENSITY, DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY
@@ -61,6 +62,28 @@ from vivsim.fluid.wake_oscillator.parameters import (
     resolution_time_step,
     shedding_angular_frequency,
 )
+
+
+@njit(cache=True, inline="always")
+def _wake_rhs(q0, q1, ay, w, e, coupling, two):
+    """(q', q'') of the van der Pol wake forced by the body's acceleration ay; `two` = 2.0
+    comes as an argument so that q0 ** two is libm's pow, as Python's ** is (a constant
+    exponent would be folded into q0 * q0, which differs from pow in the last bit)."""
+    return q1, -e * w * (q0**two - 1) * q1 - w**two * q0 + coupling * ay
+
+
+@njit(cache=True)
+def wake_rk4(q, a0, slope, dt, w, e, coupling, two):
+    """One RK4 step of the wake state q = [q, q'] with the body acceleration linear over
+    the step (a0 at its start, a0 + slope at its end), in numpy's order of operations."""
+    k1 = np.array(_wake_rhs(q[0], q[1], a0, w, e, coupling, two))
+    s = q + dt / 2 * k1
+    k2 = np.array(_wake_rhs(s[0], s[1], a0 + 0.5 * slope, w, e, coupling, two))
+    s = q + dt / 2 * k2
+    k3 = np.array(_wake_rhs(s[0], s[1], a0 + 0.5 * slope, w, e, coupling, two))
+    s = q + dt * k3
+    k4 = np.array(_wake_rhs(s[0], s[1], a0 + slope, w, e, coupling, two))
+    return q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
 class WakeOscillator(FluidModelBase):
@@ -86,13 +109,6 @@ class WakeOscillator(FluidModelBase):
     def stable_dt(self) -> float:
         return resolution_time_step(self.strouhal)
 
-    def _wake_rhs(self, q: np.ndarray, ay: float) -> np.ndarray:
-        """(q', q'') of the van der Pol wake forced by the body's acceleration ay."""
-        w, e = self.omega_f, self.epsilon
-        return np.array(
-            [q[1], -e * w * (q[0] ** 2 - 1) * q[1] - w**2 * q[0] + self.A / DIAMETER * ay]
-        )
-
     def _forces(self, body: BodyMotion, dt: float) -> FluidForces:
         """Force at the end of the step, the body velocity extrapolated to it."""
         vx, vy = body.vx + dt * body.ax, body.vy + dt * body.ay
@@ -110,15 +126,11 @@ class WakeOscillator(FluidModelBase):
         return self._forces(body, 0.0)
 
     def advance(self, t: float, dt: float, body: BodyMotion) -> FluidForces:
-        q, a0 = self.q, body.ay
+        a0 = body.ay
         slope = 0.0 if math.isnan(self.previous_ay) else a0 - self.previous_ay  # per step
         self.previous_ay = a0
-        with np.errstate(over="ignore", invalid="ignore"):  # reported below, as a divergence
-            k1 = self._wake_rhs(q, a0)
-            k2 = self._wake_rhs(q + dt / 2 * k1, a0 + 0.5 * slope)
-            k3 = self._wake_rhs(q + dt / 2 * k2, a0 + 0.5 * slope)
-            k4 = self._wake_rhs(q + dt * k3, a0 + slope)
-            self.q = q + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        self.q = wake_rk4(self.q, a0, slope, dt, self.omega_f, self.epsilon,
+                          self.A / DIAMETER, 2.0)  # fmt: skip
         if not np.all(np.isfinite(self.q)):
             from vivsim.common.errors import DivergenceError
 
