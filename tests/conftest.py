@@ -1,8 +1,10 @@
-"""Shared fixtures: small scenarios and a CLI runner."""
+"""Shared fixtures (small scenarios, a CLI runner) and how a parallel run is arranged."""
 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -26,6 +28,54 @@ def _one_core_per_xdist_worker() -> None:
 
 
 _one_core_per_xdist_worker()
+
+#: test paths (under tests/) whose tests run the Navier-Stokes kernels the most: each
+#: pytest-xdist worker runs its share of them last, so that its first minute goes to the
+#: others while the run's controller compiles the kernels once in a background process
+#: (pytest_configure below; the workers' NavierStokes waits for it through
+#: vivsim.common.kernel_cache.compile_once, and then loads numba's cache)
+CFD_HEAVY = ("fluid/", "batch/test_pool.py", "simulation/test_fsi.py", "calibration/",
+             "benchmarks/", "simulation/test_reliability.py", "output/test_provenance.py")
+COMPILE = "from vivsim.fluid.navier_stokes import warm_up; warm_up()"
+
+
+def pytest_configure(config):
+    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(config.option, "numprocesses", 0):
+        return  # a worker, or a run without workers: the kernels compile when first used
+    config.stash[_COMPILER] = subprocess.Popen(
+        [sys.executable, "-c", COMPILE], env=dict(os.environ), stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL)  # fmt: skip
+
+
+def pytest_unconfigure(config):
+    compiler = config.stash.get(_COMPILER, None)
+    if compiler is not None:
+        compiler.wait(timeout=600)
+
+
+def pytest_collection_modifyitems(config, items):
+    """In each of k workers' initial shares (pytest-xdist splits the list in k runs), the
+    tests of CFD_HEAVY come after the others."""
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "0"))
+    if workers < 2:
+        return
+    tests = Path(__file__).resolve().parent
+
+    def heavy(item) -> bool:
+        return Path(str(item.fspath)).relative_to(tests).as_posix().startswith(CFD_HEAVY)
+
+    light = [i for i in items if not heavy(i)]
+    cfd = [i for i in items if heavy(i)]
+    items[:] = [i for w in range(workers) for i in (*_share(light, w, workers),
+                                                     *_share(cfd, w, workers))]  # fmt: skip
+
+
+def _share(items: list, w: int, k: int) -> list:
+    n = len(items)
+    return items[w * n // k : (w + 1) * n // k]
+
+
+_COMPILER = pytest.StashKey[subprocess.Popen]()
 
 WAKE_FREE = """\
 name: wake-free

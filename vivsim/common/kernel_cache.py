@@ -52,3 +52,28 @@ def key_numba_cache(environ=os.environ) -> str | None:
         # children key the inherited base themselves when they import vivsim.
         config.CACHE_DIR = keyed
     return keyed
+
+
+_COMPILED: set[str] = set()
+
+
+def compile_once(name: str, compile_kernels) -> None:
+    """compile_kernels() once per process, and once across the processes that share the
+    keyed cache folder: the first compiles and writes numba's cache under a file lock, the
+    others wait for it and then load what it wrote (a second process compiling the same
+    kernels at once would only repeat the work, and concurrent writes of one cache entry
+    are a known source of crashes). Without NUMBA_CACHE_DIR each process compiles itself."""
+    if name in _COMPILED:
+        return
+    _COMPILED.add(name)
+    from numba.core.config import CACHE_DIR
+
+    if not CACHE_DIR:
+        compile_kernels()
+        return
+    from filelock import FileLock
+
+    folder = Path(CACHE_DIR)
+    folder.mkdir(parents=True, exist_ok=True)
+    with FileLock(str(folder / f"{name}.lock")):
+        compile_kernels()  # the second process finds the cache and only loads it

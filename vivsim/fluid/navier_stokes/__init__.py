@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from vivsim.fluid.base import Cost, Flow, FluidEntry
 from vivsim.fluid.navier_stokes.parameters import (
-    MIN_GRID,
     NavierStokesParameters,
     developed_time_step,
     log_polar_smallest_cell,
@@ -47,14 +46,12 @@ def cost(p: NavierStokesParameters) -> Cost:
 
 
 def warm_up() -> None:
-    """One step of a tiny grid: compiles every kernel for the argument types of any grid."""
-    from vivsim.body.base import BodyMotion
-    from vivsim.fluid.navier_stokes.model import NavierStokes
+    """Compile the kernels before worker processes read numba's cache (once across the
+    processes that share it: vivsim.common.kernel_cache.compile_once)."""
+    from vivsim.common.kernel_cache import compile_once
+    from vivsim.fluid.navier_stokes.model import compile_kernels
 
-    model = NavierStokes(reynolds=100.0, n_theta=2 * MIN_GRID["n_theta"],
-                         n_r=2 * MIN_GRID["n_r"], r_outer=10.0)  # fmt: skip
-    model.set_time_step(model.stable_dt())
-    model.advance(0.0, model.stable_dt(), BodyMotion())
+    compile_once("navier-stokes", compile_kernels)
 
 
 ENTRY = FluidEntry(

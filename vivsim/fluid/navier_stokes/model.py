@@ -41,6 +41,7 @@ import numpy as np
 
 from vivsim.body.base import BodyMotion
 from vivsim.common.errors import DivergenceError
+from vivsim.common.kernel_cache import compile_once
 from vivsim.fluid.base import FluidForces, FluidModelBase
 from vivsim.fluid.navier_stokes.boundary import flux_balance, rigid_velocity, step_boundary
 from vivsim.fluid.navier_stokes.convection import max_cfl_rate, vorticity_centres
@@ -86,6 +87,7 @@ class NavierStokes(FluidModelBase):
             raise ValueError(f"cfl must be in (0, {CFL_LIMIT}], got {cfl}")
         if convection not in CONVECTION_SCHEMES:
             raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
+        compile_once("navier-stokes", compile_kernels)  # the kernels, once across processes
         #: threads of the step's kernels (navier_stokes.threads; None: the available cores)
         self.threads = usable_threads(threads)
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
@@ -370,3 +372,12 @@ class NavierStokes(FluidModelBase):
 
 
 _NO_SOURCE = (np.zeros((0, 0)), np.zeros((0, 0)))  # the source arrays' type where none is given
+
+
+def compile_kernels() -> None:
+    """One step of a tiny grid: compiles every kernel of the step for the argument types of
+    any grid (NavierStokes calls it, through compile_once, before its first step)."""
+    model = NavierStokes(reynolds=100.0, n_theta=2 * MIN_GRID["n_theta"],
+                         n_r=2 * MIN_GRID["n_r"], r_outer=10.0)  # fmt: skip
+    model.set_time_step(model.stable_dt())
+    model.advance(0.0, model.stable_dt(), BodyMotion())
