@@ -32,9 +32,10 @@ scenarios:
 lint: $(STAMP)
 	$(BIN)/ruff check vivsim tests benchmarks validation
 
-# one pytest worker per core (pytest-xdist); the slowest tests are listed at the end
+# one pytest worker per core (pytest-xdist; a module with a module fixture stays on one
+# worker); the slowest tests are listed at the end
 test: $(STAMP) lint
-	$(BIN)/python -m pytest -q -n auto --dist worksteal --durations=15
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
 # every benchmark (hours): results/benchmarks/RESULTS.md, THREADS.md, FAIR.md, and the
 # headline figures appended to results/benchmarks/history.csv

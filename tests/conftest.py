@@ -29,13 +29,14 @@ def _one_core_per_xdist_worker() -> None:
 
 _one_core_per_xdist_worker()
 
-#: test paths (under tests/) whose tests run the Navier-Stokes kernels the most: each
-#: pytest-xdist worker runs its share of them last, so that its first minute goes to the
-#: others while the run's controller compiles the kernels once in a background process
-#: (pytest_configure below; the workers' NavierStokes waits for it through
-#: vivsim.common.kernel_cache.compile_once, and then loads numba's cache)
+#: test paths (under tests/) whose tests run the Navier-Stokes kernels the most: they are
+#: collected last, so that pytest-xdist hands the workers the other tests first while the
+#: run's controller compiles the kernels once in a background process (pytest_configure;
+#: a worker's NavierStokes waits for it through vivsim.common.kernel_cache.compile_once,
+#: then loads numba's cache)
 CFD_HEAVY = ("fluid/", "batch/test_pool.py", "simulation/test_fsi.py", "calibration/",
-             "benchmarks/", "simulation/test_reliability.py", "output/test_provenance.py")
+             "benchmarks/", "simulation/test_reliability.py", "output/test_provenance.py",
+             "body/test_motion.py")
 COMPILE = "from vivsim.fluid.navier_stokes import warm_up; warm_up()"
 
 
@@ -54,25 +55,15 @@ def pytest_unconfigure(config):
 
 
 def pytest_collection_modifyitems(config, items):
-    """In each of k workers' initial shares (pytest-xdist splits the list in k runs), the
-    tests of CFD_HEAVY come after the others."""
-    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "0"))
-    if workers < 2:
+    """The tests of CFD_HEAVY after the others (a stable order: the same in every worker)."""
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
         return
     tests = Path(__file__).resolve().parent
 
     def heavy(item) -> bool:
         return Path(str(item.fspath)).relative_to(tests).as_posix().startswith(CFD_HEAVY)
 
-    light = [i for i in items if not heavy(i)]
-    cfd = [i for i in items if heavy(i)]
-    items[:] = [i for w in range(workers) for i in (*_share(light, w, workers),
-                                                     *_share(cfd, w, workers))]  # fmt: skip
-
-
-def _share(items: list, w: int, k: int) -> list:
-    n = len(items)
-    return items[w * n // k : (w + 1) * n // k]
+    items[:] = [i for i in items if not heavy(i)] + [i for i in items if heavy(i)]
 
 
 _COMPILER = pytest.StashKey[subprocess.Popen]()

@@ -15,6 +15,9 @@ from vivsim.common.errors import ScenarioError
 from vivsim.output.result_file import Result
 from vivsim.scenario import load_text
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_api")
+
 TINY_NS = """\
 name: tiny-ns
 flow: {reynolds: 100}

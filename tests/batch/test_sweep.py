@@ -40,7 +40,7 @@ def test_process_pool_and_local_cluster_agree(tmp_path):
     import distributed  # the cluster extra, installed by make test: fail, never skip
     points = sweep_points(load_text(BASE), [4.0, 5.0, 6.0])
     pool = run_many(points, tmp_path / "pool", jobs=2)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
         dask = run_many(points, tmp_path / "dask", scheduler=cluster.scheduler_address)
     assert all(r.ok for r in pool + dask)

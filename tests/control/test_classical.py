@@ -17,6 +17,9 @@ from vivsim.control.registry import build
 from vivsim.scenario import load, with_overrides
 from vivsim.simulation.loop import Simulation
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_classical")
+
 PLANTS = [PAPER_PLANT, NominalPlant(mass=7.0, stiffness=40.0, damping=0.3)]
 
 

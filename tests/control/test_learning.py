@@ -17,6 +17,9 @@ from plant import OMEGA_N, make, simulate
 from vivsim.common.units import DISPLACED_MASS
 from vivsim.control.uncertainty import Uncertainty
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_learning")
+
 PAPER_UNC = Uncertainty(start=0.0)
 STATE_UNC = Uncertainty(start=0.0, stiffness_fraction=-0.3, actuator_fraction=-0.4, amplitude=0.0)
 WINDOW = 4.0  # one period of the paper's disturbance Delta3

@@ -131,12 +131,20 @@ KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_
            "project_with_pressure": ns_projection}  # fmt: skip
 
 
+#: the reference kernels that only this test calls (the step runs their fused forms): they
+#: are checked against the fused ones and across thread counts, not compiled serially too
+REFERENCES = ("radial_momentum_terms", "angular_momentum_terms", "predictor_rhs_ur",
+              "predictor_rhs_ut", "project", "add_into")
+
+
 @two_threads
 def test_each_parallel_kernel_equals_its_serial_compile():
-    """prange is range in a serial compile of the same source: the parallel kernels must
-    give its bits exactly, on 1 and 2 threads (no thread-dependent reduction or rounding)."""
+    """prange is range in a serial compile of the same source: the step's parallel kernels
+    must give its bits exactly, on 1 and 2 threads (no thread-dependent reduction or
+    rounding); the fused passes must equal the reference kernels they fuse."""
     parallel = {name: getattr(module, name) for name, module in KERNELS.items()}
-    serial = {name: njit(fastmath=ns_convection.FASTMATH, error_model="numpy")(f.py_func)
+    serial = {name: f if name in REFERENCES else
+              njit(fastmath=ns_convection.FASTMATH, error_model="numpy")(f.py_func)
               for name, f in parallel.items()}  # fmt: skip
     serial["thomas_solve"] = njit(parallel["thomas_solve"].py_func)  # as declared: no fastmath
     reference = _kernel_outputs(serial, 1)

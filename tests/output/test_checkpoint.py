@@ -16,6 +16,9 @@ from vivsim.output.result_file import checkpoint_path
 from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_checkpoint")
+
 
 def _state(text: str, t: float) -> dict:
     sim = Simulation(load_text(text))

@@ -11,6 +11,9 @@ from vivsim.output.result_file import TIMESERIES, Result, partial_path
 from vivsim.scenario import load_text
 from vivsim.simulation import runner
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_result_file")
+
 
 @pytest.fixture(scope="module")
 def nn_result(tmp_path_factory):

@@ -19,6 +19,9 @@ from vivsim.report import figures, figures_control
 from vivsim.scenario import load_text
 from vivsim.simulation import runner
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_figures")
+
 
 @pytest.fixture(scope="module")
 def nn(tmp_path_factory):

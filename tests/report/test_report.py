@@ -27,6 +27,9 @@ from vivsim.report.assemble import KEPT_PREFIX, PROVENANCE_PREFIX, parse_section
 from vivsim.report.metrics import resampled_cost
 from vivsim.scenario import load
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_report")
+
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 URS = [4.0, 5.0]
@@ -48,7 +51,7 @@ FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit",
 
 
 def _build(out: Path, progress=None) -> Path:
-    return build_report(out, quick=True, jobs=2, scheduler=None, scenarios=SCENARIOS,
+    return build_report(out, quick=True, jobs=1, scheduler=None, scenarios=SCENARIOS,
                         progress=progress, models="wake", urs=URS,
                         robustness=ROBUSTNESS)  # fmt: skip
 
@@ -113,7 +116,7 @@ def test_second_report_reuses_every_run(report, monkeypatch):
     monkeypatch.setattr(report_runs, "run_forked", recording_forked)
     mtimes = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.h5")}
     # section 8 (the run times) reads every run: the whole plan, without redrawing figures
-    build_report(out, quick=True, jobs=2, scheduler=None, scenarios=SCENARIOS,
+    build_report(out, quick=True, jobs=1, scheduler=None, scenarios=SCENARIOS,
                  models="wake", urs=URS, sections=[8], robustness=ROBUSTNESS)  # fmt: skip
     assert len(seen) == N_RUNS
     assert all(r.ok and r.reused for r in seen), [r.name for r in seen if not r.reused]

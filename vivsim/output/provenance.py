@@ -7,6 +7,7 @@ import os
 import platform
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 
@@ -27,7 +28,8 @@ def _git_revision() -> str:
         return ""
 
 
-_CACHE: dict[str, dict] = {}
+_CACHE: dict = {}
+_LOCK = threading.Lock()
 
 
 def provenance() -> dict[str, str]:
@@ -123,14 +125,20 @@ def solver_revision(root: Path | None = None) -> str:
     syntax trees: comments and formatting do not count, code and docstrings do) and the
     bytes of the data files. Results cached by `vivsim sweep` and `vivsim report` are
     reused only while it holds."""
-    if root is None and "revision" in _CACHE:
-        return _CACHE["revision"]
+    if root is None:
+        with _LOCK:  # once per process; Python 3.11's ast is not safe in parallel threads
+            if "revision" not in _CACHE:
+                _CACHE["revision"] = _revision(Path(__file__).resolve().parents[1])
+            return _CACHE["revision"]
+    return _revision(Path(root))
+
+
+def _revision(base: Path) -> str:
     import ast
     import hashlib
 
     from vivsim._version import __version__
 
-    base = Path(__file__).resolve().parents[1] if root is None else Path(root)
     h = hashlib.sha256(__version__.encode())
     for path in result_sources(base):
         h.update(str(path.relative_to(base)).encode())
@@ -138,7 +146,4 @@ def solver_revision(root: Path | None = None) -> str:
     for path in result_data(base):
         h.update(str(path.relative_to(base)).encode())
         h.update(path.read_bytes())
-    revision = h.hexdigest()[:16]
-    if root is None:
-        _CACHE["revision"] = revision
-    return revision
+    return h.hexdigest()[:16]
