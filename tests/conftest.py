@@ -8,10 +8,15 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 from typer.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[1]
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
+# no per-example deadline: a first example that imports or compiles (sympy, numba) while
+# the other worker loads the machine is slow once, and that is no failure of the property
+settings.register_profile("vivsim", deadline=None)
+settings.load_profile("vivsim")
 
 
 def _one_core_per_xdist_worker() -> None:

@@ -1,15 +1,17 @@
-"""Every script of benchmarks/ and validation/ runs in --quick (seconds each, a subprocess
-from the repository root, its output into tmp_path) and prints or writes what it should.
-
-The whole file takes ~40 s on 2 cores with the Numba cache warm; the first script after a
-kernel change compiles the kernels once (~40 s more).
+"""Every script of benchmarks/ and validation/ runs in --quick and prints or writes what it
+should. The scripts run one after the other in ONE subprocess from the repository root
+(runpy, each with its own argv, output captured), which saves the interpreter's and the
+libraries' start-up of one process a script (~1.3 s each); a script's own children are its
+own. Each test then checks one script's output.
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -18,61 +20,110 @@ ROOT = Path(__file__).resolve().parents[2]
 TIMEOUT = 600  # s: room for one cold Numba compile
 
 
-def run(script: str, *args: str) -> subprocess.CompletedProcess:
-    res = subprocess.run([sys.executable, script, *map(str, args)], cwd=ROOT,
-                         capture_output=True, text=True, timeout=TIMEOUT)
-    assert res.returncode == 0, f"{script} {' '.join(map(str, args))}:\n{res.stdout}\n{res.stderr}"
-    return res
+DRIVER = r"""
+import contextlib, io, json, runpy, sys, traceback
+jobs, results = json.loads(sys.argv[1]), {}
+for script, args in jobs:
+    out, err, code = io.StringIO(), io.StringIO(), 0
+    sys.argv = [script, *args]
+    sys.path.insert(0, str(__import__("pathlib").Path(script).resolve().parent))
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            runpy.run_path(script, run_name="__main__")
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except BaseException:
+        code, err = 1, io.StringIO(err.getvalue() + traceback.format_exc())
+    finally:
+        sys.path.pop(0)
+    results[script] = {"returncode": code, "stdout": out.getvalue(), "stderr": err.getvalue()}
+print(json.dumps(results))
+"""
 
 
-def check_bench_navier_stokes(tmp: Path) -> None:
-    out = run("benchmarks/bench_navier_stokes.py", "bench", "--quick").stdout
+@dataclass
+class Ran:
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture(scope="module")
+def ran(tmp_path_factory) -> tuple[Path, dict[str, Ran]]:
+    """Every script's run, in one subprocess; its outputs into one folder per script."""
+    root = tmp_path_factory.mktemp("scripts")
+    jobs = []
+    for script, args in ARGS.items():
+        tmp = root / script.replace("/", "_")
+        tmp.mkdir()
+        if script == "benchmarks/run_all.py":
+            (tmp / "history.csv").write_text(HISTORY)
+        jobs.append((script, [a.format(tmp=tmp) for a in args]))
+    res = subprocess.run([sys.executable, "-c", DRIVER, json.dumps(jobs)], cwd=ROOT,
+                         capture_output=True, text=True, timeout=TIMEOUT)  # fmt: skip
+    assert res.returncode == 0, res.stderr[-3000:]
+    results = json.loads(res.stdout.splitlines()[-1])
+    return root, {s: Ran(**r) for s, r in results.items()}
+
+
+HISTORY = ("date,commit,host_cpu,figure,value,unit\n"
+           "2026-01-01T00:00:00,abc1234,some CPU,ns_step_ms,1.5,ms\n")
+#: each script's arguments ({tmp}: its own output folder)
+ARGS = {
+    "benchmarks/bench_navier_stokes.py": ["bench", "--quick"],
+    "benchmarks/bench_threads.py": ["--quick"],
+    "benchmarks/bench_wake.py": ["--quick"],
+    "benchmarks/bench_coupled.py": ["--quick", "--out", "{tmp}"],
+    "benchmarks/roofline.py": ["--quick"],
+    "benchmarks/cost_growth.py": ["--quick"],
+    "benchmarks/openfoam_fair.py": ["--quick", "--out", "{tmp}/FAIR.md"],
+    # one section; the figures appended to an existing history file
+    "benchmarks/run_all.py": ["--quick", "--only", "navier-stokes", "--out-dir", "{tmp}",
+                              "--history", "{tmp}/history.csv"],
+    "validation/cfl_study.py": ["--quick", "--out", "{tmp}/CFL_STUDY.md"],
+    "validation/compare_controllers.py": ["--quick", "--out", "{tmp}/COMPARISON.md"],
+    "validation/harsh_uncertainty.py": ["--quick"],
+    "validation/robustness.py": ["--quick", "--out", "{tmp}/ROBUSTNESS.md"],
+    "validation/openfoam/compare.py": ["--quick"],
+    "validation/openfoam/one_dof.py": ["--quick", "--out", "{tmp}/ONE_DOF.md"],
+}
+
+
+def check_bench_navier_stokes(tmp: Path, out: str) -> None:
     assert "grid 32 x 16 = 512 cells" in out and "ms/step" in out and "peak RSS" in out
 
 
-def check_bench_threads(tmp: Path) -> None:
-    out = run("benchmarks/bench_threads.py", "--quick").stdout
+def check_bench_threads(tmp: Path, out: str) -> None:
     rows = [line for line in out.splitlines() if line.startswith("| 1 |")]
     assert rows and "bit-identical" in rows[0] and "DIFFER" not in out
 
 
-def check_bench_wake(tmp: Path) -> None:
-    out = run("benchmarks/bench_wake.py", "--quick").stdout
+def check_bench_wake(tmp: Path, out: str) -> None:
     assert "| scenarios/demo.yaml | 2 |" in out
     assert out.count("| scenarios/") == 5
 
 
-def check_bench_coupled(tmp: Path) -> None:
-    out = run("benchmarks/bench_coupled.py", "--quick", "--out", tmp).stdout
+def check_bench_coupled(tmp: Path, out: str) -> None:
     assert "| paper-free (tiny grid, --quick) | 1 |" in out and "Sweep skipped" in out
     assert (tmp / "paper-free.h5").is_file()
 
 
-def check_roofline(tmp: Path) -> None:
-    out = run("benchmarks/roofline.py", "--quick").stdout
+def check_roofline(tmp: Path, out: str) -> None:
     assert "STREAM triad" in out and "| **whole step** |" in out and "poisson solve" in out
 
 
-def check_cost_growth(tmp: Path) -> None:
-    out = run("benchmarks/cost_growth.py", "--quick").stdout
+def check_cost_growth(tmp: Path, out: str) -> None:
     assert "| 32 x 16 | 512 |" in out and "MB budget" in out
 
 
-def check_openfoam_fair(tmp: Path) -> None:
-    res = run("benchmarks/openfoam_fair.py", "--quick", "--out", tmp / "FAIR.md")
+def check_openfoam_fair(tmp: Path, out: str) -> None:
     text = (tmp / "FAIR.md").read_text()
     assert "| 1 | vivsim (tiny grid, --quick, 1 thread) | 512 |" in text
-    assert "OpenFOAM side was skipped" in res.stdout or "**" in text  # absent / installed
+    assert "OpenFOAM side was skipped" in out or "**" in text  # absent / installed
 
 
-def check_run_all(tmp: Path) -> None:
-    """--quick --only one section; the figures appended to an existing history file."""
-    history = tmp / "history.csv"
-    history.write_text("date,commit,host_cpu,figure,value,unit\n"
-                       "2026-01-01T00:00:00,abc1234,some CPU,ns_step_ms,1.5,ms\n")
-    run("benchmarks/run_all.py", "--quick", "--only", "navier-stokes", "--out-dir", tmp,
-        "--history", history)
-    with open(history, newline="") as f:
+def check_run_all(tmp: Path, out: str) -> None:
+    with open(tmp / "history.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert rows[0]["commit"] == "abc1234" and len(rows) > 1  # kept, then appended
     assert list(rows[0]) == ["date", "commit", "host_cpu", "figure", "value", "unit"]
@@ -84,15 +135,13 @@ def check_run_all(tmp: Path) -> None:
     assert "## Navier-Stokes solver" in text and "## Headline figures" in text
 
 
-def check_cfl_study(tmp: Path) -> None:
-    run("validation/cfl_study.py", "--quick", "--out", tmp / "CFL_STUDY.md")
+def check_cfl_study(tmp: Path, out: str) -> None:
     text = (tmp / "CFL_STUDY.md").read_text()
     assert "### fixed Re 150" in text and "### 2-DOF Ur 5, m* = 2" in text
     assert "Over both cases: **" in text
 
 
-def check_compare_controllers(tmp: Path) -> None:
-    run("validation/compare_controllers.py", "--quick", "--out", tmp / "COMPARISON.md")
+def check_compare_controllers(tmp: Path, out: str) -> None:
     with open(tmp / "COMPARISON.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert [r["controller"] for r in rows] == ["none", "pid", "lqr", "smc", "nn-simple",
@@ -100,30 +149,25 @@ def check_compare_controllers(tmp: Path) -> None:
     assert "the largest suppression is" in (tmp / "COMPARISON.md").read_text()
 
 
-def check_harsh_uncertainty(tmp: Path) -> None:
-    out = run("validation/harsh_uncertainty.py", "--quick").stdout
+def check_harsh_uncertainty(tmp: Path, out: str) -> None:
     assert "free y_max/D" in out and "| nn-composite (robust) |" in out and "nan" not in out
 
 
-def check_robustness(tmp: Path) -> None:
-    out = tmp / "ROBUSTNESS.md"
-    run("validation/robustness.py", "--quick", "--out", out)
+def check_robustness(tmp: Path, out: str) -> None:
     with open(tmp / "draws.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 1 and "nn-composite_suppression" in rows[0]
     assert (tmp / "robustness.png").stat().st_size > 0
-    assert "## Fixed cases" in out.read_text()
+    assert "## Fixed cases" in (tmp / "ROBUSTNESS.md").read_text()
 
 
-def check_openfoam_compare(tmp: Path) -> None:
-    out = run("validation/openfoam/compare.py", "--quick").stdout
+def check_openfoam_compare(tmp: Path, out: str) -> None:
     assert "vivsim navier-stokes:" in out
     assert "OpenFOAM side was skipped" in out or "speed-up" in out
 
 
-def check_openfoam_one_dof(tmp: Path) -> None:
-    res = run("validation/openfoam/one_dof.py", "--quick", "--out", tmp / "ONE_DOF.md")
-    assert "OpenFOAM side was skipped" in res.stdout
+def check_openfoam_one_dof(tmp: Path, out: str) -> None:
+    assert "OpenFOAM side was skipped" in out
     assert "| vivsim |" in (tmp / "ONE_DOF.md").read_text()
     assert (tmp / "validation-1dof-ur05.00.h5").is_file()
 
@@ -149,9 +193,12 @@ SCRIPTS = {
 def test_every_script_is_checked():
     found = {str(p.relative_to(ROOT)) for d in ("benchmarks", "validation")
              for p in (ROOT / d).rglob("*.py") if p.name != "harness.py"}
-    assert found == set(SCRIPTS)
+    assert found == set(SCRIPTS) == set(ARGS)
 
 
 @pytest.mark.parametrize("script", list(SCRIPTS))
-def test_quick(script, tmp_path):
-    SCRIPTS[script](tmp_path)
+def test_quick(script, ran):
+    root, results = ran
+    res = results[script]
+    assert res.returncode == 0, f"{script} {ARGS[script]}:\n{res.stdout}\n{res.stderr}"
+    SCRIPTS[script](root / script.replace("/", "_"), res.stdout)

@@ -307,9 +307,9 @@ def test_packaged_calibration_keeps_the_fixed_cylinders_wake():
 
 
 def test_calibrate_command_end_to_end(tmp_path, runner, monkeypatch):
-    """Coarse grid, 12 s runs, 100 s model trials: the plumbing (runs, fit, file, figure,
+    """Coarse grid, 12 s runs, 50 s model trials: the plumbing (runs, fit, file, figure,
     reuse, no overwrite, --refine); the numbers of so short a run are not a calibration."""
-    monkeypatch.setattr(calibration_fit, "RESPONSE_TIME", 100.0)
+    monkeypatch.setattr(calibration_fit, "RESPONSE_TIME", 50.0)
     out = tmp_path / "cal.yaml"
     args = ["calibrate", "--ur", "4:6:1", "--end", "12", "--runs", str(tmp_path / "runs"),
             "--out", str(out), "--set", "fluid.grid.n_theta=32", "--set", "fluid.grid.n_r=16",
