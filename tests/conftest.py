@@ -41,7 +41,7 @@ _one_core_per_xdist_worker()
 #: then loads numba's cache)
 CFD_HEAVY = ("fluid/", "batch/test_pool.py", "simulation/test_fsi.py", "calibration/",
              "benchmarks/", "simulation/test_reliability.py", "output/test_provenance.py",
-             "body/test_motion.py")
+             "body/test_motion.py", "test_api.py", "cli/test_errors.py")
 COMPILE = "from vivsim.fluid.navier_stokes import warm_up; warm_up()"
 
 

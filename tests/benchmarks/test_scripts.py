@@ -16,6 +16,9 @@ from pathlib import Path
 
 import pytest
 
+#: its module fixture is built once: every test of the module runs on one worker
+pytestmark = pytest.mark.xdist_group("test_scripts")
+
 ROOT = Path(__file__).resolve().parents[2]
 TIMEOUT = 600  # s: room for one cold Numba compile
 
