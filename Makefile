@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: run demo scenarios test lint bench bench-quick compare robustness validation-quick \
+.PHONY: run demo scenarios test test-fast lint bench bench-quick compare robustness validation-quick \
 	report report-quick clean
 
 $(STAMP): pyproject.toml
@@ -30,7 +30,8 @@ scenarios:
 	cp scenarios/*.yaml vivsim/data/scenarios/ && cp scenarios/wake/*.yaml vivsim/data/scenarios/wake/
 
 lint: $(STAMP)
-	$(BIN)/ruff check vivsim tests benchmarks validation
+	$(BIN)/ruff check vivsim tests benchmarks validation examples
+	$(BIN)/lint-imports
 
 # one pytest worker per core (pytest-xdist; a module with a module fixture stays on one
 # worker); the slowest tests are listed at the end
@@ -39,6 +40,10 @@ test: $(STAMP) lint
 
 # every benchmark (hours): results/benchmarks/RESULTS.md, THREADS.md, FAIR.md, and the
 # headline figures appended to results/benchmarks/history.csv
+# the inner loop: the unit tests, without the slow, validation and reliability ones
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup -x -m "not slow and not validation and not reliability"
+
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 

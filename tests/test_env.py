@@ -52,6 +52,7 @@ def test_check_env_passes_and_spaces_are_documented():
     assert abs(env.sim.t - 30.0) <= 0.5 * env.dt + 1e-12
     assert env.sim.controller.kind == "external"
 
+@pytest.mark.slow
 
 def test_reset_with_a_seed_reproduces_a_randomised_episode():
     rng = np.random.default_rng(5)
@@ -95,6 +96,7 @@ def test_gym_make_and_the_decision_interval_is_whole_steps():
     with pytest.raises(ValueError, match="cannot randomize"):
         make(randomize={"mass": (1, 2)})
 
+@pytest.mark.slow
 
 def test_vector_envs_step():
     envs = gym.vector.SyncVectorEnv([make, make])

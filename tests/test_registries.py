@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import vivsim
 
@@ -161,6 +162,7 @@ def _add_line(path: Path, after: str, line: str) -> None:
     assert after in text
     path.write_text(text.replace(after, after + line, 1))
 
+@pytest.mark.slow
 
 def test_a_fluid_model_and_a_controller_are_one_module_and_one_line_each(tmp_path):
     copy = tmp_path / "vivsim"

@@ -46,6 +46,7 @@ def test_a_point_takes_the_cores_its_neighbours_leave():
     assert running.value == 0
 
 
+@pytest.mark.slow
 @two_threads
 def test_following_the_free_cores_changes_no_result(tmp_path, monkeypatch):
     """A point run in a 'pool' whose neighbour starts and ends during the run (its thread
@@ -81,6 +82,7 @@ def test_outside_a_pool_or_with_its_own_threads_a_point_does_not_follow(tmp_path
     assert calls == []
     assert load_text(NS).scenario.fluid.threads == 1
 
+@pytest.mark.slow
 
 def test_a_navier_stokes_sweep_on_the_pool_equals_one_in_this_process(tmp_path):
     """Three points on two workers (the third runs alone at the end, on the freed core)

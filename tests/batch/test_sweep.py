@@ -35,6 +35,7 @@ def test_points_override_reduced_velocity_only():
     assert all(p.scenario.structure.mass == 1.571 for p in points)
     assert points[0].scenario.name == "wake-free-ur04.00"
 
+@pytest.mark.slow
 
 def test_process_pool_and_local_cluster_agree(tmp_path):
     import distributed  # the cluster extra, installed by make test: fail, never skip

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 #: its module fixture is built once: every test of the module runs on one worker
-pytestmark = pytest.mark.xdist_group("test_scripts")
+pytestmark = [pytest.mark.xdist_group("test_scripts"), pytest.mark.slow]
 
 ROOT = Path(__file__).resolve().parents[2]
 TIMEOUT = 600  # s: room for one cold Numba compile

@@ -15,6 +15,8 @@ from vivsim.common.reference import load_reference
 from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.validation
+
 FORCED = """\
 name: forced
 flow: {{reynolds: {re}}}

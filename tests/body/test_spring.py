@@ -10,6 +10,8 @@ import pytest
 from vivsim.body.base import LinearForce
 from vivsim.body.spring import Axis, SpringMountedCylinder
 
+pytestmark = pytest.mark.verification
+
 MASS, K = 1.571, 2.48  # the paper's cylinder
 OMEGA = math.sqrt(K / MASS)
 NO_FORCE = LinearForce.constant(0.0, 0.0)

@@ -49,6 +49,8 @@ from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 from vivsim.scenario import load_text, with_overrides
 from vivsim.simulation.loop import Simulation
 
+pytestmark = [pytest.mark.validation, pytest.mark.slow]
+
 COEFFICIENTS = dict(epsilon=0.19, A=11.0, cl0=0.32, strouhal=0.2, stall=0.49, A_exponent=0.57,
                     epsilon_exponent=2.1, cd0=1.315)  # fmt: skip
 

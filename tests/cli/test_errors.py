@@ -19,7 +19,7 @@ from vivsim.cli import app
 from vivsim.output.result_file import Result
 
 #: its module fixture is built once: every test of the module runs on one worker
-pytestmark = pytest.mark.xdist_group("test_errors")
+pytestmark = [pytest.mark.xdist_group("test_errors"), pytest.mark.reliability]
 
 SHORT = WAKE_FREE.replace("end: 40.0", "end: 3.0")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 import yaml
 from conftest import WAKE_NN
 from hypothesis import HealthCheck, given, settings
@@ -14,6 +15,8 @@ from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load_text, parse_yaml
 from vivsim.scenario.key_table import all_keys
+
+pytestmark = pytest.mark.reliability
 
 scalars = st.one_of(
     st.none(), st.booleans(), st.integers(min_value=-(10**30), max_value=10**30),

@@ -71,6 +71,7 @@ def test_run_several_scenarios_with_json_lines(runner, write_scenario, tmp_path)
     bad = runner.invoke(app, ["run", str(a), str(b), "--out", str(tmp_path / "x.h5")])
     assert bad.exit_code == 2 and "several scenarios" in bad.output
 
+@pytest.mark.slow
 
 def test_piped_run_prints_plain_progress_lines(write_scenario, tmp_path):
     scenario = write_scenario(WAKE_FREE.replace("end: 40.0", "end: 400.0"))

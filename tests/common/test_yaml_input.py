@@ -15,6 +15,8 @@ from vivsim.cli import app
 from vivsim.common.errors import ScenarioError
 from vivsim.scenario import load, load_text
 
+pytestmark = pytest.mark.reliability
+
 
 def _laughs(target: str, levels: int = 9, width: int = 9) -> str:
     """A scenario whose `target` value is `width ** levels` strings through YAML aliases."""

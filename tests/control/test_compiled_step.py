@@ -12,6 +12,8 @@ from vivsim.body.base import LinearForce
 from vivsim.body.spring import Axis, SpringMountedCylinder
 from vivsim.control.uncertainty import Uncertainty
 
+pytestmark = pytest.mark.verification
+
 CASES = [
     ("smc", {"variant": "paper"}),
     ("smc", {"variant": "robust", "max_force": 0.6}),

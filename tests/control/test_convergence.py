@@ -17,6 +17,8 @@ from plant import OMEGA_N, make, simulate
 from vivsim.common.units import DISPLACED_MASS
 from vivsim.control.uncertainty import Uncertainty
 
+pytestmark = pytest.mark.verification
+
 DTS = (0.02, 0.01, 0.005)
 REFERENCE_DT = 0.0025
 GRID = 0.04

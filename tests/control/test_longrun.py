@@ -15,6 +15,8 @@ from vivsim.post.metrics import controlled_metrics, free_vibration_metrics
 from vivsim.scenario import load, with_overrides
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.slow
+
 
 def _wake(name: str, **changes) -> Simulation:
     loaded = load(f"scenarios/wake/wake-{name}.yaml")

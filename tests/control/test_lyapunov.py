@@ -17,6 +17,8 @@ from vivsim.control.nn import NNCompositeController, NNSimpleController
 from vivsim.control.smc import sliding_surface
 from vivsim.control.variants import resolve_variant
 
+pytestmark = pytest.mark.verification
+
 
 def _recording(cls):
     class Recording(cls):
@@ -63,6 +65,7 @@ def _run(kind: str, dt: float, variant: str):
     return r, V, dissipation
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", ["paper", "robust"])
 @pytest.mark.parametrize("kind", ["nn-simple", "nn-composite"])
 def test_lyapunov_function_is_non_increasing(kind, variant):
@@ -77,6 +80,7 @@ def test_lyapunov_function_is_non_increasing(kind, variant):
     lost = np.cumsum(0.5 * dt * (diss[1:] + diss[:-1]))
     assert np.max(np.abs((V[1:] - V[0]) + lost)) < 1e-3 * V[0]
 
+@pytest.mark.slow
 
 def test_lyapunov_identity_error_is_integration_error():
     """Halving dt shrinks the per-step mismatch with -dissipation*dt ~8x (trapezoid, O(dt^3))."""

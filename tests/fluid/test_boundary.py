@@ -22,6 +22,8 @@ from vivsim.fluid.navier_stokes.forces import trig_table, wall_force, wall_force
 from vivsim.fluid.navier_stokes.grid import PolarGrid
 from vivsim.fluid.navier_stokes.model import NavierStokes
 
+pytestmark = pytest.mark.verification
+
 
 @pytest.mark.parametrize("n", [0, 1, 7, 8, 9, 127, 128, 129, 255, 256, 257, 1000, 4099])
 def test_pairwise_sum_is_numpys_sum_bit_for_bit(n):

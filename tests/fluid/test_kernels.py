@@ -27,6 +27,8 @@ from vivsim.post.metrics import (
     settling_time,
 )
 
+pytestmark = pytest.mark.verification
+
 
 # -- QUICK face values ------------------------------------------------------------------------
 def test_face_value_hand_values():

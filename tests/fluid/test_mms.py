@@ -30,6 +30,8 @@ import sympy as sp  # noqa: E402 - a dev dependency (make test installs it); nev
 
 from vivsim.fluid.navier_stokes.model import NavierStokes
 
+pytestmark = pytest.mark.verification
+
 R1, R2 = 0.5, 1.0  # the annulus: the cylinder wall and an outer wall at r_outer = 1
 REYNOLDS = 10.0  # convection and viscosity both matter (U ~ 1, gap 0.5: cell Pe ~ 5 h)
 MESH_VELOCITY = (0.3, -0.2)  # constant translation of the mesh (formulation (b))
@@ -128,6 +130,7 @@ def orders(errors) -> np.ndarray:
     return np.log2(e[:-1] / e[1:])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("convection", ["quick", "central"])
 def test_steady_manufactured_solution_converges_at_second_order_in_space(convection):
     """Steady solution: marched from the exact field to the discrete steady state (t = 3,
@@ -145,6 +148,7 @@ def test_steady_manufactured_solution_converges_at_second_order_in_space(convect
     assert p.min() >= ORDER, f"velocity orders (max, L2) {p}, errors {errors}"
     assert p_p.min() >= ORDER, f"pressure orders (max, L2) {p_p}, errors {p_errors}"
 
+@pytest.mark.slow
 
 def test_unsteady_manufactured_solution_converges_at_second_order_in_space_and_time():
     """Time-dependent amplitude 1 + sin(2t)/2 of the non-trivial part (velocity, pressure and

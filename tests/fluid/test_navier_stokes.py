@@ -12,6 +12,8 @@ from vivsim.fluid.navier_stokes.forces import wall_shear_stress
 from vivsim.fluid.navier_stokes.model import DEFAULT_GRID, MIN_GRID, NavierStokes
 from vivsim.fluid.navier_stokes.projection import divergence
 
+pytestmark = pytest.mark.validation
+
 R1, R2, OMEGA = 0.5, 1.0, 2.0  # Taylor-Couette: inner cylinder at angular speed OMEGA
 
 

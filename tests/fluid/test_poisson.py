@@ -6,6 +6,8 @@ import pytest
 from vivsim.fluid.navier_stokes.grid import PolarGrid
 from vivsim.fluid.navier_stokes.poisson import FourierTridiagonalSolver, poisson_coefficients
 
+pytestmark = pytest.mark.verification
+
 R0, R1 = 0.5, 5.0
 
 

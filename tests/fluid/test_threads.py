@@ -28,6 +28,8 @@ from vivsim.output.result_file import Result
 from vivsim.scenario import load_text, with_overrides
 from vivsim.simulation.loop import Simulation
 
+pytestmark = [pytest.mark.verification, pytest.mark.slow]
+
 NS = """\
 name: ns-threads
 flow: {reynolds: 150}

@@ -10,6 +10,8 @@ import pytest
 from vivsim.scenario import load_text, with_overrides
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.validation
+
 BASE = """\
 name: lockin
 flow: {reynolds: 150}

@@ -17,7 +17,7 @@ from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation
 
 #: its module fixture is built once: every test of the module runs on one worker
-pytestmark = pytest.mark.xdist_group("test_checkpoint")
+pytestmark = [pytest.mark.xdist_group("test_checkpoint"), pytest.mark.reliability]
 
 
 def _state(text: str, t: float) -> dict:

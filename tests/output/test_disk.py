@@ -19,6 +19,8 @@ from vivsim.output.result_file import Result, checkpoint_path, partial_path
 from vivsim.scenario import load_text
 from vivsim.simulation import runner
 
+pytestmark = pytest.mark.reliability
+
 # 2400 samples of 15 series (~290 kB) cannot fit in 300 kB with the file's metadata
 SCENARIO = WAKE_FREE.replace("end: 40.0", "end: 120.0")
 

@@ -10,8 +10,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import vivsim
 from vivsim.output.provenance import result_sources, solver_revision
+
+pytestmark = pytest.mark.reliability
 
 PACKAGE = Path(vivsim.__file__).parent
 

@@ -58,6 +58,7 @@ def _run(res, kind):
     return SimpleNamespace(result=res, switches={"controller on": 30.0, "uncertainty on": 35.0},
                            controller_start=30.0, uncertainty_start=35.0, kind=kind)  # fmt: skip
 
+@pytest.mark.slow
 
 def test_plot_writes_styled_png_and_pdf(nn, tmp_path, checked):
     paths = plot_result(nn, tmp_path, pdf=True)
@@ -68,6 +69,7 @@ def test_plot_writes_styled_png_and_pdf(nn, tmp_path, checked):
     assert pngs[0].with_suffix(".pdf").read_bytes()[:4] == b"%PDF"
     assert len(checked) == 10  # PNG and PDF of each
 
+@pytest.mark.slow
 
 def test_report_figures_are_styled(nn, tmp_path, checked):
     runs = {"nn-composite": _run(nn, "nn-composite"), "smc": _run(nn, "smc")}
@@ -82,6 +84,7 @@ def test_report_figures_are_styled(nn, tmp_path, checked):
         assert (tmp_path / f"{stem}.pdf").exists() and (tmp_path / f"{stem}.png").exists()
     assert len(checked) == 8  # PNG and PDF of each
 
+@pytest.mark.slow
 
 def test_sweep_figure_shows_literature_only_at_its_mass_ratio(tmp_path, checked):
     rows = [{"ur": u, "y_max_over_D": 0.5} for u in (4.0, 5.0, 6.0)]

@@ -1,8 +1,10 @@
+
 """vivsim.analysis.local_maxima against scipy.signal.find_peaks, and the grid's stretching
 ratio against scipy.optimize.brentq: the run path avoids both imports (memory), so the
 replacements must return what the library would."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
@@ -10,6 +12,8 @@ from scipy.signal import find_peaks
 
 from vivsim.fluid.navier_stokes.grid import _stretching_ratio
 from vivsim.post.metrics import local_maxima
+
+pytestmark = pytest.mark.verification
 
 # few distinct levels, so ties and flat tops (plateaus) are common
 signals = st.lists(st.integers(0, 4), min_size=0, max_size=60).map(

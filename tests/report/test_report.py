@@ -28,7 +28,7 @@ from vivsim.report.metrics import resampled_cost
 from vivsim.scenario import load
 
 #: its module fixture is built once: every test of the module runs on one worker
-pytestmark = pytest.mark.xdist_group("test_report")
+pytestmark = [pytest.mark.xdist_group("test_report"), pytest.mark.slow]
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"

@@ -19,6 +19,8 @@ from vivsim.report.metrics import (
     saturated_fixed_metrics,
 )
 
+pytestmark = pytest.mark.verification
+
 
 def assert_flagged(c, kind):
     assert c.kind == kind and c.flagged and kind in FLAGS

@@ -18,6 +18,8 @@ from vivsim.output.result_file import Result, checkpoint_path, partial_path
 from vivsim.scenario import load_text
 from vivsim.simulation import runner
 
+pytestmark = pytest.mark.reliability
+
 TRICKY = ["x", "x.partial", "x.h5", "x.checkpoint", "x.lock", "x.h5.partial", "x.partial.h5",
           "x.checkpoint.npz", "x.h5.lock", "x.h5.checkpoint", "x.tmp1", "x.h5.checkpoint.tmp1",
           "x.lock.h5", "x.h5.h5"]  # fmt: skip

@@ -17,6 +17,8 @@ from vivsim.simulation import cost as resources
 from vivsim.simulation import runner
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.reliability
+
 NS = WAKE_FREE.replace("model: wake-oscillator",
                        "grid: {n_theta: 48, n_r: 32, r_outer: 10}").replace("end: 40.0", "end: 2.0")
 GRID = WAKE_FREE.replace("model: wake-oscillator", "grid: {n_theta: NT, n_r: NR}")

@@ -12,12 +12,15 @@ from vivsim.output.result_file import Result
 from vivsim.scenario import load, with_overrides
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.verification
+
 SHORT = {"time.end": 130.0, "output.checkpoint_every": 0.0}
 
 
 def _scenario(name, **extra):
     return with_overrides(load(f"scenarios/wake/wake-{name}.yaml"), **SHORT, **extra)
 
+@pytest.mark.slow
 
 def test_fork_equals_the_straight_run_bit_for_bit():
     parent = Simulation(_scenario("free"))
@@ -46,6 +49,7 @@ def test_fork_refuses_a_history_that_differs():
     with pytest.raises(ScenarioError, match="time step"):
         parent.fork(_scenario("smc", **{"fluid.dt": 0.01}))
 
+@pytest.mark.slow
 
 def test_run_group_writes_complete_files_and_reuses_them(tmp_path):
     parent = _scenario("free")
@@ -61,6 +65,7 @@ def test_run_group_writes_complete_files_and_reuses_them(tmp_path):
     second = run_group(parent.text, 100.0, tasks)
     assert all(r.ok and r.reused for r in second)
 
+@pytest.mark.slow
 
 def test_fork_allows_an_uncertainty_both_runs_share():
     """The benchmark's draws start the uncertainty before the controller: the free parent

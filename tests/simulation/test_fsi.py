@@ -15,6 +15,8 @@ from vivsim.post.metrics import dominant_frequency
 from vivsim.scenario import load_text
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.validation
+
 RE = 150.0
 SMALL = "{n_theta: 64, n_r: 48, r_outer: 12}"
 

@@ -21,6 +21,8 @@ from vivsim.scenario import load_text
 from vivsim.simulation import runner
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.reliability
+
 
 def straight_and_resumed(text: str, split: float):
     straight = Simulation(load_text(text))

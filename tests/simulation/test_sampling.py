@@ -12,6 +12,8 @@ from vivsim.scenario import load_text
 from vivsim.simulation import sampling
 from vivsim.simulation.loop import Simulation
 
+pytestmark = pytest.mark.verification
+
 WAKE = """
 name: sampling
 flow: {reynolds: 150}
