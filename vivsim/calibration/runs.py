@@ -99,7 +99,7 @@ def targets_from(fixed_result, point_results, base, urs) -> Targets:
     )  # fmt: skip
 
 
-def provenance(command: str, wall_s: float) -> dict:
+def fit_provenance(command: str, wall_s: float) -> dict:
     from vivsim.simulation.runner import solver_revision
 
     return {"vivsim_version": __version__, "solver_revision": solver_revision(),
@@ -206,7 +206,7 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
         hu = sorted(held)
         holdout = {"ur": hu, "y_max": [float(held[u].summary["y_max"]) for u in hu],
                    "runs": {held[u].name: revision_of(held[u].path) for u in hu}}  # fmt: skip
-    prov = provenance(command, time.perf_counter() - start)
+    prov = fit_provenance(command, time.perf_counter() - start)
     if refine is not None:
         prov["refinement"] = {"tolerance": refine, "min_spacing": min_spacing,
                               "added_ur": added, "edge_spacing": edge_spacing,

@@ -1,7 +1,7 @@
 """REPORT.md from its sections: provenance lines, caption numbers, partial regeneration.
 
 Every section ends with the line that says when, by which vivsim and at which solver
-revision it was generated (`provenance`). `vivsim report --sections 2,11` regenerates
+revision it was generated (`section_stamp`). `vivsim report --sections 2,11` regenerates
 only those sections and splices them into the existing REPORT.md (`splice`); the other
 sections keep their text and their own provenance line, so a report whose sections come
 from different solver revisions says so section by section. Table and figure numbers are
@@ -20,7 +20,7 @@ PROVENANCE_PREFIX = "*Section generated "
 KEPT_PREFIX = "*Section kept from the report generated "
 
 
-def provenance(when: str, version: str, revision: str) -> str:
+def section_stamp(when: str, version: str, revision: str) -> str:
     return f"{PROVENANCE_PREFIX}{when} by vivsim {version}, solver revision `{revision}`.*\n"
 
 

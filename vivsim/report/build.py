@@ -23,7 +23,7 @@ from vivsim.common.errors import ScenarioError
 from vivsim.common.reference import load_reference
 from vivsim.output.provenance import solver_revision
 from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
-from vivsim.report.assemble import provenance, renumber, splice
+from vivsim.report.assemble import renumber, section_stamp, splice
 from vivsim.report.context import Context
 from vivsim.report.mode import resolve_mode
 from vivsim.report.runs import execute, plan_runs
@@ -66,7 +66,7 @@ def build_report(
     ctx = Context(target, plan, runs, mode, load_reference(), started=start,
                   robustness=robustness)  # fmt: skip
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
-    stamp = provenance(now, __version__, solver_revision())
+    stamp = section_stamp(now, __version__, solver_revision())
     new = {n: _section(n, ctx) + "\n\n" + stamp for n in numbers}
     kept = []
     if old is not None:
