@@ -12,6 +12,7 @@ import sys
 import time
 
 import h5py
+import numpy as np
 import pytest
 from conftest import WAKE_FREE
 
@@ -216,7 +217,8 @@ def test_resume_of_a_forced_rerun_needs_no_second_force(runner, write_scenario, 
     other = SHORT.replace("mass: 1.571", "mass: 2.0")
     sim = Simulation(load_text(other))  # a forced rerun of `other`, interrupted at t = 1
     sim.run(end=1.0)
-    save_checkpoint(checkpoint_path(out), sim.checkpoint_arrays())
+    save_checkpoint(checkpoint_path(out), {**sim.checkpoint_arrays(), "run_id": np.array("b" * 16),
+                                           "n_snapshots": np.array(0)})  # fmt: skip
     result = runner.invoke(app, ["run", str(write_scenario(other, "o.yaml")), "--out", str(out),
                                  "--resume", "-q"])  # fmt: skip
     assert result.exit_code == 0, result.output

@@ -21,9 +21,10 @@ pytestmark = [pytest.mark.xdist_group("test_checkpoint"), pytest.mark.reliabilit
 
 
 def _state(text: str, t: float) -> dict:
+    """A checkpoint as the runner writes it (no field snapshots: the wake model has none)."""
     sim = Simulation(load_text(text))
     sim.run(end=t)
-    return sim.checkpoint_arrays()
+    return {**sim.checkpoint_arrays(), "run_id": np.array("a" * 16), "n_snapshots": np.array(0)}
 
 
 def _npz_bytes(arrays: dict) -> bytes:

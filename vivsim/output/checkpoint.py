@@ -77,16 +77,18 @@ def check_layout(arrays: dict[str, np.ndarray], template: dict[str, np.ndarray])
     return None
 
 
-def restore(sim, path: Path) -> None:
-    """Restore `sim` from the checkpoint at `path` (which exists), or raise one line."""
+def restore(sim, path: Path, extra: dict[str, np.ndarray] | None = None) -> dict:
+    """Restore `sim` from the checkpoint at `path` (which exists), or raise one line;
+    `extra`: the arrays the writer of the checkpoint adds (their layout is checked too).
+    Returns the checkpoint's arrays."""
     arrays = read(path)
     identity = arrays.get("identity")
     if identity is not None and identity.dtype.kind == "U" and str(identity) != sim.identity():
         raise ScenarioError(
-            f"the checkpoint {one_line(path)} belongs to another scenario, grid or time step; "
-            "run without --resume to start afresh"
+            f"the checkpoint {one_line(path)} belongs to another scenario, grid, time step or "
+            "solver revision; run without --resume to start afresh"
         )
-    problem = check_layout(arrays, sim.checkpoint_arrays())
+    problem = check_layout(arrays, {**sim.checkpoint_arrays(), **(extra or {})})
     if problem is not None:
         raise _unreadable(path, problem)
     try:
@@ -104,6 +106,7 @@ def restore(sim, path: Path) -> None:
     if len(sim.sampler.rows) != expected:
         held = len(sim.sampler.rows)
         raise _unreadable(path, f"it holds {held} samples at step {k}, expected {expected}")
+    return arrays
 
 
 def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:

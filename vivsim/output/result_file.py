@@ -290,20 +290,25 @@ class ResultWriter:
         return self.final
 
 
-def read_snapshots(path: Path, until: float) -> list[tuple[float, dict]]:
-    """Snapshots with t <= until from a (possibly partial) file, for resume; [] if unreadable."""
+def read_partial(path: Path, until: float) -> tuple[dict, list[tuple[float, dict]]]:
+    """The root attributes of a partial file and its snapshots with t <= until, read whole;
+    CheckpointError (one line) if any of it cannot be read."""
+    from vivsim.common.errors import CheckpointError
+
     try:
         with h5py.File(path, "r") as h5:
+            attrs = dict(h5.attrs)
             if "fields" not in h5:
-                return []
+                return attrs, []
             g = h5["fields"]
-            return [
+            return attrs, [
                 (float(t), {"vorticity": g["vorticity"][k], "pressure": g["pressure"][k]})
-                for k, t in enumerate(g["t"][:])
-                if t <= until + 1e-9
-            ]
-    except (OSError, KeyError):
-        return []
+                for k, t in enumerate(g["t"][:]) if t <= until + 1e-9
+            ]  # fmt: skip
+    except Exception as exc:  # noqa: BLE001 - a damaged file, whatever the damage
+        why = " ".join(f"{type(exc).__name__}: {exc}".split())[:120]
+        raise CheckpointError(f"--resume: the partial file {path} cannot be read whole ({why}); "
+                              "run without --resume to start afresh") from None
 
 
 def _growing(group, name: str, units: str, long_name: str):

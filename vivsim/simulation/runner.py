@@ -16,6 +16,7 @@ import json
 import math
 import signal
 import sys
+import uuid
 import warnings
 from contextlib import contextmanager
 from datetime import datetime, timezone
@@ -24,7 +25,14 @@ from pathlib import Path
 import numpy as np
 
 from vivsim._version import __version__
-from vivsim.common.errors import DivergenceError, OutputError, ScenarioError, VivsimError, one_line
+from vivsim.common.errors import (
+    CheckpointError,
+    DivergenceError,
+    OutputError,
+    ScenarioError,
+    VivsimError,
+    one_line,
+)
 from vivsim.output import result_file as io
 from vivsim.output import schema
 from vivsim.output.checkpoint import save_checkpoint
@@ -228,12 +236,17 @@ def _run_locked(
 ) -> dict:
     from vivsim.output import checkpoint
 
-    old_snapshots = []
+    old_snapshots, run_id = [], uuid.uuid4().hex[:16]
     if resume:
-        checkpoint.restore(sim, ckpt)
-        old_snapshots = io.read_snapshots(io.partial_path(final), until=sim.t)
-    writer = io.ResultWriter(final, root_attributes(sim), states=sim.recorded,
-                             grid=sim.fluid.grid(), omit=omitted(sim))  # fmt: skip
+        arrays = checkpoint.restore(sim, ckpt, extra=_OWNER)
+        run_id = str(arrays["run_id"])
+        old_snapshots = _owned_snapshots(sim, final, arrays)
+    else:  # what an older run of this output left is not this run's: never resumed
+        ckpt.unlink(missing_ok=True)
+        io.partial_path(final).unlink(missing_ok=True)
+    writer = io.ResultWriter(final, {**root_attributes(sim), "run_id": run_id},
+                             states=sim.recorded, grid=sim.fluid.grid(),
+                             omit=omitted(sim))  # fmt: skip
     try:
         if resume or replay:
             _replay(sim, writer, old_snapshots)
@@ -241,7 +254,8 @@ def _run_locked(
 
         def write_checkpoint(s: Simulation) -> None:
             writer.flush()
-            save_checkpoint(ckpt, s.checkpoint_arrays())
+            owner = {"run_id": np.array(run_id), "n_snapshots": np.array(writer.n_fields)}
+            save_checkpoint(ckpt, {**s.checkpoint_arrays(), **owner})
             last_ckpt.update(path=ckpt, t=s.t)
 
         _advance(sim, writer, progress, write_checkpoint, last_ckpt)
@@ -251,6 +265,33 @@ def _run_locked(
     except BaseException:
         writer.close()
         raise
+
+
+#: what the runner adds to a checkpoint: the run that wrote it and the field snapshots its
+#: partial file held then (templates for the layout check)
+_OWNER = {"run_id": np.array("0" * 16), "n_snapshots": np.array(0)}
+
+
+def _owned_snapshots(sim: Simulation, final: Path, arrays: dict) -> list:
+    """The field snapshots of the checkpoint's own run, read whole from its partial file;
+    one line (and nothing resumed) for a partial of another run, or a damaged one."""
+    n = int(arrays["n_snapshots"])
+    if n == 0:
+        return []
+    partial = io.partial_path(final)
+    if not partial.is_file():
+        raise CheckpointError(f"--resume: the checkpoint's {n} field snapshots were in "
+                              f"{one_line(partial)}, which is gone; run without --resume")
+    attrs, snapshots = io.read_partial(partial, until=sim.t)
+    if str(attrs.get("run_id", "")) != str(arrays["run_id"]):
+        raise ScenarioError(f"--resume: {one_line(partial)} was written by another run than "
+                            "the checkpoint's (a later run of this output, or another "
+                            "scenario); nothing resumed: run without --resume")
+    if len(snapshots) != n:
+        raise CheckpointError(f"--resume: {one_line(partial)} holds {len(snapshots)} of the "
+                              f"{n} field snapshots the checkpoint's run wrote; nothing "
+                              "resumed: run without --resume")
+    return snapshots
 
 
 def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dict) -> None:

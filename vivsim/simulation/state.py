@@ -13,6 +13,7 @@ from vivsim._version import __version__
 from vivsim.body.base import AxisValues
 from vivsim.common.errors import ScenarioError
 from vivsim.fluid.base import FluidForces
+from vivsim.output.provenance import solver_revision
 
 
 @dataclass
@@ -53,8 +54,10 @@ class State:
 
 
 def identity(sim) -> str:
-    """What a checkpoint must match to be resumed: scenario content, dt and grid."""
-    return f"{sim.loaded.content_hash}|dt={sim.dt!r}|{sorted(sim.fluid.settings().items())}"
+    """What a checkpoint must match to be resumed: scenario content, dt, grid and the
+    solver revision (another revision's state may not continue bit for bit)."""
+    return (f"{sim.loaded.content_hash}|dt={sim.dt!r}|{sorted(sim.fluid.settings().items())}"
+            f"|{solver_revision()}")
 
 
 def checkpoint_arrays(sim) -> dict[str, np.ndarray]:
