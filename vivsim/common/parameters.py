@@ -29,3 +29,18 @@ NonNegative = Annotated[float, Field(ge=0)]
 def default_of(model: type[BaseModel], name: str):
     """The declared default of one field (for runtime classes that share the model's)."""
     return model.model_fields[name].get_default(call_default_factory=True)
+
+
+def file_digest(path) -> str:
+    """sha256 of a file's bytes (an input a scenario names: its content, not its name,
+    decides whether a stored result still holds); ScenarioError if it cannot be read."""
+    import hashlib
+    from pathlib import Path
+
+    from vivsim.common.errors import ScenarioError, one_line
+
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+    except OSError as exc:
+        raise ScenarioError(f"input file '{one_line(path)}' cannot be read: "
+                            f"{exc.strerror or exc}") from None

@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import Field, ValidationError, create_model, field_validator, model_validator
 
-from vivsim.common.parameters import Strict
+from vivsim.common.parameters import Strict, file_digest
 from vivsim.control import registry
 from vivsim.control.base import CommonKeys
 
@@ -66,6 +66,18 @@ class _Checks(Strict):
                 f"controller.options ({self.kind}): {validation_message(exc, model)}"
             ) from None
         return self
+
+
+    def inputs(self) -> dict[str, str]:
+        """The policy file's content digest, or a plug-in's (its module's source and its
+        distribution's version): scenario.files.scenario_inputs."""
+        if self.kind == "policy" and self.policy.file is not None:
+            return {"policy.file": file_digest(self.policy.file)}
+        if self.kind in registry.kinds():
+            return {}
+        from vivsim.control.plugins import plugin_digest
+
+        return {"kind": plugin_digest(self.kind)}
 
 
 def _section():

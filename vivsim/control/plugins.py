@@ -57,3 +57,20 @@ def build_plugin(c, plant):
     factory = load_plugin(c.kind)
     return factory(plant, start=c.start, max_force=c.max_force, sensor_noise=c.sensor_noise,
                    seed=c.network.seed, options=plugin_options(factory, c.options))  # fmt: skip
+
+
+def plugin_digest(name: str) -> str:
+    """What identifies a plug-in's code: its distribution's version and the digest of the
+    source file that defines its factory (a changed plug-in reruns, never reuses)."""
+    import hashlib
+    import inspect
+
+    ep = plugin_entry_points()[name]
+    version = ep.dist.version if ep.dist is not None else ""
+    factory = load_plugin(name)
+    try:
+        source = inspect.getsourcefile(factory) or ""
+        code = open(source, "rb").read() if source else b""
+    except (OSError, TypeError):
+        code = b""
+    return hashlib.sha256(version.encode() + b"|" + code).hexdigest()[:16]

@@ -11,7 +11,7 @@ import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from vivsim.common.errors import ScenarioError, one_line
 from vivsim.common.yaml_input import MAX_SCENARIO_CHARS, parse_yaml, validation_message
@@ -44,13 +44,39 @@ class LoadedScenario:
 
     @property
     def content_hash(self) -> str:
-        """Hash of the resolved scenario (not its formatting): keys the report cache.
+        """Hash of the resolved scenario (not its formatting) and of the contents of every
+        file it names (`inputs`): it decides whether a stored result, a checkpoint or a
+        sweep point is this run's.
 
         `fluid.threads` is left out: it never changes a result (tests/test_threads.py), so
         a result or checkpoint of one thread count serves another, and the hashes of
-        scenarios written before the key existed are unchanged."""
+        scenarios written before the key existed are unchanged (as are those of scenarios
+        that name no file)."""
         canonical = self.scenario.model_dump_json(by_alias=True, exclude=HASH_EXCLUDED)
+        digests = self.inputs()
+        if digests:
+            canonical += "|" + "|".join(f"{k}={v}" for k, v in sorted(digests.items()))
         return hashlib.sha256(canonical.encode()).hexdigest()[:16]
+
+    def inputs(self) -> dict[str, str]:
+        """Key -> content digest of every input the scenario names (a policy, a
+        calibration, a plug-in's code, ...): each section's `inputs()`."""
+        return scenario_inputs(self.scenario)
+
+
+def scenario_inputs(model, prefix: str = "") -> dict[str, str]:
+    """The inputs of a parameter model and of its sections, by dotted key: a section that
+    names files declares them with a method `inputs() -> {key: digest}`."""
+    out = {}
+    own = getattr(model, "inputs", None)
+    if callable(own):
+        out.update({f"{prefix}{k}": v for k, v in own().items()})
+    for name in type(model).model_fields:
+        value = getattr(model, name)
+        if isinstance(value, BaseModel):
+            field = type(model).model_fields[name]
+            out.update(scenario_inputs(value, f"{prefix}{field.alias or name}."))
+    return out
 
 
 def load_text(text: str, path: Path | None = None) -> LoadedScenario:

@@ -63,6 +63,7 @@ def root_attributes(sim: Simulation) -> dict:
     attrs = {
         "scenario": sim.loaded.text,
         "scenario_hash": sim.loaded.content_hash,
+        "inputs": json.dumps(sim.loaded.inputs(), sort_keys=True),
         "solver_revision": solver_revision(),
         "name": s.name,
         "fluid_model": sim.fluid.name,
@@ -154,8 +155,8 @@ def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
         raise ScenarioError(f"--resume: no checkpoint {one_line(ckpt)} to resume from")
     if final.exists() and not force and not resume:  # resuming continues an asked-for run
         raise ScenarioError(
-            f"--out: '{shown}' already exists and holds another run (another scenario, "
-            "end time or vivsim version); not overwritten: give --force to replace it"
+            f"--out: '{shown}' already exists and holds another run (another scenario, input "
+            "file, end time or vivsim version); not overwritten: give --force to replace it"
         )
 
 
@@ -173,6 +174,8 @@ def completed_summary(final: Path, loaded: LoadedScenario, any_revision: bool = 
             from vivsim.scenario import load_text
 
             same = load_text(str(res.attrs["scenario"])).content_hash == loaded.content_hash
+            # ... made from the same input files (a file without the record: none named)
+            same = same and json.loads(str(res.attrs.get("inputs", "{}"))) == loaded.inputs()
         else:
             same = res.attrs.get("scenario_hash") == loaded.content_hash
             same = same and res.attrs.get("solver_revision") == solver_revision()

@@ -8,7 +8,7 @@ import math
 import numpy as np
 from pydantic import Field, model_validator
 
-from vivsim.common.parameters import NonNegative, Positive, Strict
+from vivsim.common.parameters import NonNegative, Positive, Strict, file_digest
 from vivsim.common.units import DIAMETER, FREESTREAM_VELOCITY
 
 #: fluid steps per shedding period for dt: auto
@@ -86,6 +86,14 @@ class WakeOscillatorParameters(Strict):
                 filled.pop("coupling_by_ur", None)
             return {**filled, **data}
         return data
+
+    def inputs(self) -> dict[str, str]:
+        """The calibration file's content digest (scenario.files.scenario_inputs)."""
+        if self.calibration is None:
+            return {}
+        from vivsim.fluid.wake_oscillator.calibration_files import calibration_path
+
+        return {"calibration": file_digest(calibration_path(self.calibration))}
 
     def at_reduced_velocity(self, reduced_velocity: float) -> tuple[float, float]:
         """(A, epsilon) at the structure's Ur: A from coupling_by_ur where given, else both
