@@ -11,9 +11,13 @@ max(1, cores // running) threads. The thread count changes no result
 
 from __future__ import annotations
 
+import contextlib
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import signal
+from concurrent.futures import ProcessPoolExecutor, as_completed, wait
 from multiprocessing import get_context
+
+from vivsim.common import signals
 
 #: in a pool worker: (count of the points running in the pool, the pool's cores); set by
 #: _join_pool when the worker starts, None elsewhere (this process, a Dask worker)
@@ -21,8 +25,11 @@ POOL_CORES = None
 
 
 def _join_pool(running, cores: int) -> None:
+    """A pool worker's start: it shares the cores, and ignores Ctrl-C between its points
+    (during one, the point's run writes a checkpoint and stops; vivsim.simulation.runner)."""
     global POOL_CORES
     POOL_CORES = (running, cores)
+    signals.install_remembering()
 
 
 class FreeCores:
@@ -78,17 +85,50 @@ def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | Non
 
         with Client(scheduler) as client:
             futures = {client.submit(function, *t, pure=False): i for i, t in enumerate(tasks)}
-            for done, fut in enumerate(dask_completed(futures), start=1):
-                completed(futures[fut], fut.result(), done)
+            try:
+                for done, fut in enumerate(dask_completed(futures), start=1):
+                    completed(futures[fut], fut.result(), done)
+            except BaseException:  # stop the cluster's work on this command's points
+                client.cancel(list(futures))
+                raise
     elif jobs == 1:
         for i, t in enumerate(tasks):
             completed(i, function(*t), i + 1)
     else:
         context = get_context("spawn")
         running = context.Value("i", 0)
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_join_pool,
-                                 initargs=(running, available_cores())) as pool:  # fmt: skip
+        pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_join_pool,
+                                   initargs=(running, available_cores()))  # fmt: skip
+        try:
             futures = {pool.submit(function, *t): i for i, t in enumerate(tasks)}
             for done, fut in enumerate(as_completed(futures), start=1):
                 completed(futures[fut], fut.result(), done)
+        except BaseException:  # Ctrl-C, SIGTERM (common.errors.Terminated) or a failure
+            stop_workers(pool, [f for f in futures if f.running()])
+            raise
+        pool.shutdown(wait=True)
     return results
+
+
+#: seconds the workers of an interrupted pool get to checkpoint their points and stop
+STOP_GRACE = 3.0
+
+
+def stop_workers(pool: ProcessPoolExecutor, running=(), grace: float = STOP_GRACE) -> None:
+    """Stop a pool now: its queued points are dropped, its `running` ones get SIGINT (their
+    runs write a checkpoint and stop), and once they have (or after `grace` seconds) the
+    workers are terminated, then killed: no worker outlives the command. A worker that
+    took another point meanwhile leaves it without a checkpoint: a rerun starts it anew."""
+    workers = [p for p in list(getattr(pool, "_processes", {}).values()) if p.is_alive()]
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in workers:
+        with contextlib.suppress(OSError):
+            os.kill(p.pid, signal.SIGINT)
+    wait(list(running), timeout=grace)
+    for p in workers:
+        if p.is_alive():
+            p.terminate()
+            p.join(1.0)
+        if p.is_alive():
+            p.kill()
+            p.join(1.0)

@@ -30,7 +30,14 @@ from pathlib import Path
 import numpy as np
 
 from vivsim.batch.pool import execute, pool_workers
-from vivsim.common.errors import OutputError, ScenarioError, VivsimError, one_line
+from vivsim.common import signals
+from vivsim.common.errors import (
+    CheckpointError,
+    OutputError,
+    ScenarioError,
+    VivsimError,
+    one_line,
+)
 from vivsim.fluid import registry as fluids
 from vivsim.scenario import LoadedScenario, load_text, with_overrides
 
@@ -177,7 +184,10 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
     the cores the pool's other points leave free (vivsim.batch.pool.FreeCores)."""
     from vivsim.batch import pool
     from vivsim.simulation import runner
+    from vivsim.simulation.build import fluid_model
 
+    if signals.PENDING["signal"] is not None:  # the sweep is being stopped: no new point
+        raise KeyboardInterrupt
     loaded = load_text(text)
     path = Path(out)
     start = time.perf_counter()
@@ -187,13 +197,15 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
     fluid, share = None, None
     try:
         if follow_cores and pool.POOL_CORES and fluids.entry(loaded.scenario.fluid.model).threaded:
-            from vivsim.simulation.build import fluid_model
-
             fluid = fluid_model(loaded.scenario)
             share = pool.FreeCores(fluid, *pool.POOL_CORES)
-        # a file here is a stale result of this point (other scenario or solver): replace it
         with share or contextlib.nullcontext():
-            _, summary, _ = runner.run(loaded, out=path, force=True, fluid=fluid, progress=share)
+            summary = _resumed(loaded, path, fluid, share)
+            if summary is None:  # a file here is a stale result of this point: replace it
+                if fluid is not None:
+                    fluid = share.fluid = fluid_model(loaded.scenario)
+                _, summary, _ = runner.run(loaded, out=path, force=True, fluid=fluid,
+                                           progress=share)  # fmt: skip
         clean = _clean(summary)
         return PointResult(loaded.scenario.name, out, True, clean, "", time.perf_counter() - start)
     except VivsimError as exc:
@@ -203,6 +215,20 @@ def run_point(text: str, out: str, follow_cores: bool = False) -> PointResult:
     except Exception as exc:  # noqa: BLE001 - record and go on; the sweep must survive a point
         msg = f"{type(exc).__name__}: {exc} | {traceback.format_exc(limit=3)!r}"
         return PointResult(loaded.scenario.name, out, False, {}, msg, time.perf_counter() - start)
+
+
+def _resumed(loaded: LoadedScenario, path: Path, fluid, share) -> dict | None:
+    """The point continued from its own checkpoint (an interrupted sweep, rerun), or None
+    where it has none that --resume would take (then it runs afresh)."""
+    from vivsim.output.result_file import checkpoint_path
+    from vivsim.simulation import runner
+
+    if not checkpoint_path(path).is_file():
+        return None
+    try:
+        return runner.run(loaded, out=path, resume=True, fluid=fluid, progress=share)[1]
+    except (CheckpointError, ScenarioError):
+        return None
 
 
 def run_group(parent_text: str, t_fork: float, tasks: list[tuple[str, str]]) -> list[PointResult]:

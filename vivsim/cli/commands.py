@@ -53,8 +53,28 @@ def run(
         if len(loaded) > 1 and out is not None and out.suffix == ".h5":
             raise ScenarioError(f"--out: '{out}' is a file; with several scenarios give a "
                                 "directory")  # fmt: skip
+        _check_outputs(loaded, scenarios, out, resume, force)  # every one, before the first
         for one in loaded:
             _run_one(one, out, resume, force, quiet, as_json)
+
+
+def _check_outputs(loaded: list, args: list, out, resume: bool, force: bool) -> None:
+    """Every output of one `vivsim run` is checked before any is written: two scenarios
+    mapping to one file, or a file that must not be replaced, is exit 2 before the first."""
+    from vivsim.output.result_file import checkpoint_path
+    from vivsim.simulation import runner
+
+    seen: dict = {}
+    for one, arg in zip(loaded, args):
+        final = runner.default_output(one, out)
+        if final in seen:
+            raise ScenarioError(
+                f"{arg} and {seen[final]} both write {final} (the scenario name "
+                f"'{one.scenario.name}' names the file); give them distinct names")
+        seen[final] = arg
+        if force or resume or runner.completed_summary(final, one) is not None:
+            continue  # replaced as asked, continued, or reused
+        runner.check_output(final, checkpoint_path(final), resume, force)
 
 
 def _run_one(loaded, out, resume: bool, force: bool, quiet: bool, as_json: bool) -> None:

@@ -19,7 +19,7 @@ try:  # Ctrl-C while the libraries load: no traceback
     from rich.console import Console
     from typer.core import TyperGroup
 
-    from vivsim.common.errors import ScenarioError, VivsimError, one_line
+    from vivsim.common.errors import ScenarioError, VivsimError, one_line, terminate_as_interrupt
 except KeyboardInterrupt:
     sys.stderr.write("interrupted\n")
     raise SystemExit(130) from None
@@ -78,16 +78,20 @@ def say(text: str, err: bool = False) -> None:
 def exit_codes():
     """Map every failure to its exit code and one line on stderr (never a traceback)."""
     try:
-        yield
-    except KeyboardInterrupt as exc:  # vivsim.simulation.runner.Interrupted carries its checkpoint
+        with terminate_as_interrupt(), _warnings_as_lines():
+            yield
+    except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM; a run's Interrupted has its checkpoint
         _state["interrupt_reported"] = True
         checkpoint = getattr(exc, "checkpoint", None)
-        if checkpoint is not None:
+        hint = getattr(exc, "hint", None)
+        if hint is not None:
+            say(f"interrupted: {hint}", err=True)
+        elif checkpoint is not None:
             say(f"interrupted: checkpoint written to {checkpoint}; "
                 "continue with the same command plus --resume", err=True)  # fmt: skip
         else:
             say("interrupted", err=True)
-        raise typer.Exit(130) from None
+        raise typer.Exit(getattr(exc, "exit_code", 130)) from None
     except VivsimError as exc:
         kind = "error" if isinstance(exc, ScenarioError) else "run failed"
         say(f"{kind}: {one_line(exc)}", err=True)
@@ -105,6 +109,21 @@ def exit_codes():
         say(f"run failed: internal error {type(exc).__name__}: "
             f"{one_line(exc)[:200]} (please report it)", err=True)  # fmt: skip
         raise typer.Exit(1) from None
+
+
+@contextmanager
+def _warnings_as_lines():
+    """A warning is one line on stderr ('warning: ...'), never Python's with a source path."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        say(f"warning: {one_line(message)}", err=True)
+
+    previous, warnings.showwarning = warnings.showwarning, show
+    try:
+        yield
+    finally:
+        warnings.showwarning = previous
 
 
 _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")

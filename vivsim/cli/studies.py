@@ -63,7 +63,14 @@ def sweep(
         out = sw.prepare_out_dir(out)  # before any run: a file in the way is exit 2 now
         announce(base, loaded, points, jobs, scheduler, out)
         with count_progress("sweep", "points", len(points), quiet) as bar:
-            results = sw.run_many(points, out, jobs=jobs, scheduler=scheduler, progress=bar)
+            try:
+                results = sw.run_many(points, out, jobs=jobs, scheduler=scheduler,
+                                      progress=bar)  # fmt: skip
+            except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the workers are stopped
+                exc.hint = (f"the completed points are kept in {out}; run the same command "
+                            "again to run the rest (completed points are reused, interrupted "
+                            "ones continue from their checkpoints)")
+                raise
         rows = sw.sweep_table(urs, results)
         csv_path = sw.write_csv(rows, out / "sweep.csv")
         png = sw.plot_sweep(rows, out / "sweep.png", loaded.scenario)

@@ -44,3 +44,32 @@ class CheckpointError(VivsimError):
     """A checkpoint that cannot be resumed from (truncated, corrupt, inconsistent)."""
 
     exit_code = 1
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, turned into an exception where vivsim handles it (`terminate_as_interrupt`):
+    a run or a sweep stops as it does at Ctrl-C, and the command exits 143."""
+
+    exit_code = 143
+
+
+class terminate_as_interrupt:  # noqa: N801 - used as a function: `with terminate_as_interrupt():`
+    """SIGTERM raises Terminated in the main thread while inside (elsewhere: nothing)."""
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        self.previous = None
+        if threading.current_thread() is threading.main_thread() and hasattr(signal, "SIGTERM"):
+            def handler(signum, frame):
+                raise Terminated()
+
+            self.previous = signal.signal(signal.SIGTERM, handler)
+        return self
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            import signal
+
+            signal.signal(signal.SIGTERM, self.previous)

@@ -23,6 +23,10 @@ from __future__ import annotations
 
 from importlib.metadata import EntryPoint, entry_points
 
+from vivsim.common.errors import ScenarioError, VivsimError, one_line
+from vivsim.common.yaml_input import short
+from vivsim.control.base import Controller
+
 GROUP = "vivsim.controllers"
 
 
@@ -53,10 +57,72 @@ def plugin_options(factory, options: dict):
 
 
 def build_plugin(c, plant):
-    """The controller of a plug-in kind: its factory called as the module docstring says."""
+    """The controller of a plug-in kind: its factory called as the module docstring says,
+    checked to implement the Controller protocol (ScenarioError naming the plug-in) and
+    wrapped so that its own exceptions are reported as the plug-in's (PluginError)."""
     factory = load_plugin(c.kind)
-    return factory(plant, start=c.start, max_force=c.max_force, sensor_noise=c.sensor_noise,
-                   seed=c.network.seed, options=plugin_options(factory, c.options))  # fmt: skip
+    try:
+        controller = factory(plant, start=c.start, max_force=c.max_force,
+                             sensor_noise=c.sensor_noise, seed=c.network.seed,
+                             options=plugin_options(factory, c.options))  # fmt: skip
+    except Exception as exc:  # noqa: BLE001 - the plug-in's code, not vivsim's
+        raise PluginError(c.kind, "building it", exc) from None
+    missing = _missing(controller)
+    if missing:
+        raise ScenarioError(
+            f"controller plug-in {c.kind!r}: its factory returned {short(controller)}, which "
+            f"does not implement vivsim.control.base.Controller (missing: {', '.join(missing)})"
+        )
+    return PluginController(c.kind, controller)
+
+
+def _missing(obj) -> list[str]:
+    """The members of the Controller protocol that `obj` lacks."""
+    if obj is None:
+        return ["everything"]
+    names = ("kind", "start", "n_states", *(n for n in vars(Controller) if not n.startswith("_")
+                                            and callable(getattr(Controller, n))))  # fmt: skip
+    return [n for n in dict.fromkeys(names) if not hasattr(obj, n)]
+
+
+class PluginError(VivsimError):
+    """A plug-in controller's own exception, named as the plug-in's (exit 1)."""
+
+    exit_code = 1
+
+    def __init__(self, name: str, doing: str, exc: BaseException):
+        super().__init__(f"controller plug-in {name!r} failed while {doing}: "
+                         f"{type(exc).__name__}: {one_line(exc)}"[:300])
+
+
+class PluginController:
+    """A plug-in's controller, its calls passed through; an exception it raises becomes a
+    PluginError (the run's one-line message names the plug-in, not vivsim)."""
+
+    def __init__(self, name: str, controller):
+        self._name, self._inner = name, controller
+
+    def __getattr__(self, attr):
+        value = getattr(self._inner, attr)
+        if not callable(value):
+            return value
+        name = self._name
+
+        def call(*args, **kwargs):
+            try:
+                return value(*args, **kwargs)
+            except VivsimError:
+                raise
+            except Exception as exc:  # noqa: BLE001 - the plug-in's code, not vivsim's
+                raise PluginError(name, f"running {attr}", exc) from None
+
+        return call
+
+    def __setattr__(self, attr, value):
+        if attr in ("_name", "_inner"):
+            object.__setattr__(self, attr, value)
+        else:
+            setattr(self._inner, attr, value)
 
 
 def plugin_digest(name: str) -> str:

@@ -19,7 +19,7 @@ import time
 from pathlib import Path
 
 from vivsim._version import __version__
-from vivsim.common.errors import ScenarioError
+from vivsim.common.errors import ScenarioError, one_line
 from vivsim.common.reference import load_reference
 from vivsim.output.provenance import solver_revision
 from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
@@ -57,8 +57,10 @@ def build_report(
     start = time.perf_counter()
     target = Path(target)
     numbers = sorted(set(sections)) if sections else list(range(1, len(SECTIONS) + 1))
+    check_target(target)  # before anything is created
     old = _existing_report(target, sections)
     target.mkdir(parents=True, exist_ok=True)
+    (target / MARKER).write_text(f"vivsim {__version__}: this folder holds a vivsim report\n")
     mode = resolve_mode(quick, models, urs)
     plan = plan_runs(Path(scenarios), mode)  # all scenarios validated before anything runs
     runs = execute(restrict(plan, numbers), target / "runs", jobs, scheduler, progress)
@@ -83,6 +85,37 @@ def build_report(
 def _section(number: int, ctx: Context) -> str:
     section = SECTIONS[number - 1]
     return section.heading(number) + "\n\n" + section.write(ctx).rstrip("\n")
+
+
+#: the file that marks a folder as holding a vivsim report (`vivsim report` writes into
+#: such a folder, an empty one, or a new one only)
+MARKER = ".vivsim-report"
+#: the first line of every REPORT.md vivsim writes (a report of an older version, without
+#: the marker, is recognised by it)
+HEADING = "# vivsim report"
+
+
+def check_target(target: Path) -> None:
+    """ScenarioError unless `target` is absent, an empty folder or one of a vivsim report:
+    a report never replaces a user's own REPORT.md or writes among their files."""
+    target = Path(target)
+    shown = one_line(target)
+    if not target.exists():
+        return
+    if not target.is_dir():
+        raise ScenarioError(f"--out: '{shown}' is a file, which is not allowed: the report "
+                            "writes a folder")  # fmt: skip
+    if (target / MARKER).is_file() or not any(target.iterdir()):
+        return
+    report = target / "REPORT.md"
+    try:
+        first = report.read_text(encoding="utf-8").split("\n", 1)[0] if report.is_file() else ""
+    except (OSError, UnicodeDecodeError):
+        first = ""
+    if not first.startswith(HEADING):
+        raise ScenarioError(
+            f"--out: '{shown}' holds other files and no vivsim report, which is not allowed: "
+            "give an empty or a new folder, or one that a vivsim report wrote")
 
 
 def _existing_report(target: Path, sections: list[int] | None) -> str | None:

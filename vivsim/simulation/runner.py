@@ -25,11 +25,13 @@ from pathlib import Path
 import numpy as np
 
 from vivsim._version import __version__
+from vivsim.common import signals
 from vivsim.common.errors import (
     CheckpointError,
     DivergenceError,
     OutputError,
     ScenarioError,
+    Terminated,
     VivsimError,
     one_line,
 )
@@ -83,20 +85,24 @@ def root_attributes(sim: Simulation) -> dict:
 
 @contextmanager
 def _interrupt_guard():
-    """Turn SIGINT into a flag checked between steps, so a checkpoint can be written."""
-    flag = {"hit": False}
+    """Turn SIGINT and SIGTERM into a flag checked between steps, so that the checkpoint
+    is written of a whole step's state (a signal inside a step would leave half of it)."""
+    pending = signals.take()  # one that came before the run listened (a pool's worker)
+    flag = {"hit": pending is not None, "terminated": pending == getattr(signal, "SIGTERM", 15)}
     if sys.platform == "win32" or not _in_main_thread():
         yield flag
         return
 
     def handler(signum, frame):
         flag["hit"] = True
+        flag["terminated"] = flag["terminated"] or signum == signal.SIGTERM
 
-    previous = signal.signal(signal.SIGINT, handler)
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield flag
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for s, h in previous.items():
+            signal.signal(s, h)
 
 
 def _in_main_thread() -> bool:
@@ -106,9 +112,12 @@ def _in_main_thread() -> bool:
 
 
 class Interrupted(KeyboardInterrupt):
-    def __init__(self, checkpoint: Path):
+    """A run stopped by Ctrl-C or SIGTERM after writing its checkpoint."""
+
+    def __init__(self, checkpoint: Path, terminated: bool = False):
         super().__init__(str(checkpoint))
         self.checkpoint = checkpoint
+        self.exit_code = 143 if terminated else 130
 
 
 def run(
@@ -154,10 +163,23 @@ def check_output(final: Path, ckpt: Path, resume: bool, force: bool) -> None:
     if resume and not ckpt.exists():
         raise ScenarioError(f"--resume: no checkpoint {one_line(ckpt)} to resume from")
     if final.exists() and not force and not resume:  # resuming continues an asked-for run
+        what = ("holds another run (another scenario, input file, end time or vivsim "
+                "version)" if _is_result(final) else "is not a vivsim result file")
         raise ScenarioError(
-            f"--out: '{shown}' already exists and holds another run (another scenario, input "
-            "file, end time or vivsim version); not overwritten: give --force to replace it"
+            f"--out: '{shown}' already exists and {what}; not overwritten: give --force to "
+            "replace it"
         )
+
+
+def _is_result(path: Path) -> bool:
+    """Whether `path` is an HDF5 file that vivsim wrote (its root attributes say so)."""
+    try:
+        import h5py
+
+        with h5py.File(path, "r") as h5:
+            return "scenario_hash" in h5.attrs
+    except Exception:  # noqa: BLE001 - not HDF5, unreadable: not a result
+        return False
 
 
 def completed_summary(final: Path, loaded: LoadedScenario, any_revision: bool = False
@@ -306,7 +328,7 @@ def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dic
             if progress is not None:
                 progress(s.t, s.step_index)
             if flag["hit"]:
-                raise KeyboardInterrupt
+                raise Terminated if flag["terminated"] else KeyboardInterrupt
 
         attach(sim, writer, write_checkpoint, tick)
         try:
@@ -321,10 +343,10 @@ def _advance(sim: Simulation, writer, progress, write_checkpoint, last_ckpt: dic
             ) from None
         except OutputError as exc:
             raise OutputError(f"{exc}; {_left_on_disk(writer, last_ckpt)}") from None
-        except KeyboardInterrupt:
+        except KeyboardInterrupt as exc:  # Ctrl-C, or SIGTERM (common.errors.Terminated)
             write_checkpoint(sim)
             writer.close()
-            raise Interrupted(last_ckpt["path"]) from None
+            raise Interrupted(last_ckpt["path"], isinstance(exc, Terminated)) from None
         except DivergenceError as exc:
             writer.close()
             where = (

@@ -47,3 +47,17 @@ class ToyDamper:
 
     def restore(self, state):
         pass
+
+
+def returns_none(plant, **keys):
+    """A broken factory: it builds nothing."""
+    return None
+
+
+class Faulty(ToyDamper):
+    """A plug-in whose law raises once it acts."""
+
+    kind = "faulty"
+
+    def evaluate(self, t, y, vy, lift, z, rates=True):
+        raise ZeroDivisionError("the plug-in's own bug")
