@@ -43,6 +43,19 @@ def test_run_takes_a_packaged_name_and_overrides(tmp_path):
         vivsim.run("demo", tmp_path, time__ends=3.0)
 
 
+def test_run_takes_numpy_scalars_as_overrides(tmp_path):
+    """Issue 29 item 11: numpy scalars (np.float64, a loop over np.arange) are numbers; a
+    value a scenario cannot hold is vivsim's error, not yaml's."""
+    wake = load_text(WAKE_FREE)
+    for end in np.arange(2.0, 4.0, 1.0):
+        res = vivsim.run(wake, tmp_path / f"e{end:g}.h5", time__end=end,
+                         overrides={"structure.mass": np.float32(1.571), "output.fields_every":
+                                    np.int64(0), "structure.dof": np.array(["y"])})  # fmt: skip
+        assert res["t"][-1] == pytest.approx(float(end))
+    with pytest.raises(ScenarioError, match="time.end"):
+        vivsim.run(wake, tmp_path, time__end=object())
+
+
 def test_load_opens_every_group_without_warnings(ns_result):
     import xarray  # noqa: F401 - a dev dependency (make test installs it): fail, never skip
     with warnings.catch_warnings():

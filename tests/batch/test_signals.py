@@ -111,3 +111,18 @@ def test_sigterm_stops_it_and_a_rerun_continues_the_interrupted_points(write_sce
     for point in straight:
         a, b = Result(point.path), Result(out / Path(point.path).name)
         assert len(a["y"]) == len(b["y"]) and (a["y"] == b["y"]).all(), point.name
+
+
+def test_workers_of_a_killed_command_stop(write_scenario, tmp_path):
+    """SIGKILL cannot be caught: the kernel tells the workers (PR_SET_PDEATHSIG), and each
+    writes its point's checkpoint and ends within seconds instead of idling on."""
+    base, out = write_scenario(LONG), tmp_path / "sweep"
+    proc = _sweep(base, out)
+    workers = _wait_for_workers(proc, out)
+    proc.kill()
+    proc.communicate(timeout=30)
+    deadline = time.monotonic() + 10.0
+    while any(_alive(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert [p for p in workers if _alive(p)] == []
+    assert list(out.glob("*.h5.checkpoint")), "the running points are resumable"

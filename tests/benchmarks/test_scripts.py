@@ -89,6 +89,7 @@ ARGS = {
     "validation/robustness.py": ["--quick", "--out", "{tmp}/ROBUSTNESS.md"],
     "validation/openfoam/compare.py": ["--quick"],
     "validation/openfoam/one_dof.py": ["--quick", "--out", "{tmp}/ONE_DOF.md"],
+    "validation/openfoam/actuation.py": ["--quick", "--out", "{tmp}/actuation.json"],
 }
 
 
@@ -175,6 +176,12 @@ def check_openfoam_one_dof(tmp: Path, out: str) -> None:
     assert (tmp / "validation-1dof-ur05.00.h5").is_file()
 
 
+def check_openfoam_actuation(tmp: Path, out: str) -> None:
+    assert "self-check passed" in out
+    entry = json.loads((tmp / "actuation.json").read_text())["synthetic"]
+    assert entry["shedding"] and entry["n_lift_cycles"] >= 10
+
+
 SCRIPTS = {
     "benchmarks/bench_navier_stokes.py": check_bench_navier_stokes,
     "benchmarks/bench_threads.py": check_bench_threads,
@@ -190,12 +197,14 @@ SCRIPTS = {
     "validation/robustness.py": check_robustness,
     "validation/openfoam/compare.py": check_openfoam_compare,
     "validation/openfoam/one_dof.py": check_openfoam_one_dof,
+    "validation/openfoam/actuation.py": check_openfoam_actuation,
 }
 
 
 def test_every_script_is_checked():
     found = {str(p.relative_to(ROOT)) for d in ("benchmarks", "validation")
-             for p in (ROOT / d).rglob("*.py") if p.name != "harness.py"}
+             for p in (ROOT / d).rglob("*.py") if p.name != "harness.py"
+             and not (p.parent / "system").is_dir()}  # an OpenFOAM case's own helper
     assert found == set(SCRIPTS) == set(ARGS)
 
 

@@ -64,12 +64,17 @@ def test_policy_damper_is_the_structural_damper(tmp_path):
     assert np.max(np.abs(np.asarray(ts["u"]))) <= 2.0 + 1e-12
 
 
-@pytest.mark.parametrize("content, message", [(None, "not a policy"),
-                                              ("no-layers", "needs W0")])  # fmt: skip
+@pytest.mark.parametrize("content, message", [
+    (None, "does not exist"), ("no-layers", "needs W0"), ("text", "not a NumPy .npz"),
+    ("folder", "is a directory")])  # fmt: skip
 def test_bad_policy_file_is_one_line(tmp_path, content, message):
     path = tmp_path / "p.npz"
     if content == "no-layers":
         np.savez(path, obs_scale=np.ones(3))
+    elif content == "text":
+        path.write_text("W0: [1, 2]\n")
+    elif content == "folder":
+        path.mkdir()
     text = BASE.replace("kind: none", f"kind: policy, policy: {{file: '{path}'}}")
     with pytest.raises(ScenarioError, match=message) as err:
         load_text(text)

@@ -157,9 +157,19 @@ def test_second_writer_is_refused_while_a_run_holds_the_lock(runner, write_scena
 
 
 def test_unwritable_output_is_exit_1_without_traceback(runner, write_scenario, tmp_path):
+    # a folder name longer than any file system allows: mkdir fails, even for root
+    result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out",
+                                 str(tmp_path / ("d" * 300) / "x.h5"), "-q"])  # fmt: skip
+    assert result.exit_code == 1, result.output
+    line = result.output.strip()
+    assert line.startswith("run failed: ") and "too long" in line and "\n" not in line
+
+
+def test_a_file_where_the_output_folder_belongs_is_exit_2(runner, write_scenario, tmp_path):
+    """The user's mistake, named before anything runs (issue 29)."""
     blocker = tmp_path / "a-file"
     blocker.write_text("not a directory")
     result = runner.invoke(app, ["run", str(write_scenario(WAKE_FREE)), "--out",
-                                 str(blocker / "sub" / "x.h5"), "-q"])
-    assert result.exit_code == 1, result.output
-    assert "cannot" in result.output and "Traceback" not in result.output
+                                 str(blocker / "sub" / "x.h5"), "-q"])  # fmt: skip
+    assert result.exit_code == 2, result.output
+    assert "a-file' is a file" in result.output and "Traceback" not in result.output

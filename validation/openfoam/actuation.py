@@ -2,6 +2,10 @@
 """Analyse the OpenFOAM flow-actuation reference runs (numpy only) and update the JSON.
 
     python validation/openfoam/actuation.py RUN_DIR [RUN_DIR ...] [--out FILE] [--print]
+    python validation/openfoam/actuation.py --quick [--out FILE]
+
+--quick analyses a synthetic run (a lift of known amplitude and frequency written in
+OpenFOAM's function-object format) and checks what it recovers: no OpenFOAM needed.
 
 RUN_DIR is a run of one of this folder's actuation cases (its name is the case's:
 rotatingRe100_a*, rotaryOscillationRe100, jetsRe100, forcedRe185_f*). Each run's entry in
@@ -20,6 +24,7 @@ forced ones. Cl amplitude = (max - min) / 2 over the window; the mean over whole
 cycles is given too. Frequencies: FFT peak of Cl - mean (Hann window, zero padding) and
 upward zero crossings of Cl - mean. Steady (no shedding): Cl amplitude < 1e-3 |mean Cl|.
 """
+
 from __future__ import annotations
 
 import json
@@ -65,7 +70,9 @@ def fo_files(run: Path, name: str, file: str) -> list[Path]:
     d = run / "postProcessing" / name
     if not d.is_dir():
         return []
-    return sorted((p / file for p in d.iterdir() if (p / file).is_file()), key=lambda p: float(p.parent.name))
+    return sorted(
+        (p / file for p in d.iterdir() if (p / file).is_file()), key=lambda p: float(p.parent.name)
+    )
 
 
 def spectrum_peak(t: np.ndarray, y: np.ndarray) -> float | None:
@@ -133,7 +140,7 @@ def log_info(run: Path, t0: float) -> dict:
                 tend = cur
             elif line.startswith("Courant Number") and cur is not None:
                 c = float(line.split()[-1])
-                if cur > 1.0:          # skip the impulsive start's first second
+                if cur > 1.0:  # skip the impulsive start's first second
                     comax = max(comax, c)
                 if cur >= t0:
                     comax_w = max(comax_w, c)
@@ -169,8 +176,12 @@ def log_info(run: Path, t0: float) -> dict:
     info["dt"] = float(re.search(r"^deltaT\s+([^;]+);", cd, re.M).group(1))
     info["endTime"] = float(re.search(r"^endTime\s+([^;]+);", cd, re.M).group(1))
     try:
-        info["openfoam_package"] = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "openfoam"],
-                                                  capture_output=True, text=True).stdout.strip() or None
+        info["openfoam_package"] = (
+            subprocess.run(
+                ["dpkg-query", "-W", "-f=${Version}", "openfoam"], capture_output=True, text=True
+            ).stdout.strip()
+            or None
+        )
     except OSError:
         info["openfoam_package"] = None
     return info
@@ -181,7 +192,7 @@ def forces(run: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     col = {n: i for i, n in enumerate(hdr)}
     t, cd, cl = c[:, 0], c[:, col["Cd"]], c[:, col["Cl"]]
     _, m = read_dat(fo_files(run, "forces", "moment.dat"))
-    mz = np.interp(t, m[:, 0], m[:, 3])      # total (pressure + viscous) M_z
+    mz = np.interp(t, m[:, 0], m[:, 3])  # total (pressure + viscous) M_z
     return t, cd, cl, mz
 
 
@@ -199,24 +210,42 @@ def analyse(run: Path) -> tuple[str, dict]:
     e["mean_Cm"] = float(cm[w].mean())
     e["Cm_amplitude"] = float(0.5 * np.ptp(cm[w]))
     e["Cm_rms"] = float(cm[w].std())
-    e["Cm_definition"] = "Cm = M_z/(0.5 rho U^2 D^2), M_z torque per unit span about (0,0), counter-clockwise positive"
+    e["Cm_definition"] = (
+        "Cm = M_z/(0.5 rho U^2 D^2), M_z torque per unit span about (0,0), "
+        "counter-clockwise positive"
+    )
     if case.startswith("rotatingRe100_a"):
         a = float(case.split("_a")[1])
         e.update(kind="constant rotation", Re=100, alpha=a, omega=2 * a)
-        e["literature_note"] = "shedding ends at Re 100 between alpha 1.8 and 2.0 (Kang, Choi & Lee 1999; Stojkovic et al. 2002)"
+        e["literature_note"] = (
+            "shedding ends at Re 100 between alpha 1.8 and 2.0 "
+            "(Kang, Choi & Lee 1999; Stojkovic et al. 2002)"
+        )
     elif case.startswith("rotary"):
-        e.update(kind="rotary oscillation", Re=100, alpha0=1.0, forcing_frequency=0.165,
-                 omega="2*alpha0*sin(2 pi f t)")
+        e.update(
+            kind="rotary oscillation",
+            Re=100,
+            alpha0=1.0,
+            forcing_frequency=0.165,
+            omega="2*alpha0*sin(2 pi f t)",
+        )
         e["lift_dominant_frequency"] = e.get("St_fft")
         tw = t[w]
-        for k, (name, y) in {"Cl": (0, cl[w]), "Cm": (1, cm[w])}.items():
+        for k, (_, y) in {"Cl": (0, cl[w]), "Cm": (1, cm[w])}.items():
             om = 2 * math.pi * 0.165
             A = np.stack([np.sin(om * tw), np.cos(om * tw), np.ones_like(tw)], axis=1)
             a_, b_, _ = np.linalg.lstsq(A, y, rcond=None)[0]
             e[f"{k}_at_forcing_amplitude"] = float(math.hypot(a_, b_))
             e[f"{k}_at_forcing_phase_deg_vs_omega"] = float(math.degrees(math.atan2(b_, a_)))
     elif case.startswith("jets"):
-        e.update(kind="blowing/suction jets", Re=100, Q=0.05, slot_width_deg=10.0, jet1_deg=90.0, jet2_deg=270.0)
+        e.update(
+            kind="blowing/suction jets",
+            Re=100,
+            Q=0.05,
+            slot_width_deg=10.0,
+            jet1_deg=90.0,
+            jet2_deg=270.0,
+        )
         for j in ("jet1", "jet2"):
             _, fl = read_dat(fo_files(run, f"{j}Flux", "surfaceFieldValue.dat"))
             _, mo = read_dat(fo_files(run, f"{j}Mom", "surfaceFieldValue.dat"))
@@ -228,16 +257,23 @@ def analyse(run: Path) -> tuple[str, dict]:
         e["net_flux"] = e["jet1_flux_out_of_cylinder"] + e["jet2_flux_out_of_cylinder"]
         mf = np.array(e["jet1_momentum_flux"]) + np.array(e["jet2_momentum_flux"])
         e["momentum_flux_total"] = mf.tolist()
-        e["momentum_flux_note"] = ("rho * int u (u.n) dA over jet1 + jet2, n out of the cylinder; forceCoeffs "
-                                   "integrates pressure and viscous stress only (over cylinder + jet1 + jet2); "
-                                   "the jets' reaction on the body is -momentum_flux, so the total "
-                                   "Cd, Cl with the reaction are Cd - 2 mf_x, Cl - 2 mf_y")
+        e["momentum_flux_note"] = (
+            "rho * int u (u.n) dA over jet1 + jet2, n out of the cylinder; forceCoeffs "
+            "integrates pressure and viscous stress only (over cylinder + jet1 + jet2); "
+            "the jets' reaction on the body is -momentum_flux, so the total "
+            "Cd, Cl with the reaction are Cd - 2 mf_x, Cl - 2 mf_y"
+        )
         e["mean_Cd_with_jet_reaction"] = e["mean_Cd"] - 2 * mf[0]
         e["mean_Cl_with_jet_reaction"] = e["mean_Cl"] - 2 * mf[1]
         jp = run / "jetProfile.json"
         if jp.is_file():
-            e["jet_faces"] = {k: {kk: v[kk] for kk in ("faces", "theta_deg", "covered_arc_deg", "flux", "v_n_max")}
-                              for k, v in json.load(open(jp)).items() if k.startswith("jet")}
+            e["jet_faces"] = {
+                k: {
+                    kk: v[kk] for kk in ("faces", "theta_deg", "covered_arc_deg", "flux", "v_n_max")
+                }
+                for k, v in json.load(open(jp)).items()
+                if k.startswith("jet")
+            }
         fw = fo_files(run, "forcesWall", "force.dat")
         if fw:
             _, f = read_dat(fw)
@@ -247,8 +283,15 @@ def analyse(run: Path) -> tuple[str, dict]:
     elif forced:
         ratio = float(case.split("_f")[1])
         f = round(0.195 * ratio, 6)
-        e.update(kind="forced transverse oscillation", Re=185, A=0.2, f=f, f_over_f0=ratio, f0=0.195,
-                 ramp="quintic smoothstep over 3 periods (vivsim)")
+        e.update(
+            kind="forced transverse oscillation",
+            Re=185,
+            A=0.2,
+            f=f,
+            f_over_f0=ratio,
+            f0=0.195,
+            ramp="quintic smoothstep over 3 periods (vivsim)",
+        )
         e["lift_dominant_frequency"] = e.get("St_fft")
         e["lift_dominant_frequency_over_f"] = (e["St_fft"] / f) if e.get("St_fft") else None
         e["drag_dominant_frequency"] = spectrum_peak(t[w], cd[w])
@@ -257,14 +300,60 @@ def analyse(run: Path) -> tuple[str, dict]:
         a_, b_, _ = np.linalg.lstsq(A, cl[w], rcond=None)[0]
         e["Cl_at_f_amplitude"] = float(math.hypot(a_, b_))
         e["Cl_at_f_phase_deg_vs_y"] = float(math.degrees(math.atan2(b_, a_)))
-        e["force_frame_note"] = ("whole mesh translates rigidly with the cylinder; forceCoeffs integrates "
-                                 "pressure + viscous stress of the ALE (inertial-frame) solution: the "
-                                 "inertial-frame fluid force, no body inertia")
+        e["force_frame_note"] = (
+            "whole mesh translates rigidly with the cylinder; forceCoeffs integrates "
+            "pressure + viscous stress of the ALE (inertial-frame) solution: the "
+            "inertial-frame fluid force, no body inertia"
+        )
     e.update(log_info(run, t0))
     e["complete"] = bool(tend >= e["endTime"] - 1.5 * e["dt"])
     if not e["complete"]:
-        e["note"] = "run not finished (t_end %.3f of %.0f): numbers are from the partial record" % (tend, e["endTime"])
+        e["note"] = (
+            f"run not finished (t_end {tend:.3f} of {e['endTime']:.0f}): "
+            "numbers are from the partial record"
+        )
     return case, e
+
+
+SYNTHETIC = {"St": 0.165, "Cl_amplitude": 0.3, "mean_Cd": 1.35, "mean_Cm": -0.02}
+
+
+def synthetic_run(folder: Path) -> Path:
+    """A run folder named like a rotating case, with forceCoeffs and forces records of
+    known statistics (200 time units at dt 0.01)."""
+    run = folder / "rotatingRe100_a0.5"
+    (run / "system").mkdir(parents=True)
+    (run / "system" / "controlDict").write_text("deltaT 0.01;\nendTime 200;\n")
+    t = np.arange(0.0, 200.0 + 1e-9, 0.01)
+    cl = SYNTHETIC["Cl_amplitude"] * np.sin(2 * math.pi * SYNTHETIC["St"] * t)
+    cd = SYNTHETIC["mean_Cd"] + 0.01 * np.cos(4 * math.pi * SYNTHETIC["St"] * t)
+    mz = 0.5 * SYNTHETIC["mean_Cm"] * np.ones_like(t)
+    coeffs = run / "postProcessing" / "forceCoeffs" / "0"
+    coeffs.mkdir(parents=True)
+    rows = "\n".join(f"{a:.4f} 0 {b:.8f} {c:.8f} 0 0" for a, b, c in zip(t, cd, cl))
+    (coeffs / "coefficient.dat").write_text("# Time Cm Cd Cl Cl(f) Cl(r)\n" + rows + "\n")
+    moment = run / "postProcessing" / "forces" / "0"
+    moment.mkdir(parents=True)
+    rows = "\n".join(f"{a:.4f} (0 0 {m:.8f}) (0 0 0) (0 0 0)" for a, m in zip(t, mz))
+    (moment / "moment.dat").write_text("# Time total pressure viscous\n" + rows + "\n")
+    return run
+
+
+def quick(out: Path) -> int:
+    """Analyse a synthetic run and check the statistics it recovers (1 % tolerance)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        _, e = analyse(synthetic_run(Path(tmp)))
+    got = {"St": e["St_fft"], "Cl_amplitude": e["Cl_amplitude"], "mean_Cd": e["mean_Cd"],
+           "mean_Cm": e["mean_Cm"]}  # fmt: skip
+    bad = [k for k, v in SYNTHETIC.items() if abs(got[k] - v) > 0.01 * abs(v)]
+    for k, v in SYNTHETIC.items():
+        print(f"synthetic {k}: set {v:g}, recovered {got[k]:.5g}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps({"synthetic": e}, indent=1))
+    print("self-check " + ("FAILED: " + ", ".join(bad) if bad else "passed"))
+    return 1 if bad else 0
 
 
 def main(argv: list[str]) -> int:
@@ -272,27 +361,46 @@ def main(argv: list[str]) -> int:
     if "--out" in argv:
         i = argv.index("--out")
         out = Path(argv[i + 1])
-        del argv[i:i + 2]
+        del argv[i : i + 2]
+    if "--quick" in argv:
+        return quick(out if out != OUT else Path("actuation-quick.json"))
     show = "--print" in argv
     runs = [Path(a).absolute() for a in argv if not a.startswith("--")]
     if not runs:
         print(__doc__)
         return 2
     data = json.load(open(out)) if out.is_file() else {}
-    data.setdefault("_about", {
-        "what": "OpenFOAM v1912 (Debian package) reference runs for vivsim's flow-actuation validation",
-        "script": "validation/openfoam/actuation.py", "cases": "validation/openfoam/<case>/",
-        "units": "D = U = rho = 1, span 1, nu = 1/Re",
-        "Cm": "M_z / (0.5 rho U^2 D^2), counter-clockwise positive, about the cylinder axis",
-    })
+    data.setdefault(
+        "_about",
+        {
+            "what": "OpenFOAM v1912 (Debian package) reference runs for vivsim's "
+            "flow-actuation validation",
+            "script": "validation/openfoam/actuation.py",
+            "cases": "validation/openfoam/<case>/",
+            "units": "D = U = rho = 1, span 1, nu = 1/Re",
+            "Cm": "M_z / (0.5 rho U^2 D^2), counter-clockwise positive, about the cylinder axis",
+        },
+    )
     for r in runs:
         case, e = analyse(r)
         data[case] = e
         if show:
             print(json.dumps(e, indent=1))
         else:
-            keys = ("window", "mean_Cd", "mean_Cl", "Cl_amplitude", "Cl_rms", "Cd_rms", "St_fft",
-                    "St_zero_crossings", "mean_Cm", "steady", "wall_time_s", "max_Courant_after_t1")
+            keys = (
+                "window",
+                "mean_Cd",
+                "mean_Cl",
+                "Cl_amplitude",
+                "Cl_rms",
+                "Cd_rms",
+                "St_fft",
+                "St_zero_crossings",
+                "mean_Cm",
+                "steady",
+                "wall_time_s",
+                "max_Courant_after_t1",
+            )
             print(case, {k: e.get(k) for k in keys})
     out.parent.mkdir(parents=True, exist_ok=True)
     with open(out, "w") as f:

@@ -8,7 +8,7 @@ after the other: the OpenFOAM case in fixedRe150/ (a copy of the project's refer
 default grid. Prints wall seconds per simulated second of both and their ratio; meshing
 and Numba compilation are excluded (reported separately). Without OpenFOAM on the machine
 (Debian: `apt-get install openfoam`) it says so and exits 0. --quick: 0.5 s on the tiny
-grid; without OpenFOAM vivsim's side alone, and one line that OpenFOAM's was skipped.
+grid, vivsim's side alone (with or without OpenFOAM), and one line that OpenFOAM's was skipped.
 Writes nothing.
 """
 
@@ -56,7 +56,8 @@ def main(argv=None) -> int:
         g = harness.QUICK_GRID
         args.n_theta, args.n_r, r_outer = g["n_theta"], g["n_r"], g["r_outer"]
     end = args.end if args.end is not None else (0.5 if args.quick else 5.0)
-    have_openfoam = harness.openfoam_available(HERE / "fixedRe150")
+    # --quick checks vivsim's side only: a run of OpenFOAM's 43,800 cells takes minutes
+    have_openfoam = not args.quick and harness.openfoam_available(HERE / "fixedRe150")
     if not have_openfoam and not args.quick:
         print("OpenFOAM (pimpleFoam) is not installed on this machine: comparison skipped. "
               "Install it with `apt-get install openfoam` (Debian, v1912) and rerun.")
@@ -67,7 +68,8 @@ def main(argv=None) -> int:
         print(f"OpenFOAM pimpleFoam: {of['wall_per_sim_s']:.2f} wall s per simulated s "
               f"(43,800 cells, dt 0.008; meshing {of['mesh_s']:.1f} s excluded)")
     else:
-        print("OpenFOAM (pimpleFoam) is not installed: the OpenFOAM side was skipped.")
+        print("OpenFOAM side was skipped (--quick)." if args.quick else
+              "OpenFOAM (pimpleFoam) is not installed: the OpenFOAM side was skipped.")
     print(f"vivsim navier-stokes: {vs['wall_per_sim_s']:.3f} wall s per simulated s "
           f"({vs['cells']} cells, dt {vs['dt']:.5f}; start-up {vs['startup_s']:.1f} s excluded)")
     harness.figure("from_rest_vivsim_wall_per_sim_s", vs["wall_per_sim_s"], "s/s")

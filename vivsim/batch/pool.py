@@ -13,23 +13,76 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import signal
 from concurrent.futures import ProcessPoolExecutor, as_completed, wait
 from multiprocessing import get_context
 
 from vivsim.common import signals
+from vivsim.common.errors import ScenarioError, one_line
 
 #: in a pool worker: (count of the points running in the pool, the pool's cores); set by
 #: _join_pool when the worker starts, None elsewhere (this process, a Dask worker)
 POOL_CORES = None
+#: in a pool worker: the process id of the command that started the pool
+COMMAND: dict[str, int | None] = {"pid": None}
+#: in a pool worker: whether it is running a task (a point) now
+BUSY = {"task": False}
 
 
-def _join_pool(running, cores: int) -> None:
+def _join_pool(running, cores: int, command: int) -> None:
     """A pool worker's start: it shares the cores, and ignores Ctrl-C between its points
     (during one, the point's run writes a checkpoint and stops; vivsim.simulation.runner)."""
     global POOL_CORES
     POOL_CORES = (running, cores)
+    COMMAND["pid"] = command
     signals.install_remembering()
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    _die_with_parent(command)
+
+
+def _on_sigterm(signum, frame) -> None:
+    """SIGTERM in a worker: an idle worker ends now; one whose point has not started
+    listening yet remembers it, and the point writes its checkpoint at its first step."""
+    if not BUSY["task"]:
+        os._exit(128 + signum)
+    signals.remember(signum, frame)
+
+
+def _orphaned() -> bool:
+    return COMMAND["pid"] is not None and os.getppid() != COMMAND["pid"]
+
+
+def _work(function, *args):
+    """One task in a pool worker. A worker whose command is gone takes no further task:
+    after the point it was running has written its checkpoint, it ends."""
+    if _orphaned():
+        os._exit(1)
+    BUSY["task"] = True
+    try:
+        return function(*args)
+    finally:
+        BUSY["task"] = False
+        if _orphaned():
+            os._exit(1)
+
+
+def _die_with_parent(command: int) -> None:
+    """A worker whose command was killed outright (SIGKILL, a crash) gets SIGTERM from the
+    kernel (Linux PR_SET_PDEATHSIG): a running point writes its checkpoint and stops, an idle
+    worker ends. Elsewhere the command's own signal handling is the only guard."""
+    import ctypes
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM, 0, 0, 0)  # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != command:  # the command died before the call: nobody to work for
+        os._exit(1)
 
 
 class FreeCores:
@@ -61,6 +114,25 @@ class FreeCores:
 def pool_workers(jobs: int | None, n_tasks: int) -> int:
     """The worker processes a pool of `jobs` (None: the CPU count) uses for n_tasks tasks."""
     return max(1, min(jobs or os.cpu_count() or 1, n_tasks or 1))
+
+
+#: a Dask scheduler's address: a protocol, a host and a port (distributed's own form)
+_ADDRESS = re.compile(r"^(tcp|tls|ucx|ws|wss)://[A-Za-z0-9.\-_\[\]:]+:\d{1,5}$")
+
+
+def check_scheduler(address: str | None) -> None:
+    """ScenarioError (exit 2), before anything runs, for a malformed --scheduler address or
+    a missing dask.distributed."""
+    if address is None:
+        return
+    if not _ADDRESS.match(address):
+        raise ScenarioError(f"--scheduler: '{one_line(address)}' is not allowed: give a Dask "
+                            "scheduler address, e.g. tcp://host:8786")  # fmt: skip
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise ScenarioError("--scheduler needs dask.distributed: pip install "
+                            "'vivsim[cluster]'") from None  # fmt: skip
 
 
 def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | None,
@@ -98,9 +170,9 @@ def execute(function, tasks: list[tuple], jobs: int | None, scheduler: str | Non
         context = get_context("spawn")
         running = context.Value("i", 0)
         pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_join_pool,
-                                   initargs=(running, available_cores()))  # fmt: skip
+                                   initargs=(running, available_cores(), os.getpid()))  # fmt: skip
         try:
-            futures = {pool.submit(function, *t): i for i, t in enumerate(tasks)}
+            futures = {pool.submit(_work, function, *t): i for i, t in enumerate(tasks)}
             for done, fut in enumerate(as_completed(futures), start=1):
                 completed(futures[fut], fut.result(), done)
         except BaseException:  # Ctrl-C, SIGTERM (common.errors.Terminated) or a failure

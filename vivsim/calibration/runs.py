@@ -20,6 +20,7 @@ import yaml
 from vivsim._version import __version__
 from vivsim.calibration.fit import COUPLINGS, Targets
 from vivsim.common.errors import OutputError, ScenarioError
+from vivsim.common.paths import check_file, check_folder
 
 
 def plan(fixed, base, reynolds: float | None, mass_ratio: float | None, dof, end):
@@ -163,6 +164,40 @@ def plot_calibration(doc: dict, path: Path) -> Path:
         return save(fig, path)
 
 
+#: the fit's fewest fitted reduced velocities (vivsim.calibration.fit: five coefficients,
+#: fitted on y_max and f_y/f_n at each)
+MIN_FITTED = 3
+
+
+def reduced_velocities(ur: str, holdout: str | None, coupling: str, runs_dir: Path, out: Path,
+                       force: bool) -> tuple[list[float], list[float]]:  # fmt: skip
+    """`calibrate`'s fitted and hold-out Ur from --ur and --holdout, every argument checked
+    (check_coupling, check_arguments) before any run."""
+    from vivsim.batch.sweep import parse_range
+
+    check_coupling(coupling)
+    urs = parse_range(ur, default_step=1.0)
+    held = parse_range(holdout, 1.0, "--holdout") if holdout else []
+    check_arguments(urs, held, runs_dir, out, force)
+    return urs, held
+
+
+def check_arguments(urs, holdout_urs, runs_dir: Path, out: Path, force: bool) -> None:
+    """ScenarioError (exit 2), before any run, for every argument that can be checked:
+    too few fitted points, a hold-out that is also fitted, --runs or --out in the way."""
+    if len(urs) < MIN_FITTED:
+        raise ScenarioError(f"--ur: {len(urs)} reduced velocit{'y' if len(urs) == 1 else 'ies'}"
+                            f" given, which is not allowed: the fit needs at least "
+                            f"{MIN_FITTED}")  # fmt: skip
+    clash = sorted(set(urs) & set(holdout_urs))
+    if clash:
+        raise ScenarioError(f"--holdout: Ur {clash[0]:g} is also fitted (--ur); use other values")
+    check_folder(runs_dir, "--runs", "the runs go into")
+    check_file(out, "--out", (".yaml", ".yml"))
+    if Path(out).exists() and not force:
+        raise ScenarioError(f"--out: {out} exists; nothing was run (--force replaces it)")
+
+
 def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=None,
               reuse_any_revision=False, force=False, starts=None, coupling=COUPLINGS[0],
               refine=None, min_spacing=None, edge_spacing=None, command="", progress=None,
@@ -175,11 +210,7 @@ def calibrate(fixed, base, urs, holdout_urs, runs_dir: Path, out: Path, *, jobs=
     from vivsim.batch import sweep as sw
     from vivsim.calibration.fit import EDGE_SPACING, MIN_SPACING, STARTS, document, fit
 
-    if out.exists() and not force:  # before hours of runs, not after
-        raise ScenarioError(f"--out: {out} exists; nothing was run (--force replaces it)")
-    clash = sorted(set(urs) & set(holdout_urs))
-    if clash:
-        raise ScenarioError(f"--holdout: Ur {clash[0]:g} is also fitted (--ur); use other values")
+    check_arguments(urs, holdout_urs, runs_dir, out, force)  # before hours of runs
     points = sw.sweep_points(base, [*urs, *holdout_urs])
     results = run_all([fixed, *points], runs_dir, jobs, reuse_any_revision, progress)
     fixed_result = results[0]

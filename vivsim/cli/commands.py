@@ -72,8 +72,8 @@ def _check_outputs(loaded: list, args: list, out, resume: bool, force: bool) -> 
                 f"{arg} and {seen[final]} both write {final} (the scenario name "
                 f"'{one.scenario.name}' names the file); give them distinct names")
         seen[final] = arg
-        if force or resume or runner.completed_summary(final, one) is not None:
-            continue  # replaced as asked, continued, or reused
+        if not resume and (force or runner.completed_summary(final, one) is not None):
+            continue  # replaced as asked, or reused
         runner.check_output(final, checkpoint_path(final), resume, force)
 
 
@@ -145,8 +145,11 @@ def plot(
 ):
     """Figures of one run (PNG, 300 dpi): y(t), x(t), the x-y orbit, Cl/Cd(t), u(t)."""
     with exit_codes():
+        from vivsim.common.paths import check_folder
         from vivsim.post.plots import plot_result
 
+        if out is not None:
+            check_folder(out, "--out", "the figures go into")  # before the file is read
         for p in plot_result(_result(result), out, pdf=pdf):
             say(f"wrote {p}")
 
@@ -159,8 +162,9 @@ def animate(
 ):
     """A vorticity animation (GIF, or MP4 where ffmpeg exists)."""
     with exit_codes():
-        from vivsim.post.plots import animate_vorticity
+        from vivsim.post.plots import animate_vorticity, check_animation_path
 
+        check_animation_path(out)  # before the file is read
         say(f"wrote {animate_vorticity(_result(result), out, fps)}")
 
 

@@ -130,9 +130,10 @@ _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
 def parse_sets(items: list[str] | None) -> dict:
-    """`--set a.b=VALUE` items as {dotted key: value}, VALUE read as YAML ('50' -> 50,
-    'true' -> True, 'null' -> None, '[y]' -> ['y']); ScenarioError for a malformed item."""
-    import yaml
+    """`--set a.b=VALUE` items as {dotted key: value}, VALUE read as YAML by the scenario
+    files' own bounded loader ('50' -> 50, '1e3' -> 1000.0, 'true' -> True, 'null' -> None,
+    '[y]' -> ['y']); ScenarioError for a malformed item."""
+    from vivsim.common.yaml_input import parse_value
 
     out: dict = {}
     for item in items or []:
@@ -143,13 +144,9 @@ def parse_sets(items: list[str] | None) -> dict:
                 f"--set: '{one_line(item)}' is not allowed: use KEY=VALUE with a dotted key, "
                 "e.g. --set time.end=50"
             )
-        try:
-            out[key] = yaml.safe_load(raw) if raw.strip() else ""
-        except yaml.YAMLError as exc:
-            why = one_line(getattr(exc, "problem", None) or exc)
-            raise ScenarioError(
-                f"--set: {key}: '{one_line(raw)}' is not a YAML value ({why})"
-            ) from None
+        if key in out:
+            raise ScenarioError(f"--set: '{key}' is given twice; give each key once")
+        out[key] = parse_value(raw, f"--set: {key}") if raw.strip() else ""
     return out
 
 

@@ -52,10 +52,12 @@ def sweep(
     Announces the base, the model, the points and the estimated wall time first."""
     with exit_codes():
         from vivsim.batch import sweep as sw
+        from vivsim.batch.pool import check_scheduler
         from vivsim.cli.sweep_table import announce, print_sweep
         from vivsim.simulation.progress import count_progress
         from vivsim.simulation.runner import with_end
 
+        check_scheduler(scheduler)
         urs = sw.parse_range(ur)
         loaded = with_end(_load(Path(base), _with_threads(parse_sets(sets), threads)), end)
         axes = parse_dof(dof)
@@ -120,13 +122,10 @@ def calibrate(
     """Fit the wake oscillator to Navier-Stokes runs of vivsim itself: a fixed cylinder and
     a free-vibration sweep at your Re, m* and dof. Writes a coefficient file and a figure."""
     with exit_codes():
-        from vivsim.batch.sweep import parse_range
         from vivsim.calibration import runs as cr
         from vivsim.simulation.progress import count_progress
 
-        cr.check_coupling(coupling)
-        urs = parse_range(ur, default_step=1.0)
-        held = parse_range(holdout, 1.0, "--holdout") if holdout else []
+        urs, held = cr.reduced_velocities(ur, holdout, coupling, runs, out, force)
         overrides = parse_sets(sets)
         fixed_s, base_s = cr.plan(_load(Path(fixed), overrides), _load(Path(base), overrides),
                                   reynolds, mass_ratio, parse_dof(dof), end)  # fmt: skip
@@ -171,9 +170,11 @@ def report(
     """Regenerate REPORT.md with every table and figure (PNG and PDF), rerunning only the
     runs whose scenario or solver changed."""
     with exit_codes():
+        from vivsim.batch.pool import check_scheduler
         from vivsim.report import build_report
         from vivsim.simulation.progress import count_progress
 
+        check_scheduler(scheduler)
         if model not in (None, "wake"):
             raise ScenarioError(f"--model: '{model}' is not allowed: only 'wake'")
         target = out if out is not None else Path("results/quick" if quick else "results")

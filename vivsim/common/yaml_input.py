@@ -94,6 +94,29 @@ def _expanded_size(node: yaml.Node, memo: dict[int, int], busy: set[int]) -> int
 
 def parse_yaml(text: str) -> dict:
     """The scenario's mapping; ScenarioError (one line) for anything else."""
+    data = load_document(text)
+    if data is None:
+        raise ScenarioError("the scenario is empty; expected a mapping with name, flow, ...")
+    if not isinstance(data, dict):
+        raise ScenarioError(
+            f"the scenario is a {type(data).__name__}, expected a mapping of keys "
+            "(name, flow, structure, time, ...)"
+        )
+    return data
+
+
+def parse_value(text: str, what: str = "the value"):
+    """One value (`--set KEY=VALUE`'s VALUE) read by the scenario files' own bounded loader,
+    with the same limits and rules: duplicate keys, alias expansion, YAML 1.2 numbers."""
+    try:
+        return load_document(text)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{what}: {exc}") from None
+
+
+def load_document(text: str):
+    """The YAML document in `text` (None if empty), bounded as the module docstring says;
+    ScenarioError (one line) for anything malformed or too large."""
     if len(text) > MAX_SCENARIO_CHARS:
         raise ScenarioError(
             f"the scenario is over {MAX_SCENARIO_CHARS:,} characters long, which is not "
@@ -118,13 +141,6 @@ def parse_yaml(text: str) -> dict:
     finally:
         if loader is not None:
             loader.dispose()
-    if data is None:
-        raise ScenarioError("the scenario is empty; expected a mapping with name, flow, ...")
-    if not isinstance(data, dict):
-        raise ScenarioError(
-            f"the scenario is a {type(data).__name__}, expected a mapping of keys "
-            "(name, flow, structure, time, ...)"
-        )
     return data
 
 

@@ -35,11 +35,23 @@ ACTIVATIONS = {"tanh": np.tanh, "relu": lambda v: np.maximum(v, 0.0)}
 
 def load_policy(path: str | Path) -> dict:
     """The policy's arrays; ValueError (one line) if the file is not a policy."""
+    import zipfile
+
+    where = f"controller.policy.file: '{path}'"
+    if not Path(path).exists():
+        raise ValueError(f"{where} does not exist")
+    if Path(path).is_dir():
+        raise ValueError(f"{where} is a directory; give the policy's .npz file")
+    if Path(path).is_file() and not zipfile.is_zipfile(path):
+        # np.load reads any other bytes as a pickle and says so: not the user's problem
+        raise ValueError(f"{where} is not a policy .npz (not a NumPy .npz archive; write "
+                         "one with numpy.savez or vivsim's training example)")  # fmt: skip
     try:
         with np.load(Path(path), allow_pickle=False) as f:
             data = {k: f[k] for k in f.files}
-    except (OSError, ValueError) as exc:
-        raise ValueError(f"controller.policy.file: '{path}' is not a policy .npz ({exc})") from None
+    except (OSError, ValueError, zipfile.BadZipFile) as exc:
+        why = " ".join(str(exc).split())[:100]
+        raise ValueError(f"{where} is not a policy .npz ({why})") from None
     layers = sorted(int(k[1:]) for k in data if k.startswith("W") and k[1:].isdigit())
     missing = [k for k in ("obs_scale", "action_scale", "control_every", "activation")
                if k not in data]  # fmt: skip

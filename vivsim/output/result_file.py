@@ -51,11 +51,10 @@ def checkpoint_path(final: Path) -> Path:
 def output_directory(out: Path, needs: str) -> Path:
     """`out` created as a directory; ScenarioError if a file is in the way (`needs` says
     what needs the directory), OutputError if it cannot be created."""
-    from vivsim.common.errors import ScenarioError
+    from vivsim.common.paths import check_folder
 
     out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ScenarioError(f"--out: '{out}' is a file, which is not allowed: {needs} a directory")
+    check_folder(out, "--out", needs)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

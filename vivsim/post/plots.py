@@ -19,7 +19,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import MaxNLocator  # noqa: E402
 
-from vivsim.common.errors import OutputError, ScenarioError  # noqa: E402
+from vivsim.common.errors import OutputError, ScenarioError, one_line  # noqa: E402
+from vivsim.common.paths import check_file  # noqa: E402
 from vivsim.output.result_file import Result, output_directory  # noqa: E402
 from vivsim.post.style import figure, legend_below, mark_switches, save, styled  # noqa: E402
 
@@ -160,8 +161,23 @@ def draw_vorticity(ax, r, theta, omega, limit: float = 3.0, extent: float = 8.0)
     return cs
 
 
+ANIMATION_SUFFIXES = (".gif", ".mp4")
+
+
+def check_animation_path(out: Path | None) -> None:
+    """An animation's --out: a .gif, or a .mp4 where ffmpeg exists (exit 2 otherwise)."""
+    if out is None:
+        return
+    check_file(out, "--out", ANIMATION_SUFFIXES)
+    if Path(out).suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
+        raise ScenarioError(f"--out: '{one_line(out)}' needs ffmpeg, which is not installed; "
+                            "give a .gif")  # fmt: skip
+
+
 def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Path:
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+
+    check_animation_path(out)
 
     if not res.has_fields or res.grid is None or len(res.field_times) == 0:
         raise ScenarioError(
@@ -180,8 +196,9 @@ def animate_vorticity(res: Result, out: Path | None = None, fps: int = 8) -> Pat
         ax.set_title(f"vorticity, t = {res.field_times[k]:.1f} s")
 
     anim = FuncAnimation(fig, frame, frames=len(res.field_times))
-    writer = FFMpegWriter(fps=fps) if out.suffix == ".mp4" else PillowWriter(fps=fps)
+    writer = FFMpegWriter(fps=fps) if out.suffix.lower() == ".mp4" else PillowWriter(fps=fps)
     try:
+        out.parent.mkdir(parents=True, exist_ok=True)
         anim.save(out, writer=writer, dpi=100)
     except OSError as exc:
         raise OutputError(f"cannot write {out}: {exc.strerror or exc}") from None

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from vivsim._version import __version__
 from vivsim.common.errors import ScenarioError, one_line
+from vivsim.common.paths import check_folder, check_parents
 from vivsim.common.reference import load_reference
 from vivsim.output.provenance import solver_revision
 from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
@@ -57,14 +58,17 @@ def build_report(
     start = time.perf_counter()
     target = Path(target)
     numbers = sorted(set(sections)) if sections else list(range(1, len(SECTIONS) + 1))
-    check_target(target)  # before anything is created
+    check_target(target)  # every argument checked before anything is created
     old = _existing_report(target, sections)
-    target.mkdir(parents=True, exist_ok=True)
-    (target / MARKER).write_text(f"vivsim {__version__}: this folder holds a vivsim report\n")
+    if robustness is not None and not Path(robustness).is_file():
+        raise ScenarioError(f"--robustness: '{one_line(robustness)}' is not a file; give the "
+                            "draws.csv that `make robustness` writes")  # fmt: skip
     mode = resolve_mode(quick, models, urs)
     plan = plan_runs(Path(scenarios), mode)  # all scenarios validated before anything runs
-    runs = execute(restrict(plan, numbers), target / "runs", jobs, scheduler, progress)
     robustness = ROBUSTNESS if robustness is None else Path(robustness)
+    target.mkdir(parents=True, exist_ok=True)
+    (target / MARKER).write_text(f"vivsim {__version__}: this folder holds a vivsim report\n")
+    runs = execute(restrict(plan, numbers), target / "runs", jobs, scheduler, progress)
     ctx = Context(target, plan, runs, mode, load_reference(), started=start,
                   robustness=robustness)  # fmt: skip
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
@@ -100,11 +104,10 @@ def check_target(target: Path) -> None:
     a report never replaces a user's own REPORT.md or writes among their files."""
     target = Path(target)
     shown = one_line(target)
+    check_parents(target, "--out")
     if not target.exists():
         return
-    if not target.is_dir():
-        raise ScenarioError(f"--out: '{shown}' is a file, which is not allowed: the report "
-                            "writes a folder")  # fmt: skip
+    check_folder(target, "--out", "the report writes")
     if (target / MARKER).is_file() or not any(target.iterdir()):
         return
     report = target / "REPORT.md"

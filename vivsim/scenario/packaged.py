@@ -13,6 +13,7 @@ import shutil
 from pathlib import Path
 
 from vivsim.common.errors import ScenarioError, one_line
+from vivsim.common.paths import check_parents
 
 #: the sweep's default base: the paper's FSI validation case (m* = 2.56, Re 150, 2-DOF)
 SWEEP_BASE = "validation-sweep-base"
@@ -69,11 +70,14 @@ def copy_out(name: str, dest: Path, force: bool = False) -> Path:
     overwrite an existing file unless `force`."""
     src = path_of(name)
     dest = Path(dest)
-    target = dest if dest.suffix == ".yaml" else dest / src.name
-    if target.exists() and not force:
-        raise ScenarioError(f"'{one_line(target)}' already exists; give --force to replace it")
+    target = dest if dest.suffix in (".yaml", ".yml") else dest / src.name
+    if dest.suffix not in (".yaml", ".yml") and dest.exists() and not dest.is_dir():
+        raise ScenarioError(f"'{one_line(dest)}' is a file; give a folder or a .yaml file name")
+    check_parents(target, "DIRECTORY")
     if target.is_dir():
         raise ScenarioError(f"'{one_line(target)}' is a directory")
+    if target.exists() and not force:
+        raise ScenarioError(f"'{one_line(target)}' already exists; give --force to replace it")
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(src, target)

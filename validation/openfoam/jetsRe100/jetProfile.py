@@ -7,7 +7,10 @@ sucks -Q. Evaluated at the face centres (theta = atan2(y, x)), U = v_n r_hat (no
 component). Reads 0/C (writeCellCentres, ascii) and constant/polyMesh (ascii) for the face
 areas; prints each patch's discrete flux sum(U . r_hat |S|) and momentum flux.
 """
-import math, re, json
+import json
+import math
+import re
+
 import numpy as np
 
 Q, R, W = 0.05, 0.5, math.radians(10.0)
@@ -16,7 +19,8 @@ JETS = {"jet1": (math.radians(90.0), +1.0), "jet2": (math.radians(270.0), -1.0)}
 
 def read_list(txt, key):
     """nonuniform List<vector> of a patch in a field file's boundaryField"""
-    m = re.search(key + r"\s*\{[^}]*?value\s+nonuniform\s+List<vector>\s*(\d+)\s*\((.*?)\)\s*;", txt, re.S)
+    pattern = key + r"\s*\{[^}]*?value\s+nonuniform\s+List<vector>\s*(\d+)\s*\((.*?)\)\s*;"
+    m = re.search(pattern, txt, re.S)
     n = int(m.group(1))
     v = np.array([[float(x) for x in t.split()] for t in re.findall(r"\(([^()]*)\)", m.group(2))])
     assert len(v) == n, (key, n, len(v))
@@ -27,7 +31,8 @@ def boundary():
     txt = open("constant/polyMesh/boundary").read()
     out = {}
     for name, body in re.findall(r"(\w+)\s*\{([^}]*)\}", txt):
-        nf = re.search(r"nFaces\s+(\d+)", body); sf = re.search(r"startFace\s+(\d+)", body)
+        nf = re.search(r"nFaces\s+(\d+)", body)
+        sf = re.search(r"startFace\s+(\d+)", body)
         if nf and sf:
             out[name] = (int(sf.group(1)), int(nf.group(1)))
     return out
@@ -41,7 +46,8 @@ def foam_list(fn):
     return txt[m.end():]
 
 
-pts = np.array([[float(x) for x in t.split()] for t in re.findall(r"\(([^()]*)\)", foam_list("constant/polyMesh/points"))])
+points_txt = foam_list("constant/polyMesh/points")
+pts = np.array([[float(x) for x in t.split()] for t in re.findall(r"\(([^()]*)\)", points_txt)])
 faces_txt = foam_list("constant/polyMesh/faces")
 faces = [[int(x) for x in t.split()] for t in re.findall(r"\d+\(([^()]*)\)", faces_txt)]
 bnd = boundary()
@@ -71,15 +77,16 @@ for name, (tc, sgn) in JETS.items():
                     "covered_arc_deg": float(np.degrees(np.sum(area) / R)),
                     "flux": flux, "momentum_flux_rho_int_u_un_dA": mom.tolist(),
                     "v_n_max": float(np.max(np.abs(vn)))}
-    vals = "\n".join("(%.10g %.10g %.10g)" % tuple(x) for x in u)
-    entry = "%s\n    {\n        type fixedValue;\n        value nonuniform List<vector> %d\n(\n%s\n)\n;\n    }\n" % (name, n, vals)
-    U, k = re.subn(r"%s\s*\{[^}]*\}" % name, entry, U, count=1)
+    vals = "\n".join(f"({x[0]:.10g} {x[1]:.10g} {x[2]:.10g})" for x in u)
+    entry = (f"{name}\n    {{\n        type fixedValue;\n"
+             f"        value nonuniform List<vector> {n}\n(\n{vals}\n)\n;\n    }}\n")
+    U, k = re.subn(name + r"\s*\{[^}]*\}", entry, U, count=1)
     assert k == 1, name
 open("0/U", "w").write(U)
 # also check that no remaining cylinder face lies in a slot
 cc = read_list(C, "cylinder")
 th = np.arctan2(cc[:, 1], cc[:, 0])
-for name, (tc, sgn) in JETS.items():
+for name, (tc, _sign) in JETS.items():
     d = (th - tc + math.pi) % (2 * math.pi) - math.pi
     assert not np.any(np.abs(d) <= W / 2), ("cylinder face inside", name)
 report["net_flux"] = report["jet1"]["flux"] + report["jet2"]["flux"]
