@@ -5,8 +5,8 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: run demo scenarios test test-fast lint bench bench-quick compare robustness validation-quick \
-	report report-quick clean
+.PHONY: run demo scenarios test test-fast lint docs bench bench-quick compare robustness \
+	validation-quick report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -30,8 +30,13 @@ scenarios:
 	cp scenarios/*.yaml vivsim/data/scenarios/ && cp scenarios/wake/*.yaml vivsim/data/scenarios/wake/
 
 lint: $(STAMP)
-	$(BIN)/ruff check vivsim tests benchmarks validation examples
+	$(BIN)/ruff check vivsim tests benchmarks validation examples docs tools
 	$(BIN)/lint-imports
+
+# the documentation site (docs/, mkdocs.yml) into site/; the report and the benchmarks'
+# pages are read from results/ (docs/hooks.py)
+docs: $(STAMP)
+	$(BIN)/mkdocs build --strict --site-dir site
 
 # one pytest worker per core (pytest-xdist; a module with a module fixture stays on one
 # worker); the slowest tests are listed at the end
@@ -68,4 +73,4 @@ report-quick: $(STAMP)
 	$(BIN)/vivsim report --quick --out results/quick
 
 clean:
-	rm -rf $(VENV) .numba_cache .pytest_cache results/*.h5 results/demo results/ns-demo
+	rm -rf $(VENV) .numba_cache .pytest_cache site results/*.h5 results/demo results/ns-demo

@@ -31,8 +31,9 @@ def _table_defaults() -> dict[str, str]:
 
 
 def test_key_table_defaults_are_the_components_own():
-    """The README's generated table shows, for every key, the default that the component
-    which reads it declares; the runtime classes take theirs from the same place."""
+    """The generated key table (docs/scenarios.md) shows, for every key, the default that
+    the component which reads it declares; the runtime classes take theirs from the same
+    place."""
     table = _table_defaults()
     ns = inspect.signature(NavierStokes).parameters
     assert table["fluid.cfl"] == f"{ns_parameters.DEFAULT_CFL:g}" == f"{ns['cfl'].default:g}"

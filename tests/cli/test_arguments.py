@@ -60,6 +60,16 @@ BAD = {
                 (["foreign.h5", "--out", "afile/x.gif"], "afile")],
         "fps": [(["foreign.h5", "--fps", "0"], "--fps"), (["foreign.h5", "--fps", "61"], "--fps")],
     },
+    "export": {
+        "result": [(["nope.h5"], "nope.h5"), (["foreign.h5"], "not a vivsim result"),
+                   (["adir"], "adir")],
+        "kind": [(["foreign.h5", "--format", "vtu"], "--format")],
+        "out": [(["foreign.h5", "--out", "x.txt"], ".xdmf"),
+                (["foreign.h5", "--out", "afile/x.xdmf"], "afile"),
+                (["foreign.h5", "--format", "vtk", "--out", "x.xdmf"], ".pvd")],
+        "frame": [(["foreign.h5", "--frame", "up"], "--frame"),
+                  (["foreign.h5", "--frame", "lab"], "vtk")],
+    },
     "init": {
         "name": [(["nope", "new"], "nope")],
         "directory": [(["demo", "afile"], "afile"), (["demo", "afile/sub"], "afile")],

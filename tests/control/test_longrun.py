@@ -5,7 +5,7 @@
   half at most 1.5x its largest value before). The paper's literal laws, without
   e-modification, burst on this case near t = 1600 s (vivsim 0.1: |u| 1.17 -> 8.1 N/m).
 - Nominal plant with |u| <= 2x the free run's peak lift: composite learning keeps >= 99 %.
-Measured today (robust variant, nu = 0.02): see README 'Control'.
+The variants and why: docs/models/controllers.md.
 """
 
 import numpy as np

@@ -41,6 +41,7 @@ def checked(monkeypatch):
         for text in fig.findobj(matplotlib.text.Text):
             if text.get_text().strip() and text.get_visible():
                 assert text.get_fontsize() >= style.FONT, (fname, text.get_text())
+        assert style.layout_problems(fig) == [], fname  # nothing clipped or hidden
         renderer = fig.canvas.get_renderer()
         for legend in fig.legends + [ax.get_legend() for ax in fig.axes if ax.get_legend()]:
             box = legend.get_window_extent(renderer)
@@ -99,3 +100,42 @@ def test_sweep_figure_shows_literature_only_at_its_mass_ratio(tmp_path, checked)
         labels = ax.get_legend_handles_labels()[1]
         assert any("literature" in x for x in labels) == expect, m_star
         style.plt.close(fig)
+
+
+def test_layout_problems_finds_a_clipped_legend_and_a_hidden_marker():
+    """The check itself: a legend wider than the figure and a filled marker over another
+    are found; legend_below's legend of the same labels fits."""
+    labels = ["a label far too long to fit a single column's width at eight points, " * 2]
+    with style.styled():
+        fig, ax = style.figure(2.0)
+        ax.plot([0, 1], [0, 1], label=labels[0])
+        fig.legend(loc="lower left", bbox_to_anchor=(0.0, 0.0))
+        assert any("legend" in p for p in style.layout_problems(fig))
+        fig.legends[0].remove()
+        style.legend_below(fig)
+        assert style.layout_problems(fig) == []
+        ax.plot([0.5], [0.5], "r*", ms=8, label="star")
+        ax.plot([0.5], [0.51], "v", ms=5, label="triangle")
+        assert any("hides" in p for p in style.layout_problems(fig))
+        style.plt.close(fig)
+
+
+@pytest.mark.slow
+def test_sweep_and_vorticity_figures_keep_every_artist_on_the_canvas(tmp_path, checked):
+    """The report's amplitude response with vivsim's Ur = 5 point where the paper's and
+    Verma et al.'s are (no marker hides another), and the vorticity panels (a colorbar)."""
+    import numpy as np
+
+    ref = load_reference()
+    y5 = ref["verma2022"]["ur5"]["y_max"]
+    rows = {k: [{"ur": u, "y_max_over_D": y5 * (1 - 0.1 * abs(u - 5))} for u in (4.0, 5.0, 6.0)]
+            for k in ("2dof", "1dof")}  # fmt: skip
+    figures.sweep(rows, ref, tmp_path / "fig2.png", "QUICK MODE: a long label " * 4)
+    r, theta = np.linspace(0.5, 15.0, 24), np.linspace(0, 2 * np.pi, 32, endpoint=False)
+    omega = np.sin(theta)[:, None] * np.exp(-r)[None, :] * 10
+    res = SimpleNamespace(grid={"r": r, "theta": theta}, field_times=np.array([0.0, 1.0]),
+                          field=lambda name, k: omega * (k + 1))  # fmt: skip
+    panels = [("fixed cylinder", res, 0), ("free, highest snapshot: cylinder at y = 0.62 D", res, 1),
+              ("free, lowest snapshot: cylinder at y = -0.62 D", res, 0)]  # the report's titles
+    figures.vorticity(panels, tmp_path / "fig3.png")
+    assert len(checked) == 4  # PNG and PDF of each, every one checked

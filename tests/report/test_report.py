@@ -23,8 +23,17 @@ from vivsim.output.result_file import Result
 from vivsim.report import SECTIONS, build_report, runs_validation
 from vivsim.report import mode as report_mode
 from vivsim.report import runs as report_runs
-from vivsim.report.assemble import KEPT_PREFIX, PROVENANCE_PREFIX, parse_sections, renumber, splice
+from vivsim.report.assemble import (
+    KEPT_PREFIX,
+    PROVENANCE_PREFIX,
+    parse_methods,
+    parse_sections,
+    renumber,
+    splice,
+    split_appendix,
+)
 from vivsim.report.metrics import resampled_cost
+from vivsim.report.prose import MAX_SENTENCES, sentences
 from vivsim.scenario import load
 
 #: its module fixture is built once: every test of the module runs on one worker
@@ -232,6 +241,67 @@ def test_every_figure_is_a_300_dpi_png_with_a_pdf_beside_it(report):
         assert round(Image.open(out / f"{stem}.png").info["dpi"][0]) == 300, stem
 
 
+def test_openings_and_captions_have_three_sentences_at_most(report):
+    """Each section opens with at most three sentences (vivsim.report.prose) and each caption,
+    its title included, has at most three; what they leave out is in the Methods appendix."""
+    text = (report[0] / "REPORT.md").read_text()
+    body, appendix = split_appendix(text)
+    header, sections = parse_sections(text)
+    for n, section in sections.items():
+        opening = section.split("\n\n")[1]  # the paragraph after the heading
+        assert not opening.startswith(("**Table", "*Figure", "![", "|")), (n, opening)
+        assert 1 <= sentences(opening) <= MAX_SENTENCES, (n, opening)
+    captions = [p for p in body.split("\n\n") if re.match(r"\*{1,2}(Table|Figure) \d+\.", p)]
+    assert len(captions) == len(TABLES) + len(FIGURES)
+    long = [(sentences(c), c) for c in captions if sentences(c) > MAX_SENTENCES]
+    assert not long, long
+    methods = parse_methods(text)
+    assert list(methods) == sorted(methods) and set(methods) <= set(sections)
+    assert "Metric windows" in appendix and "Metric windows" not in header
+    assert "[Methods](#methods)" in header
+    for stem in TABLES + FIGURES:  # every moved procedure names its table or figure
+        if f"]({stem}." in appendix:
+            assert f"]({stem}." in body, stem
+    assert "bisected down to" in methods[14] and "bisected" not in sections[14]
+
+
+#: the sections that draw figures (re-drawn from the fixture's runs, all reused)
+FIGURE_SECTIONS = [1, 2, 3, 4, 5, 6, 13, 14]
+
+
+def test_every_report_figure_keeps_its_artists_on_the_canvas(report, tmp_path, monkeypatch):
+    """No legend, axes or marker of a report figure is clipped or hidden, in the PNG and the
+    PDF alike: checked at each save (vivsim.post.style.layout_problems, 1 px of slack), and
+    each file has the figure's own size (nothing cropped at saving)."""
+    import matplotlib.figure
+    from PIL import Image
+
+    from vivsim.post import style
+
+    out = tmp_path / "figures"
+    shutil.copytree(report[0], out)
+    seen = {}
+    real = matplotlib.figure.Figure.savefig
+
+    def savefig(fig, fname, *args, **kwargs):
+        assert kwargs.get("bbox_inches") is None
+        assert matplotlib.rcParams["savefig.bbox"] in (None, "standard")
+        seen[Path(fname).name] = (tuple(fig.get_size_inches()), style.layout_problems(fig))
+        return real(fig, fname, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    build_report(out, quick=True, jobs=1, scenarios=SCENARIOS, models="wake", urs=URS,
+                 sections=FIGURE_SECTIONS, robustness=ROBUSTNESS)  # fmt: skip
+    for stem in FIGURES:
+        (w, h), problems = seen[f"{stem}.png"]
+        assert problems == [] and seen[f"{stem}.pdf"][1] == [], (stem, problems)
+        size = Image.open(out / f"{stem}.png").size
+        assert abs(size[0] - w * style.DPI) <= 1 and abs(size[1] - h * style.DPI) <= 1, stem
+        box = re.search(rb"/MediaBox\s*\[\s*0 0 ([\d.]+) ([\d.]+)\s*\]",
+                        (out / f"{stem}.pdf").read_bytes())  # fmt: skip
+        assert box and abs(float(box[1]) - 72 * w) < 0.5 and abs(float(box[2]) - 72 * h) < 0.5
+
+
 # ---------------------------------------------------------------- --sections
 def _captions(text: str, kind: str) -> list[int]:
     return [int(n) for n in re.findall(rf"^\*{{1,2}}{kind} (\d+)\.", text, flags=re.M)]
@@ -241,6 +311,7 @@ def test_partial_regeneration_runs_only_its_sections_runs(report, tmp_path, monk
     out = tmp_path / "copy"
     shutil.copytree(report[0], out)
     before = parse_sections((out / "REPORT.md").read_text())[1]
+    methods_before = parse_methods((out / "REPORT.md").read_text())
     asked = []
     real = report_runs.run_many
 
@@ -262,6 +333,12 @@ def test_partial_regeneration_runs_only_its_sections_runs(report, tmp_path, monk
         assert PROVENANCE_PREFIX in after[n] and "solver revision `" in after[n]
     for n in set(after) - {12, 14}:  # kept, word for word, with their own provenance
         assert after[n] == before[n]
+    # the Methods appendix: the regenerated sections' parts new, the others' kept
+    methods = parse_methods(text)
+    assert methods.keys() == methods_before.keys() and list(methods) == sorted(methods)
+    assert all(methods[n] == methods_before[n] for n in set(methods) - {12, 14})
+    assert all(methods[n].startswith(f"### Methods of section {n}: ") for n in methods)
+    assert text.count("## Methods\n") == 1 and split_appendix(text)[1].startswith("## Methods")
     assert _captions(text, "Table") == list(range(1, len(_captions(text, "Table")) + 1))
     assert _captions(text, "Figure") == list(range(1, len(_captions(text, "Figure")) + 1))
 
@@ -302,7 +379,7 @@ def test_one_dof_conclusion_is_decided_by_the_numbers():
     ctx = SimpleNamespace(ref=load_reference())
     of = ctx.ref["openfoam"]["one_dof_re150"]["y_max"]
     above = _openfoam_one_dof(ctx, [{"ur": 5.0, "y_max_over_D": of * (1 - CODES_AGREE / 2)}])
-    assert "Both lie above" in above
+    assert "both lie above" in above and sentences(above) == 1  # one sentence of an opening
     far = _openfoam_one_dof(ctx, [{"ur": 5.0, "y_max_over_D": of * (1 - 2 * CODES_AGREE)}])
     inside = _openfoam_one_dof(ctx, [{"ur": 5.0, "y_max_over_D": 0.50}])
-    assert "OpenFOAM" in far and "Both lie above" not in far + inside
+    assert "OpenFOAM" in far and "both lie above" not in far + inside

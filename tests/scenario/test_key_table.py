@@ -1,4 +1,5 @@
-"""Meta-tests: the README documents every scenario key and the two commands."""
+"""Meta-tests: docs/scenarios.md documents every scenario key (its generated table is
+current) and the README the two commands."""
 
 from __future__ import annotations
 
@@ -6,17 +7,20 @@ from pathlib import Path
 
 from vivsim.scenario.key_table import BEGIN, END, all_keys, scenario_key_table
 
-README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = (ROOT / "docs" / "scenarios.md").read_text(encoding="utf-8")
+README = (ROOT / "README.md").read_text(encoding="utf-8")
 
 
 def test_key_table_is_current():
-    start, stop = README.index(BEGIN), README.index(END) + len(END)
-    assert README[start:stop] == scenario_key_table(), "run: python -m vivsim.scenario.key_table"
+    start, stop = SCENARIOS.index(BEGIN), SCENARIOS.index(END) + len(END)
+    assert SCENARIOS[start:stop] == scenario_key_table(), (
+        "paste the output of: python -m vivsim.scenario.key_table into docs/scenarios.md")
 
 
-def test_every_key_is_in_the_readme():
+def test_every_key_is_in_the_scenarios_page():
     for key in all_keys():
-        assert f"`{key}`" in README, key
+        assert f"`{key}`" in SCENARIOS, key
 
 
 def test_two_commands_documented():

@@ -1,4 +1,4 @@
-"""Reliability (README 'Reliability'): checkpoint/resume equality, SIGKILL and SIGINT safety,
+"""Reliability (docs/reliability.md): checkpoint/resume equality, SIGKILL and SIGINT safety,
 divergence handling, output locks, unwritable outputs."""
 
 from __future__ import annotations

@@ -136,32 +136,31 @@ def write_calibration(path: Path, doc: dict, force: bool) -> Path:
     return path
 
 
-def plot_calibration(doc: dict, path: Path) -> Path:
-    """y_max/D against Ur: Navier-Stokes (fit and hold-out points) and the two models."""
+def plot_calibration(doc: dict, path: Path, label: str = "") -> Path:
+    """y_max/D against Ur of a calibration: the Navier-Stokes points (filled: fitted; open
+    and larger: hold-out, so that a hold-out point beside a fitted one still shows) and the
+    model with and without its coefficients. `label`: a tag drawn on the figure (the
+    report's quick mode)."""
     from vivsim.calibration.fit import model_response
     from vivsim.post.style import figure, legend_below, save, styled
 
-    t = doc["targets"]
-    curve = doc["model_curve"]
-    uncalibrated = {"cd0": t["cd0"]}
-    y0, _, _ = model_response(uncalibrated, t["mass_ratio"], t["damping_ratio"], t["dof"],
-                              curve["ur"])  # fmt: skip
+    t, curve = doc["targets"], doc["model_curve"]
+    y0, _, _ = model_response({"cd0": t["cd0"]}, t["mass_ratio"], t["damping_ratio"],
+                              t["dof"], curve["ur"])  # fmt: skip
     with styled():
         fig, ax = figure(3.0)
-        ax.plot(t["ur"], t["y_max"], "ko", ms=4, label="Navier-Stokes (fitted)")
+        ax.plot(t["ur"], t["y_max"], "ko", ms=3, label="Navier-Stokes (fitted)")
         if doc.get("holdout"):
             h = doc["holdout"]
-            ax.plot(h["ur"], h["navier_stokes_y_max"], "ks", mfc="none", ms=4,
+            ax.plot(h["ur"], h["navier_stokes_y_max"], "ks", mfc="none", ms=6,
                     label="Navier-Stokes (hold-out)")  # fmt: skip
         ax.plot(curve["ur"], curve["y_max"], "b-", label="wake model, calibrated")
         ax.plot(curve["ur"], y0, "r--", label="wake model, Facchinetti et al. (2004)")
-        ax.set_xlabel("reduced velocity Ur")
-        ax.set_ylabel("y_max / D")
-        t = doc["targets"]
-        ax.set_title(f"Re {t['reynolds']:g}, m* = {t['mass_ratio']:.3g}, "
-                     f"{len(t['dof'])}-DOF")  # fmt: skip
+        ax.set(xlabel="reduced velocity Ur", ylabel="y_max / D",
+               title=f"Re {t['reynolds']:g}, m* = {t['mass_ratio']:.3g}, {len(t['dof'])}-DOF")
+        ax.grid(True)
         legend_below(fig, ncols=1)
-        return save(fig, path)
+        return save(fig, path, label)
 
 
 #: the fit's fewest fitted reduced velocities (vivsim.calibration.fit: five coefficients,

@@ -203,3 +203,24 @@ def _result(path: Path):
     except Exception as exc:  # noqa: BLE001 - any damage to the file: not a result
         why = " ".join(f"{type(exc).__name__}: {exc}".split())[:120]
         raise ScenarioError(f"'{path}' is not a vivsim result file ({why})") from None
+
+
+@app.command()
+def export(
+    result: Path = typer.Argument(..., help="result .h5 file with field snapshots"),
+    kind: str = typer.Option("xdmf", "--format", help="xdmf (one mesh, a time series) or "
+                               "vtk (one .vtu a snapshot and a .pvd collection)"),
+    out: Optional[Path] = typer.Option(None, "--out", help="the .xdmf or .pvd file (default: "
+                                       "beside the result, NAME.fields.xdmf / .pvd)"),
+    frame: str = typer.Option("body", "--frame", help="body (the grid as stored, moving with "
+                              "the cylinder) or lab (each snapshot at the body's position; vtk)"),
+    force: bool = typer.Option(False, "--force", help="replace existing export files"),
+):
+    """Field snapshots (vorticity, pressure) for ParaView: the polar grid as a curvilinear mesh."""
+    with exit_codes():
+        from vivsim.output.paraview import check_export, default_output, export_fields
+
+        target = out if out is not None else default_output(result, kind)
+        check_export(kind, frame, target, force, result)  # before the file is read
+        for p in export_fields(_result(result).path, target, kind, frame, force):
+            say(f"wrote {p}")

@@ -9,6 +9,10 @@ figures as PNG (300 dpi) with a vector PDF beside each (vivsim.post.style). `qui
 coarse, short versions of the same scenarios (vivsim.report.runs); `models='wake'` (or
 VIVSIM_REPORT_MODEL=wake) swaps every scenario to the wake-oscillator model, for tests and
 for a look at the control part in seconds.
+
+Each section opens with at most three sentences on what its numbers show, and each caption
+has at most three (vivsim.report.prose); windows, definitions and logs go to the Methods
+appendix at the end, one subsection per section (vivsim.report.assemble).
 """
 
 from vivsim.report.build import build_report

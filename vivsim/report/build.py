@@ -9,6 +9,10 @@ beside it, figures as PNG (300 dpi) with a vector PDF beside each (vivsim.post.s
 `quick=True` runs coarse, short versions of the same scenarios (vivsim.report.mode);
 `models='wake'` (or VIVSIM_REPORT_MODEL=wake) swaps every scenario to the wake-oscillator
 model, for tests and for a look at the control part in seconds.
+
+Each section opens with at most three sentences on what its numbers show, and each caption
+has at most three (vivsim.report.prose); windows, definitions and logs go to the Methods
+appendix at the end, one subsection per section (vivsim.report.assemble).
 """
 
 from __future__ import annotations
@@ -24,7 +28,14 @@ from vivsim.common.paths import check_folder, check_parents
 from vivsim.common.reference import load_reference
 from vivsim.output.provenance import solver_revision
 from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY
-from vivsim.report.assemble import renumber, section_stamp, splice
+from vivsim.report.assemble import (
+    appendix,
+    methods_block,
+    renumber,
+    section_stamp,
+    splice,
+    splice_methods,
+)
 from vivsim.report.context import Context
 from vivsim.report.mode import resolve_mode
 from vivsim.report.runs import execute, plan_runs
@@ -73,12 +84,17 @@ def build_report(
                   robustness=robustness)  # fmt: skip
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
     stamp = section_stamp(now, __version__, solver_revision())
-    new = {n: _section(n, ctx) + "\n\n" + stamp for n in numbers}
+    new, methods = {}, {}
+    for n in numbers:  # a section and its part of the Methods appendix, written together
+        new[n] = _section(n, ctx) + "\n\n" + stamp
+        methods[n] = methods_block(n, SECTIONS[n - 1].title, ctx.take_methods())
     kept = []
     if old is not None:
         new, kept = splice(old, new)
+        methods = splice_methods(old, methods)
     text = _header(ctx, Path(scenarios), now, numbers if old is not None else None, kept)
-    text = renumber(text + "\n" + "\n".join(new.values()))
+    text += "\n" + "\n".join(new.values()) + "\n" + appendix(_definitions(), methods)
+    text = renumber(text)
     path = target / "REPORT.md"
     tmp = path.with_name(f"REPORT.md.tmp{os.getpid()}")
     tmp.write_text(text, encoding="utf-8")
@@ -88,6 +104,7 @@ def build_report(
 
 def _section(number: int, ctx: Context) -> str:
     section = SECTIONS[number - 1]
+    ctx.take_methods()  # nothing of another section's
     return section.heading(number) + "\n\n" + section.write(ctx).rstrip("\n")
 
 
@@ -162,16 +179,26 @@ def _header(ctx: Context, scenarios: Path, now: str, updated: list[int] | None =
     reused = sum(r.point.reused for r in ctx.runs.values())
     lines.append(
         f"{len(ctx.runs)} runs{' for the regenerated sections' if updated else ''} "
-        f"({reused} reused from `runs/`, {len(failed)} failed). Metric "
-        f"windows (vivsim.post.metrics): free-vibration y_max is the largest |y| after the "
-        f"amplitude has saturated (95 % of its final envelope), up to the controller's start; a "
-        f"controlled run's y_max is the largest |y| from {CONTROLLED_WINDOW_DELAY:g} s after "
-        f"the controller starts to the end; SSE, MSE, RMSE and MAE are of y against y_d = 0 "
-        f"over [controller start, end]. Lengths are in D = 1 m, times in D/U = 1 s.\n"
+        f"({reused} reused from `runs/`, {len(failed)} failed). Lengths are in D = 1 m, times "
+        f"in D/U = 1 s; each section opens with what it shows, and the metric windows, "
+        f"definitions and procedures are in [Methods](#methods) at the end.\n"
     )
     for r in failed:
         lines.append(f"- run `{r.name}` failed: {r.point.error.splitlines()[0][:300]}")
     return "\n".join(lines) + "\n"
+
+
+def _definitions() -> str:
+    """The Methods of the whole report: the metric windows every section uses."""
+    return (
+        "Metric windows (vivsim.post.metrics): free-vibration y_max is the largest |y| after "
+        "the amplitude has saturated (95 % of its final envelope), up to the controller's "
+        f"start; a controlled run's y_max is the largest |y| from {CONTROLLED_WINDOW_DELAY:g} s "
+        "after the controller starts to the end; SSE, MSE, RMSE and MAE are of y against "
+        "y_d = 0 over [controller start, end]. Lengths are in D = 1 m, times in D/U = 1 s. "
+        "Each section's opening and captions state only what the numbers they cite decide, "
+        "through the thresholds named in that section's Methods."
+    )
 
 
 def _sections(numbers: list[int]) -> str:

@@ -1,4 +1,10 @@
-"""What every report section reads (the runs, the reference data) and how it writes."""
+"""What every report section reads (the runs, the reference data) and how it writes.
+
+A section writes its opening and its captions short (vivsim.report.prose); what a reader
+needs only to check or reproduce a number (windows, definitions, logs) goes through
+`table`'s and `figure`'s `methods` or `note` into the section's part of the Methods
+appendix (`take_methods`, placed by vivsim.report.assemble).
+"""
 
 from __future__ import annotations
 
@@ -30,6 +36,8 @@ class Context:
     robustness: Path = Path("results/robustness/draws.csv")
     tables: list[Path] = field(default_factory=list)
     figures: list[Path] = field(default_factory=list)
+    #: the Methods paragraphs of the section being written (`take_methods` empties it)
+    methods: list[str] = field(default_factory=list)
 
     def run(self, name: str | None) -> Run | None:
         """A run that finished and could be read; None otherwise (the section says so)."""
@@ -49,18 +57,35 @@ class Context:
         )
         return f"**[{', '.join(parts)}]** "
 
-    def table(self, table: Table, caption: str) -> str:
+    def table(self, table: Table, caption: str, methods: str = "") -> str:
+        """The table's caption (at most three sentences with its title), Markdown and CSV
+        link; `methods` goes to the Methods appendix under the table's title."""
         self.tables.append(table.write_csv(self.out))
         n = len(self.tables)
+        self.note(methods, f"*{table.title}* ([{table.stem}.csv]({table.stem}.csv))")
         return (
             f"**Table {n}. {table.title}.** {self.tag}{caption}\n\n{table.markdown()}\n\n"
             f"CSV: [{table.stem}.csv]({table.stem}.csv)\n"
         )
 
-    def figure(self, path: Path, title: str, caption: str) -> str:
+    def figure(self, path: Path, title: str, caption: str, methods: str = "") -> str:
+        """The figure and its caption; `methods` goes to the Methods appendix."""
         self.figures.append(path)
         n = len(self.figures)
+        self.note(methods, f"*{title}* ([{path.name}]({path.name}))")
         return f"![{title}]({path.name})\n\n*Figure {n}. {title}.* {self.tag}{caption}\n"
+
+    def note(self, text: str, about: str = "") -> None:
+        """A paragraph of the section's Methods (nothing for empty text)."""
+        text = " ".join(text.split())
+        if text:
+            self.methods.append(f"{about}: {text}" if about else text)
+
+    def take_methods(self) -> str:
+        """The Methods paragraphs written since the last call, as one text ('' if none)."""
+        text = "\n\n".join(self.methods)
+        self.methods = []
+        return text
 
     def missing(self, *names: str | None) -> str:
         """A line naming the runs a table or figure needs and did not get."""

@@ -84,7 +84,7 @@ def sweep(rows: dict[str, list[dict]], ref: dict, path: Path, label: str = "") -
     series = {styles[k][1]: ([p["ur"] for p in pts], [p["y_max_over_D"] for p in pts],
                              styles[k][0]) for k, pts in rows.items()}  # fmt: skip
     amplitude_response(ax, series, ref, 2.56)
-    ax.set_title("Amplitude response, Re = 150, m* = 2.56, no damping")
+    ax.set_title("Amplitude response, Re 150, m* = 2.56, no damping")
     legend_below(fig, ncols=1)
     return save(fig, path, label)
 
@@ -168,7 +168,10 @@ def vorticity(panels: list[tuple[str, object, int]], path: Path, label: str = ""
 def study(levels: dict[str, dict], path: Path, label: str = "") -> Path:
     """y_max/D against h, dt and r_outer (relative to the default run's), per dof."""
     fig, axes = figure(5.2, 3, 1)
-    styles = {"2dof": ("ko-", "2-DOF [x, y]"), "1dof": ("bs--", "1-DOF [y]")}
+    # the 1-DOF squares open and larger: where the two coincide (a model without a grid)
+    # both still show
+    styles = {"2dof": ("ko-", "2-DOF [x, y]", {"ms": 3}),
+              "1dof": ("bs--", "1-DOF [y]", {"ms": 5, "mfc": "none"})}  # fmt: skip
     for dof, lv in levels.items():
         d = lv["default"]
         for ax, spacing, keys in (
@@ -179,7 +182,7 @@ def study(levels: dict[str, dict], path: Path, label: str = "") -> Path:
             x = [lv[k][spacing] / d[spacing] for k in keys]
             y = [lv[k]["values"]["y_max"] for k in keys]
             order = np.argsort(x)
-            ax.plot(np.array(x)[order], np.array(y)[order], styles[dof][0], ms=3,
+            ax.plot(np.array(x)[order], np.array(y)[order], styles[dof][0], **styles[dof][2],
                     label=styles[dof][1] if spacing == "h" else None)  # fmt: skip
     for ax, xlabel in zip(axes, ("grid spacing h / h_default", "dt / dt_default",
                                  "r_outer / r_outer,default")):  # fmt: skip
@@ -188,3 +191,10 @@ def study(levels: dict[str, dict], path: Path, label: str = "") -> Path:
     fig.suptitle("Moving body, Re 150, Ur = 5: convergence")
     legend_below(fig, axes, ncols=2)
     return save(fig, path, label)
+
+
+def calibration(doc: dict, path: Path, label: str = "") -> Path:
+    """The calibration's figure, as `vivsim calibrate` draws it."""
+    from vivsim.calibration.runs import plot_calibration
+
+    return plot_calibration(doc, path, label)

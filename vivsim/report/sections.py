@@ -12,7 +12,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from vivsim.report.sections_control import section4, section5, section6, section7
+from vivsim.report.sections_control import section4, section5, section6
+from vivsim.report.sections_controllability import section7
 from vivsim.report.sections_flow import section1, section2
 from vivsim.report.sections_free import section3
 from vivsim.report.sections_study import section9, section10

@@ -1,16 +1,13 @@
-"""Report sections 4-7: uncertainty estimation, suppression, NN against SMC, controllability."""
+"""Report sections 4-6: uncertainty estimation, suppression, NN against SMC."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
 
-from vivsim.common.units import UNITS
 from vivsim.output.schema import CONTROLLER_STATES
 from vivsim.post.metrics import CONTROLLED_WINDOW_DELAY as DELAY
-from vivsim.post.metrics import window
 from vivsim.report import figures_control as figs
 from vivsim.report.context import Context
 from vivsim.report.metrics import (
@@ -21,6 +18,7 @@ from vivsim.report.metrics import (
     suppression_percent,
     weight_drift,
 )
+from vivsim.report.prose import lead
 from vivsim.report.tables import Table, fmt
 
 NN = ("nn-simple", "nn-composite")
@@ -29,11 +27,6 @@ METHODS = {"free": "free vibration", "nn-simple": "simple learning",
 COST = ("sse", "mse", "rmse", "mae")
 
 
-def controllability_det(b: float, actuator_fraction: float = 0.0) -> float:
-    """det M = -(b (1 + actuator_fraction))^2, the closed form that
-    vivsim.control.controllability derives with sympy (tests/test_control_units.py checks
-    the two agree), so the report does not need sympy."""
-    return -((b * (1.0 + actuator_fraction)) ** 2)
 #: a comparison between two methods is worded as one being better only when their values
 #: differ by more than this fraction (otherwise: 'about the same')
 DECISIVE = 0.10
@@ -52,10 +45,9 @@ def compare(a: float, b: float, name_a: str, name_b: str, lower_is_better: bool 
 
 
 def section4(ctx: Context) -> str:
-    out = []
     runs = {k: ctx.paper(f"{k}-uncertain") for k in NN}
     if any(r is None for r in runs.values()):
-        return "\n".join(out + [ctx.missing(*(ctx.plan.paper[f"{k}-uncertain"] for k in NN))])
+        return ctx.missing(*(ctx.plan.paper[f"{k}-uncertain"] for k in NN))
     t = Table("table4_estimation", "Estimation of Delta by the RBF network (with uncertainty)",
               {"method": "method", "run": "run", "rms_delta": "RMS Delta (m/s^2)",
                "rms_error": "RMS(Delta_hat - Delta) (m/s^2)", "relative_percent": "relative (%)",
@@ -72,31 +64,39 @@ def section4(ctx: Context) -> str:
     e_s, e_c = (err[k]["relative_percent"] for k in NN)
     verdict = compare(e_c, e_s, "composite learning", "simple learning")
     agrees = verdict.startswith("composite")
-    caption = (
-        f"From the uncertainty's switch-on to the end, the estimate's RMS error is "
-        f"{fmt(e_s)} % of Delta's RMS for simple and {fmt(e_c)} % for composite learning: "
-        f"as a tracker of Delta, {verdict}"
-        + ("; the paper too finds composite learning the closer ('closely tracks')."
-           if agrees else "; the paper finds composite learning the closer.")
-    )  # fmt: skip
-    out.append(ctx.table(t, caption))
-    path = figs.delta(runs, ctx.figure_path("fig4_delta"), ctx.mode.label)
-    out.append(ctx.figure(path, "Delta_hat against Delta", (
-        f"The applied Delta = Delta1(y) + Delta2 u + Delta3(t) and the network's estimate for "
-        f"both learning laws; RMS errors {fmt(err['nn-simple']['rms_error'])} (simple) and "
-        f"{fmt(err['nn-composite']['rms_error'])} m/s^2 (composite).")))
-    path = figs.weights(runs, ctx.figure_path("fig4_w_hat"), ctx.mode.label)
     d_s, d_c = (drift[k]["drift_percent"] for k in NN)
     settled = [k for k, d in zip(("simple", "composite"), (d_s, d_c))
                if d <= SETTLED_DRIFT_PERCENT]  # fmt: skip
-    how = ({2: "both settle", 1: f"only {settled[0] if settled else ''} learning settles",
-            0: "neither settles"}[len(settled)]
-           + f" (a move of at most {SETTLED_DRIFT_PERCENT:g} % of the final norm counts)")
-    out.append(ctx.figure(path, "W_hat convergence", (
+    how = {2: "both settle", 1: f"only {settled[0] if settled else ''} learning settles",
+           0: "neither settles"}[len(settled)]
+    opening = lead(
+        f"From the uncertainty's switch-on to the end, the estimate's RMS error is {fmt(e_s)} % "
+        f"of Delta's RMS for simple and {fmt(e_c)} % for composite learning: as a tracker of "
+        f"Delta, {verdict}"
+        + ("; the paper too finds composite learning the closer ('closely tracks')."
+           if agrees else "; the paper finds composite learning the closer."),
         f"Over the last 20 % of the controlled window the weights' norm moves by {fmt(d_s)} % "
-        f"(simple) and {fmt(d_c)} % (composite) of its final value: {how}. A band rather "
-        f"than a point is expected while Delta3 keeps changing (the paper's remark).")))
-    return "\n".join(out)
+        f"(simple) and {fmt(d_c)} % (composite) of its final value: {how}.")  # fmt: skip
+    table = ctx.table(t, (
+        "The estimate's error from the uncertainty's switch-on to the end, and the weights' "
+        "norm at the end with its drift over the last 20 % of the controlled window."), (
+        "RMS Delta and RMS(Delta_hat - Delta) are over [uncertainty start, end]; 'relative' is "
+        "their ratio. The drift is the largest distance |W_hat - W_hat(end)| over the last "
+        "20 % of the controlled window, as a percentage of |W_hat(end)|; the weights 'settle' "
+        "when it "
+        f"is at most {SETTLED_DRIFT_PERCENT:g} %. One learning law is called the better "
+        f"tracker only when the relative errors differ by more than {100 * DECISIVE:g} %."))
+    path = figs.delta(runs, ctx.figure_path("fig4_delta"), ctx.mode.label)
+    delta = ctx.figure(path, "Delta_hat against Delta", (
+        f"The applied Delta = Delta1(y) + Delta2 u + Delta3(t) and the network's estimate for "
+        f"both learning laws; RMS errors {fmt(err['nn-simple']['rms_error'])} (simple) and "
+        f"{fmt(err['nn-composite']['rms_error'])} m/s^2 (composite)."))
+    path = figs.weights(runs, ctx.figure_path("fig4_w_hat"), ctx.mode.label)
+    weights = ctx.figure(path, "W_hat convergence", (
+        "The network's output weights against time, from 2 s before the controller starts. "
+        "A band rather than a point is expected while Delta3 keeps changing (the paper's "
+        "remark)."))
+    return "\n".join([opening, table, delta, weights])
 
 
 def _suppression_rows(ctx: Context):
@@ -146,7 +146,6 @@ def variant_note(ctx: Context) -> str:
 
 
 def section5(ctx: Context) -> str:
-    out = [variant_note(ctx)]
     paper = ctx.ref["paper"]["suppression"]
     rows = _suppression_rows(ctx)
     t = Table("table5_suppression", "Comparison of suppression results (y_max in m, D = 1 m)",
@@ -169,29 +168,37 @@ def section5(ctx: Context) -> str:
               paper_suppression_uncertain=p.get("suppression_uncertain"),
               seeds=ens[""][2] or None, seed_suppression=ens[""][3],
               seed_suppression_uncertain=ens["-uncertain"][3])  # fmt: skip
-    ys, yc = rows["nn-simple"][1], rows["nn-composite"][1]
-    ratio = ys / yc if yc > 0 else math.nan
-    p_ratio = paper["nn-simple"]["y_max"] / paper["nn-composite"]["y_max"]
     start = next((r.controller_start for r, _, _ in rows.values() if r and r.controller_start),
                  math.nan)  # fmt: skip
     caption = (
         f"Controlled y_max is the largest |y| from {start + DELAY:g} s ({DELAY:g} s after the "
-        f"controller "
-        f"starts) to the end; suppression is against the matching free run (free, or free with "
-        f"uncertainty). Composite learning suppresses {fmt(rows['nn-composite'][2])} % "
+        f"controller starts) to the end; suppression is against the matching free run (free, "
+        f"or free with uncertainty). The ensemble columns give the spread over the network "
+        f"seeds; section 9 the digits the time step supports.")
+    methods = (variant_note(ctx) + " Suppression is 100 (1 - y_max,controlled / y_max,free). "
+               "One learning law is called better only when the residual amplitudes differ by "
+               f"more than {100 * DECISIVE:g} %.")
+    table = ctx.table(t, caption, methods)
+    return "\n".join([_suppression_opening(rows, paper), table,
+                      _controlled_figure(ctx, paper)])
+
+
+def _suppression_opening(rows: dict, paper: dict) -> str:
+    """Section 5's opening: the suppression of each learning law and which is better."""
+    ys, yc = rows["nn-simple"][1], rows["nn-composite"][1]
+    ratio = ys / yc if yc > 0 else math.nan
+    p_ratio = paper["nn-simple"]["y_max"] / paper["nn-composite"]["y_max"]
+    return lead(
+        f"Composite learning suppresses {fmt(rows['nn-composite'][2])} % "
         f"({fmt(rows['nn-composite-uncertain'][2])} % with uncertainty) against the paper's "
         f"{paper['nn-composite']['suppression']} % "
         f"({paper['nn-composite']['suppression_uncertain']} %), simple learning "
         f"{fmt(rows['nn-simple'][2])} % ({fmt(rows['nn-simple-uncertain'][2])} %) against "
         f"{paper['nn-simple']['suppression']} % "
-        f"({paper['nn-simple']['suppression_uncertain']} %). The residual amplitude of simple "
-        f"learning is {fmt(ratio)} times that of composite learning (paper: {p_ratio:.1f}): "
-        f"{compare(yc, ys, 'composite learning', 'simple learning')}. The ensemble columns "
-        f"give the spread over the network seeds; section 9 the digits the time step supports."
-    )
-    out.append(ctx.table(t, caption))
-    out.append(_controlled_figure(ctx, paper))
-    return "\n".join(out)
+        f"({paper['nn-simple']['suppression_uncertain']} %).",
+        f"The residual amplitude of simple learning is {fmt(ratio)} times that of composite "
+        f"learning (paper: {p_ratio:.1f}): "
+        f"{compare(yc, ys, 'composite learning', 'simple learning')}.")
 
 
 def _controlled_figure(ctx: Context, paper: dict) -> str:
@@ -201,21 +208,23 @@ def _controlled_figure(ctx: Context, paper: dict) -> str:
         runs = {k: ctx.paper(k + suffix) for k in ("free", *NN)}
         if all(r is not None for r in runs.values()):
             panels[title] = runs
-    if panels:
-        levels = {"without uncertainty": {k: paper[k]["y_max"] for k in NN},
-                  "with uncertainty": {k: paper[k]["y_max_uncertain"] for k in NN}}
-        path = figs.controlled(panels, levels, ctx.figure_path("fig5_controlled"),
-                               ctx.mode.label)
-        settle = {k: ctx.paper(k).value("settling_time") if ctx.paper(k) else math.nan
-                  for k in NN}  # fmt: skip
-        conv = ctx.ref["paper"].get("convergence_time", {})
-        return ctx.figure(path, "Controlled cross-flow response", (
-            f"y(t) and |y| (log scale) under simple and composite learning, the dash-dotted "
-            f"lines the paper's controlled y_max; without uncertainty "
-            f"|y| stays below 2 % of the free amplitude from {fmt(settle['nn-composite'])} s after "
-            f"switch-on for composite and {fmt(settle['nn-simple'])} s for simple learning (paper:"
-            f" about {conv.get('nn-composite', 2):g} s and {conv.get('nn-simple', 10):g} s)."))
-    return ""
+    if not panels:
+        return ""
+    levels = {"without uncertainty": {k: paper[k]["y_max"] for k in NN},
+              "with uncertainty": {k: paper[k]["y_max_uncertain"] for k in NN}}
+    path = figs.controlled(panels, levels, ctx.figure_path("fig5_controlled"), ctx.mode.label)
+    settle = {k: ctx.paper(k).value("settling_time") if ctx.paper(k) else math.nan
+              for k in NN}  # fmt: skip
+    conv = ctx.ref["paper"].get("convergence_time", {})
+    return ctx.figure(path, "Controlled cross-flow response", (
+        f"y(t) and |y| (log scale) under simple and composite learning, the dash-dotted lines "
+        f"the paper's controlled y_max. Without uncertainty |y| stays below 2 % of the free "
+        f"amplitude from {fmt(settle['nn-composite'])} s after switch-on for composite and "
+        f"{fmt(settle['nn-simple'])} s for simple learning (paper: about "
+        f"{conv.get('nn-composite', 2):g} s and {conv.get('nn-simple', 10):g} s)."), (
+        "The settling time is the run summary's (vivsim.post.metrics): from the controller's "
+        "switch-on to the time after which |y| stays below 2 % of the free amplitude; the "
+        "log-scale panels start at the switch-on."))
 
 
 def _cost_rows(t: Table, pairs: dict) -> dict:
@@ -239,11 +248,10 @@ def _cost_rows(t: Table, pairs: dict) -> dict:
 
 
 def section6(ctx: Context) -> str:
-    out = []
     pairs = {s: (ctx.paper("nn-composite" + s), ctx.paper("smc" + s)) for s in ("-uncertain", "")}
     if any(r is None for r in pairs["-uncertain"]):
-        return "\n".join(out + [ctx.missing(ctx.plan.paper["nn-composite-uncertain"],
-                                            ctx.plan.paper["smc-uncertain"])])
+        return ctx.missing(ctx.plan.paper["nn-composite-uncertain"],
+                           ctx.plan.paper["smc-uncertain"])
     paper = ctx.ref["paper"]["cost"]
     t = Table("table6_cost", "Comparison of simulation cost: y against y_d = 0 over "
               "[controller start, end]",
@@ -266,23 +274,25 @@ def section6(ctx: Context) -> str:
     a, b = values["nn-composite-uncertain"], values["smc-uncertain"]
     red = {k: reduction_percent(a[k], b[k]) for k in (*COST, "sse_paper_dt")}
     paper_samples = paper["nn-composite"]["sse"] / paper["nn-composite"]["mse"]
-    caption = (
-        f"With uncertainty, composite learning lowers SSE by {fmt(red['sse'])} % on vivsim's "
-        f"samples and {fmt(red['sse_paper_dt'])} % on samples every 0.2 s, MSE by "
-        f"{fmt(red['mse'])} %, RMSE by {fmt(red['rmse'])} % and MAE by {fmt(red['mae'])} % "
-        f"against SMC; the paper has {paper['difference_percent']['sse']}, "
-        f"{paper['difference_percent']['mse']}, {paper['difference_percent']['rmse']} and "
-        f"{paper['difference_percent']['mae']} %. SSE is a sum, so it scales with the sample count:"
-        f" compare the 0.2 s column (the paper's dt, about {paper_samples:.0f}"
-        f" samples by its SSE/MSE) with the paper's SSE; MSE, RMSE and MAE do not depend on it."
-    )
-    out.append(ctx.table(t, caption))
-    out.append(_nn_vs_smc_figure(ctx, pairs))
-    return "\n".join(out)
+    cost = (
+        f"With uncertainty, composite learning lowers SSE by {fmt(red['sse'])} % "
+        f"({fmt(red['sse_paper_dt'])} % on samples every 0.2 s), MSE by {fmt(red['mse'])} %, "
+        f"RMSE by {fmt(red['rmse'])} % and MAE by {fmt(red['mae'])} % against SMC; the paper "
+        f"has {paper['difference_percent']['sse']}, {paper['difference_percent']['mse']}, "
+        f"{paper['difference_percent']['rmse']} and {paper['difference_percent']['mae']} %.")
+    caption = (f"SSE is a sum, so it scales with the sample count: compare the 0.2 s column (the "
+               f"paper's dt, about {paper_samples:.0f} samples by its SSE/MSE) with the paper's "
+               f"SSE; MSE, RMSE and MAE do not depend on it.")
+    methods = ("The costs are of y against y_d = 0 over [controller start, end] on vivsim's "
+               "own samples; the 0.2 s columns resample y at t = start + 0.2 k (interpolated). "
+               "The difference rows are 100 (SMC - NN) / SMC, as in the paper's table.")
+    table = ctx.table(t, caption, methods)
+    figure, verdict = _nn_vs_smc_figure(ctx, pairs)
+    return "\n".join([lead(cost, verdict), table, figure])
 
 
-def _nn_vs_smc_figure(ctx: Context, pairs: dict) -> str:
-    """Figure 6: NN composite learning against SMC, with the verdict the numbers decide."""
+def _nn_vs_smc_figure(ctx: Context, pairs: dict) -> tuple[str, str]:
+    """Figure 6: NN composite learning against SMC; and the verdict the numbers decide."""
     panels = {("with uncertainty" if s else "without uncertainty"): dict(zip(("nn-composite",
               "smc"), p)) for s, p in pairs.items() if all(r is not None for r in p)}  # fmt: skip
     path = figs.nn_vs_smc(panels, ctx.figure_path("fig6_nn_vs_smc"), ctx.mode.label)
@@ -291,53 +301,15 @@ def _nn_vs_smc_figure(ctx: Context, pairs: dict) -> str:
     claim = ctx.ref["paper"].get("smc_comparison", {}).get("more_suppression_percent", 80)
     verdict = compare(nn.value("y_max_controlled"), smc.value("y_max_controlled"),
                       "composite learning", "SMC")  # fmt: skip
-    return ctx.figure(path, "NN composite learning against SMC", (
+    sentence = (
         f"With uncertainty the controlled y_max is {fmt(nn.value('y_max_controlled'))} under the "
         f"NN and {fmt(smc.value('y_max_controlled'))} under SMC, {fmt(more)} % smaller (paper: "
-        f"'nearly {claim} % more suppression'): {verdict}."))
-
-
-def section7(ctx: Context) -> str:
-    out = []
-    runs = {n: ctx.paper(n) for n in ctx.plan.paper if not n.startswith("free")}
-    runs = {ctx.plan.paper[k]: r for k, r in runs.items() if r is not None}
-    if not runs:
-        return "\n".join(out + [ctx.missing(*ctx.plan.paper.values())])
-    t = Table("table7_controllability", "det M = -(b + Delta2)^2 along each controlled run",
-              {"run": "run", "b": f"b = 1/m ({UNITS['b']})",
-               "det_before": "det M before uncertainty",
-               "theory_before": "-b^2", "det_after": "det M after uncertainty",
-               "theory_after": "-(b + Delta2)^2", "min_abs_det": "min |det M|",
-               "controllable": "controllable"})  # fmt: skip
-    theory, worst = {}, 0.0
-    for name, run in runs.items():
-        ts = run.result.timeseries
-        b = json.loads(run.result.attrs.get("derived", "{}")).get("b", math.nan)
-        det = ts["controllability_det"]
-        on = window(ts["t"], run.controller_start, ts["t"][-1])
-        u0 = run.uncertainty_start
-        before = on & (ts["t"] < u0 - 1e-9) if u0 is not None else on
-        after = on & (ts["t"] >= u0 - 1e-9) if u0 is not None else np.zeros_like(on)
-        frac = run.scenario.uncertainty.actuator_fraction if u0 is not None else 0.0
-        th0, th1 = controllability_det(b, 0.0), controllability_det(b, frac)
-        theory[f"-b^2 = {th0:.3f}"] = th0
-        if u0 is not None:
-            theory[f"-(b + Delta2)^2 = {th1:.3f}"] = th1
-        d0 = float(np.mean(det[before])) if np.any(before) else math.nan
-        d1 = float(np.mean(det[after])) if np.any(after) else math.nan
-        worst = max(worst, abs(d0 - th0), abs(d1 - th1) if np.any(after) else 0.0)
-        min_abs = float(np.min(np.abs(det[on]))) if np.any(on) else math.nan
-        t.add(run=name, b=b, det_before=d0, theory_before=th0, det_after=d1,
-              theory_after=th1 if u0 is not None else math.nan, min_abs_det=min_abs,
-              controllable=bool(min_abs > 0))  # fmt: skip
-    caption = (
-        f"det M recorded along each run matches the analytic -(b + Delta2)^2 to "
-        f"{fmt(worst)} {UNITS['b_squared']} and never reaches zero, so the y axis stays "
-        f"controllable; the "
-        f"paper's 20 % actuator loss (Delta2 = -0.2 b) shrinks |det M| by 36 %, and only "
-        f"Delta2 = -b (no actuator) would make M singular. det M steps from -b^2 to "
-        f"-(b + Delta2)^2 when the uncertainty switches on and is constant otherwise: the "
-        f"Lie-bracket condition depends on neither the state nor the lift."
-    )
-    out.append(ctx.table(t, caption))
-    return "\n".join(out)
+        f"'nearly {claim} % more suppression'): {verdict}.")
+    figure = ctx.figure(path, "NN composite learning against SMC", (
+        f"|y| under composite-learning NN control and under SMC (log scale), from 10 s before "
+        f"the controller starts; with uncertainty the controlled y_max is "
+        f"{fmt(nn.value('y_max_controlled'))} under the NN and "
+        f"{fmt(smc.value('y_max_controlled'))} under SMC."), (
+        f"One controller is called better only when the controlled y_max differ by more than "
+        f"{100 * DECISIVE:g} %."))
+    return figure, sentence

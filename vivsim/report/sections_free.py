@@ -11,6 +11,7 @@ from vivsim.post.metrics import MIN_PERIODS, free_vibration_metrics
 from vivsim.report import figures
 from vivsim.report.context import Context
 from vivsim.report.metrics import frequency_ratio_xy, percent_difference
+from vivsim.report.prose import lead
 from vivsim.report.sections_control import DECISIVE
 from vivsim.report.tables import Table, fmt, pct
 
@@ -34,20 +35,19 @@ def window_metrics(run, start: float, end: float) -> dict:
 
 
 def section3(ctx: Context) -> str:
-    out = []
     fixed = ctx.run(ctx.plan.grids["default"])
     free, unc = ctx.paper("free"), ctx.paper("free-uncertain")
     if free is None or unc is None:
-        return "\n".join(out + [ctx.missing(ctx.plan.paper["free"],
-                                            ctx.plan.paper["free-uncertain"])])
-    out.append(_free_table(ctx, fixed, free, unc))
-    out += _free_figures(ctx, fixed, free, unc)
+        return ctx.missing(ctx.plan.paper["free"], ctx.plan.paper["free-uncertain"])
+    table, claims = _free_table(ctx, fixed, free, unc)
+    out = [lead(*claims), table, *_free_figures(ctx, fixed, free, unc)]
     out.append(_vorticity(ctx, fixed, free))
     return "\n".join(out)
 
 
-def _free_table(ctx: Context, fixed, free, unc) -> str:
-    """Table 3: one row per regime (the uncertain run split at the uncertainty's start)."""
+def _free_table(ctx: Context, fixed, free, unc) -> tuple[str, list[str]]:
+    """Table 3: one row per regime (the uncertain run split at the uncertainty's start);
+    and the opening's sentences on it."""
     paper = ctx.ref["paper"]["suppression"]["free"]
     t = Table("table3_free", "Free vibration of the paper's cylinder (Ur = 5, m* = 2.0)",
               {"run": "run", "window": "window (s)", "y_max": "y_max/D",
@@ -74,17 +74,26 @@ def _free_table(ctx: Context, fixed, free, unc) -> str:
     y0, y1 = free.value("y_max"), (after or {}).get("y_max", unc.value("y_max"))
     ours_up = percent_difference(y1, y0)
     paper_up = percent_difference(paper["y_max_uncertain"], paper["y_max"])
-    caption = (
-        f"Free vibration gives y_max/D = {fmt(y0)} ({pct(percent_difference(y0, paper['y_max']))}"
-        f" from the paper's {paper['y_max']}); with the uncertainty on at "
-        f"{unc.uncertainty_start:g} s, {fmt(y1)} over its own window from "
-        f"{unc.uncertainty_start + SETTLE:g} s (the rows split the uncertain run before and after "
-        f"the uncertainty, so no metric mixes the two regimes) "
+    claims = [
+        f"Free vibration gives y_max/D = {fmt(y0)} "
+        f"({pct(percent_difference(y0, paper['y_max']))} from the paper's {paper['y_max']}), "
+        f"and {fmt(y1)} with the uncertainty on "
         f"({pct(percent_difference(y1, paper['y_max_uncertain']))} from the paper's "
-        f"{paper['y_max_uncertain']}). The uncertainty changes y_max by {pct(ours_up)} in vivsim "
-        f"and by {pct(paper_up)} in the paper. {_uncertainty_note(unc)}{_drag_note(fixed, free)}"
-    )
-    return ctx.table(t, caption)
+        f"{paper['y_max_uncertain']}).",
+        f"The uncertainty changes y_max by {pct(ours_up)} in vivsim and by {pct(paper_up)} in "
+        f"the paper.",
+        _drag_note(fixed, free),
+    ]
+    caption = (f"One row per regime: the uncertain run is split at the uncertainty's start "
+               f"({unc.uncertainty_start:g} s), its second row from "
+               f"{unc.uncertainty_start + SETTLE:g} s, so no metric mixes the two regimes.")
+    methods = (
+        "Each row's metrics are those of vivsim.post.metrics over its window (the saturation "
+        f"test applied inside it); a window of fewer than {MIN_PERIODS} periods is marked "
+        f"indicative. The uncertain run's second window starts {SETTLE:g} s after the "
+        f"uncertainty switches on. {_uncertainty_note(unc)} The mean drag of the fixed and the "
+        f"free cylinder are called the same when within {100 * DECISIVE:g} % of each other.")
+    return ctx.table(t, caption, methods), claims
 
 
 def _drag_note(fixed, free) -> str:
@@ -96,11 +105,11 @@ def _drag_note(fixed, free) -> str:
     if not (math.isfinite(a) and math.isfinite(b)):
         return ""
     if abs(a - b) <= DECISIVE * max(abs(a), abs(b)):
-        return (f" The mean drag of the free cylinder is that of the fixed one within "
+        return (f"The mean drag of the free cylinder is that of the fixed one within "
                 f"{100 * DECISIVE:g} % {values}; the paper reports an increase.")
     verb = "rises" if a > b else "falls"
     agree = "as the paper also reports" if a > b else "unlike the paper, which reports a rise"
-    return (f" The mean drag {verb} by {pct(percent_difference(a, b))} from the fixed to the "
+    return (f"The mean drag {verb} by {pct(percent_difference(a, b))} from the fixed to the "
             f"free cylinder {values}, {agree}.")
 
 
@@ -119,7 +128,10 @@ def _free_figures(ctx: Context, fixed, free, unc) -> list[str]:
         f"{ctx.ref['paper'].get('free_saturation_time', 80):g} s); x oscillates about a mean "
         f"in-line offset set by the mean drag, at {fmt(ratio)} times the frequency of y. The "
         f"dash-dotted lines are the paper's y_max, {paper['y_max']} and "
-        f"{paper['y_max_uncertain']}.")))
+        f"{paper['y_max_uncertain']}."), (
+        "The saturation time is where the amplitude reaches 95 % of its final envelope "
+        "(vivsim.post.metrics); the frequency ratio is that of the dominant frequencies of x "
+        "and y over the saturated window.")))
     u_end = unc.result.timeseries["t"][-1]
     windows = {"free": (sat, end),
                "free-uncertain": (0.5 * (unc.uncertainty_start + u_end), u_end)}  # fmt: skip
@@ -130,12 +142,19 @@ def _free_figures(ctx: Context, fixed, free, unc) -> list[str]:
         f"f_x / f_y = {fmt(ratio)} over the saturated window gives {eight} (the paper's orbit is "
         f"a figure-eight: the drag fluctuates at twice the lift frequency); the uncertain run "
         f"also carries the disturbance at "
-        f"{unc.scenario.uncertainty.disturbance.angular_frequency / (2 * math.pi):.3g} Hz.")))
+        f"{unc.scenario.uncertainty.disturbance.angular_frequency / (2 * math.pi):.3g} Hz."), (
+        f"The free run's orbit is over its saturated window, t = {sat:.0f}-{end:.0f} s, the "
+        f"uncertain run's over the second half of its uncertain part, t = "
+        f"{windows['free-uncertain'][0]:.0f}-{u_end:.0f} s; x is drawn about its mean. The "
+        f"orbit is called a figure-eight when f_x / f_y is within 0.2 of 2.")))
     path = figures.forces({k: r for k, r in (("fixed", fixed), ("free", free),
                                              ("free-uncertain", unc)) if r is not None},
                           ctx.figure_path("fig3_forces"), ctx.mode.label)  # fmt: skip
     out.append(ctx.figure(path, "Lift and drag coefficients, fixed and free",
-                          _lift_note(fixed, free)))
+                          _lift_note(fixed, free), (
+                              f"The C_L amplitudes are those of the runs' summaries; they are "
+                              f"called about the same when within {100 * DECISIVE:g} % of "
+                              f"each other.") if fixed is not None else ""))
     return out
 
 
@@ -181,16 +200,20 @@ def _vorticity(ctx: Context, fixed, free) -> str:
     late = late if len(late) else np.arange(len(times))
     hi, lo = late[np.argmax(y_at[late])], late[np.argmin(y_at[late])]
     panels = [("fixed cylinder", fixed.result, len(fixed.result.field_times) - 1),
-              (f"free, highest snapshot: cylinder at y = {y_at[hi]:.2f} D", res, int(hi)),
-              (f"free, lowest snapshot: cylinder at y = {y_at[lo]:.2f} D", res, int(lo))]
+              (f"free, highest snapshot (y = {y_at[hi]:.2f} D)", res, int(hi)),
+              (f"free, lowest snapshot (y = {y_at[lo]:.2f} D)", res, int(lo))]
     path = figures.vorticity(panels, ctx.figure_path("fig3_vorticity"), ctx.mode.label)
     peak = [_wake_peak(r, k) for _, r, k in panels]
+    step = times[1] - times[0] if len(times) > 1 else 0
     return ctx.figure(path, "Vorticity, fixed against free cylinder", (
+        f"The free panels show the snapshots nearest the highest and lowest positions (the "
+        f"paper shows the exact extremes). The peak |omega| D/U in the wake, 1 D to 6 D from "
+        f"the centre, is {fmt(peak[0])} for the fixed and {fmt(max(peak[1:]))} for the free "
+        f"cylinder."), (
         f"Vorticity in the body-fixed frame (the cylinder at the origin), clipped to +-3 U/D; "
-        f"of the {len(times)} snapshots every {times[1] - times[0] if len(times) > 1 else 0:g} s "
-        f"the free panels show those nearest the highest and lowest positions (the paper shows "
-        f"the exact extremes). The peak |omega| D/U in the wake, 1 D to 6 D from the centre, is "
-        f"{fmt(peak[0])} for the fixed and {fmt(max(peak[1:]))} for the free cylinder."))
+        f"the free run holds {len(times)} snapshots every {step:g} s, and its panels are "
+        f"chosen among those after the amplitude has saturated; the fixed panel is the last "
+        f"snapshot. The wake's peak leaves out r < 1 D, the wall layer."))
 
 
 def _wake_peak(res, k: int) -> float:

@@ -13,6 +13,7 @@ import numpy as np
 
 from vivsim.control.variants import VARIANTS
 from vivsim.report.context import Context
+from vivsim.report.prose import lead
 from vivsim.report.tables import Table, fmt
 
 #: uncertain cases: controlled y_max at the two CFL targets must agree within this (issue 10)
@@ -50,9 +51,7 @@ def _classify(y5: float, y25: float, y_free: float) -> tuple[str, float]:
     """How a nominal residual behaves as dt halves: round-off, converging at the scheme's
     order, shrinking at another order, or not shrinking; with the observed order."""
     if max(y5, y25) < ROUND_OFF * y_free:
-        return (f"is below {ROUND_OFF:g} of the free amplitude at both time steps (the nominal "
-                "law cancels the sensed lift exactly; what is left is the decaying switch-on "
-                "transient, not a time-step error)"), math.nan
+        return f"is below {ROUND_OFF:g} of the free amplitude at both time steps", math.nan
     order = math.log2(y5 / y25) if y5 > 0 and y25 > 0 else math.nan
     if not math.isfinite(order) or order <= 0.2:
         return "does not shrink with dt", order
@@ -62,11 +61,9 @@ def _classify(y5: float, y25: float, y_free: float) -> tuple[str, float]:
 
 
 def section9(ctx: Context) -> str:
-    out = []
     pairs = {k: (ctx.paper(k), ctx.run(ctx.plan.cfl.get(k))) for k in ctx.plan.paper}
     if any(a is None or b is None for a, b in pairs.values()):
-        missing = [ctx.plan.cfl.get(k) for k, (a, b) in pairs.items() if b is None]
-        return "\n".join(out + [ctx.missing(*missing)])
+        return ctx.missing(*[ctx.plan.cfl.get(k) for k, (a, b) in pairs.items() if b is None])
     cfl0 = next(iter(pairs.values()))[0].scenario.fluid.cfl
     cfl1 = next(iter(pairs.values()))[1].scenario.fluid.cfl
     t = Table("table9_timestep", f"Controlled y_max (D) at CFL {cfl0:g} and {cfl1:g}",
@@ -99,29 +96,41 @@ def section9(ctx: Context) -> str:
               y1=y1, difference=rel, order=order, verdict=verdict, suppression=shown)
         if not key.startswith("free") and not key.endswith("uncertain"):
             lines.append(f"{key}: the residual {verdict}")
-    all_ok = worst <= CFL_AGREEMENT
+    caption = ("Suppression is quoted to the decimals that the difference between the two time "
+               "steps leaves meaningful.")
     if same_dt:  # e.g. the wake oscillator, whose dt follows the shedding period, not a CFL
-        out.append(ctx.table(t, "The time step did not change with the CFL target for this "
-                             "model, so this table is no time-step study."))
-        return "\n".join(out)
-    caption = (
-        f"Every paper case run again with the CFL target halved ({cfl0:g} -> {cfl1:g}, so dt "
-        f"halves), forked from the free run at the controller's switch-on. With uncertainty "
-        f"the controlled y_max changes by at most {100 * worst:.2f} % between the two time "
-        f"steps, {'within' if all_ok else 'outside'} the {100 * CFL_AGREEMENT:g} % tolerance: "
-        f"{'the uncertain residuals are set by the controller, not by dt' if all_ok else 'those residuals still depend on dt'}. "  # noqa: E501
-        f"Without uncertainty: {'; '.join(lines)}. Suppression is quoted to the decimals "
-        f"that the difference between the two time steps leaves meaningful."
-    )
-    out.append(ctx.table(t, caption))
-    return "\n".join(out)
+        opening = lead("The time step did not change with the CFL target for this model, so "
+                       "this section is no time-step study.")
+        return "\n".join([opening, ctx.table(t, caption, _timestep_methods(cfl0, cfl1))])
+    ok = worst <= CFL_AGREEMENT
+    opening = lead(
+        f"With uncertainty the controlled y_max changes by at most {100 * worst:.2f} % when dt "
+        f"halves (CFL {cfl0:g} -> {cfl1:g}), {'within' if ok else 'outside'} the "
+        f"{100 * CFL_AGREEMENT:g} % tolerance: "
+        + ("the uncertain residuals are set by the controller, not by dt." if ok else
+           "those residuals still depend on dt."),
+        f"Without uncertainty: {'; '.join(lines)}." if lines else "")  # fmt: skip
+    return "\n".join([opening, ctx.table(t, caption, _timestep_methods(cfl0, cfl1))])
+
+
+def _timestep_methods(cfl0: float, cfl1: float) -> str:
+    return (
+        f"Every paper case is run again with the CFL target halved ({cfl0:g} -> {cfl1:g}, so "
+        f"dt halves), forked from the free run at the controller's switch-on. With "
+        f"uncertainty the two time steps agree when the controlled y_max differ by at most "
+        f"{100 * CFL_AGREEMENT:g} %. Without uncertainty the residual is classified: below "
+        f"{ROUND_OFF:g} of the free amplitude at both time steps is round-off (the nominal law "
+        f"cancels the sensed lift exactly; what is left is the decaying switch-on transient, "
+        f"not a time-step error); otherwise the observed order log2(y_max(dt) / y_max(dt/2)) "
+        f"is the scheme's when within {ORDER_TOLERANCE:g} of {EXPECTED_ORDER:g}, and at most "
+        f"0.2 means the residual does not shrink. The suppression's decimals are those at "
+        f"which the two time steps' suppressions still agree (at most 4).")
 
 
 def section10(ctx: Context) -> str:
-    out = []
     path = ctx.robustness
     if not path.is_file():
-        return "\n".join(out + [f"Not available: `{path}` is missing; run `make robustness`.\n"])
+        return f"Not available: `{path}` is missing; run `make robustness`.\n"
     with open(path, newline="") as f:
         rows = [{k: _num(v) for k, v in r.items()} for r in csv.DictReader(f)]
     s = robustness_summary(rows)
@@ -134,14 +143,16 @@ def section10(ctx: Context) -> str:
               omega=r["omega"], smc=r["smc_suppression"], simple=r["nn-simple_suppression"],
               composite=r["nn-composite_suppression"], smc_rms=r["smc_rms"],
               composite_rms=r["nn-composite_rms"])  # fmt: skip
-    caption = (
-        f"From `make robustness` ({path.name}, copied here as it was measured and not rerun "
-        f"by `vivsim report`: its date, and so the solver version it ran, are those in "
-        f"ROBUSTNESS.md beside it, with the definitions, the fixed cases and the wall time). "
-        + robustness_sentences(s)
-    )
-    out.append(ctx.table(t, caption))
-    return "\n".join(out)
+    caption = (f"From `make robustness` ({path.name}), copied here as it was measured, not rerun "
+               f"by `vivsim report`.")
+    methods = (
+        f"{path.name}'s date, and so the solver version it ran, are those in ROBUSTNESS.md "
+        f"beside it, with the definitions, the fixed cases and the wall time. Composite "
+        f"learning 'beats' SMC on a draw when both its controlled y_max and its RMS of y are "
+        f"smaller; the targets are beating SMC on at least {100 * BEAT_FRACTION:.0f} % of the "
+        f"draws and suppressing at least {MIN_SUPPRESSION:g} % on every draw with a "
+        f"disturbance amplitude <= {MAX_AMPLITUDE_FOR_MIN:g} m/s^2.")
+    return "\n".join([lead(robustness_sentences(s)), ctx.table(t, caption, methods)])
 
 
 #: issue 10's targets for the randomised benchmark

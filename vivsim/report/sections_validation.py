@@ -12,6 +12,7 @@ from vivsim.post.metrics import dominant_frequency, window
 from vivsim.report import figures
 from vivsim.report.context import Context, solves_flow
 from vivsim.report.metrics import FLAGS, grid_spacing, observed_order, percent_difference
+from vivsim.report.prose import lead
 from vivsim.report.runs_validation import STUDY_RADII
 from vivsim.report.tables import Table, fmt, pct
 from vivsim.scenario import derive
@@ -43,17 +44,14 @@ def _secondhand(ref: dict, runs: dict) -> str:
                      f"{d['cl_rms']:+.1f} %)")  # fmt: skip
     if not parts:
         return ""
-    return ("Two point values were found secondhand (a public benchmark file naming this "
-            "source; which paper they are from is not stated, so they are not used as bands): "
-            + "; ".join(parts) + ".")
+    return "Two point values found secondhand, not used as bands: " + "; ".join(parts) + "."
 
 
 def section11(ctx: Context) -> str:
-    out = []
     names = list(ctx.plan.forced.values())
     runs = {ratio: ctx.run(name) for ratio, name in ctx.plan.forced.items()}
     if any(r is None for r in runs.values()):
-        return "\n".join(out + [ctx.missing(*names)])
+        return ctx.missing(*names)
     ref = ctx.ref["forced"]["guilmineau2002"]
     cases = {c["frequency_ratio"]: c for c in ref["cases"]}
     t = Table("table11_forced", f"Forced transverse oscillation, Re {ref['reynolds']:g}, "
@@ -74,22 +72,26 @@ def section11(ctx: Context) -> str:
               cd_high=case["cd_mean"][1], cd_status=status["cd_mean"],
               cl_rms=run.value("cl_rms"), cl_low=case["cl_rms"][0], cl_high=case["cl_rms"][1],
               cl_status=status["cl_rms"], lock_in=run.value("strouhal") / f)  # fmt: skip
-    caption = (
+    opening = lead(
+        f"{inside} of {total} values lie inside the literature's bands, which are approximate "
+        f"and wide: a value inside is consistent with the literature, not a precise match.",
+        _secondhand(ref, runs),
+        "These runs use the wake-oscillator model, which has no wake to lock: the table only "
+        "checks that the section renders." if not solves_flow(runs[next(iter(runs))]) else "")
+    caption = ("Mean C_D, the r.m.s. of C_L about its mean and the lift's frequency over the "
+               "forcing's (f_L/f, 1 = locked on), after the lift saturates, against the "
+               "literature's bands.")
+    methods = (
         f"The cylinder's motion is prescribed, y = A sin(2 pi f t) after a {ramp:g}-period C2 "
         f"ramp (structure.motion); f_0 = St_0 U / D with the source's St_0 = "
         f"{ref['strouhal_fixed']:g}. Mean C_D and the r.m.s. of C_L about its mean are taken "
-        f"after the lift saturates (vivsim.post.metrics); f_L/f is the lift's frequency over the "
-        f"forcing's (1 = locked on). {inside} of {total} values lie inside the literature's "
-        f"bands. The bands are APPROXIMATE and wide (recalled from the paper's table and "
-        f"figures, with the spread to Lu & Dalton 1996; vivsim/data/reference.yaml 'forced' "
-        f"says what is certain): a value inside is consistent with the literature, not a "
-        f"precise match. {_secondhand(ref, runs)}"
-        + (" These runs use the wake-oscillator model, which has no wake to lock: the table "
-           "only checks that the section renders."
-           if not solves_flow(runs[next(iter(runs))]) else "")
-    )  # fmt: skip
-    out.append(ctx.table(t, caption))
-    return "\n".join(out)
+        f"after the lift saturates (vivsim.post.metrics). The bands are APPROXIMATE and wide "
+        f"(recalled from the paper's table and figures, with the spread to Lu & Dalton 1996; "
+        f"vivsim/data/reference.yaml 'forced' says what is certain); a value is 'inside' when "
+        f"within its band. The two secondhand point values come from a public benchmark file "
+        f"naming this source; which paper they are from is not stated, so they are not used "
+        f"as bands.")
+    return "\n".join([opening, ctx.table(t, caption, methods)])
 
 
 def _fixed_references(ctx: Context, re: float) -> tuple[list, str, bool]:
@@ -102,10 +104,9 @@ def _fixed_references(ctx: Context, re: float) -> tuple[list, str, bool]:
 
 
 def section12(ctx: Context) -> str:
-    out = []
     runs = {re: ctx.run(name) for re, name in ctx.plan.reynolds.items()}
     if any(r is None for r in runs.values()):
-        return "\n".join(out + [ctx.missing(*ctx.plan.reynolds.values())])
+        return ctx.missing(*ctx.plan.reynolds.values())
     lo_re, hi_re = ctx.ref["strouhal_fit"]["reynolds_range"]
     t = Table("table12_reynolds", "Fixed cylinder: St and mean C_D against Re",
               {"re": "Re", "run": "run", "strouhal": "St vivsim", "st_fit": "St Williamson fit",
@@ -130,19 +131,26 @@ def section12(ctx: Context) -> str:
               cd_mean=run.value("cd_mean"), cd_low=band[0], cd_high=band[1],
               cd_source=source + (" (approximate)" if approx else ""),
               cd_status=_inside(run.value("cd_mean"), *band))  # fmt: skip
-    caption = (
+    rows = t.rows
+    st_in = sum(str(r["st_status"]).startswith("inside") for r in rows)
+    cd_in = sum(r["cd_status"] == "inside" for r in rows)
+    opening = lead(
+        f"St lies inside at {st_in} of {len(rows)} Reynolds numbers and mean C_D at {cd_in} of "
+        f"{len(rows)} (St within {100 * ST_TOLERANCE:g} % of Williamson's fit, C_D within the "
+        f"literature's band).",
+        "These runs use the wake-oscillator model, whose St and C_D are inputs: no prediction "
+        "is checked." if not solves_flow(runs[next(iter(runs))]) else "")
+    caption = ("St against Williamson's (1996) parallel-shedding fit (Qu et al.'s band outside "
+               "the fit's range) and mean C_D against the literature's band.")
+    methods = (
         f"St is the lift's frequency D/U, mean C_D over the run's window (vivsim.post.metrics). "
         f"Rule: St is 'inside' when within {100 * ST_TOLERANCE:g} % of Williamson's (1996) "
         f"parallel-shedding fit St = -3.3265/Re + 0.1816 + 1.6e-4 Re (for "
         f"{lo_re:g} < Re < {hi_re:g}); mean C_D is 'inside' when within the literature's band "
         f"(Qu et al. 2013 at Re 100-200; at Re 60 and 80 from Qu et al.'s 2013 value to "
         f"Henderson's 1995 fit, vivsim/data/reference.yaml 'fixed_low_re'). "
-        f"{'; '.join(notes)}."
-        + (" These runs use the wake-oscillator model, whose St and C_D are inputs: no "
-           "prediction is checked." if not solves_flow(runs[next(iter(runs))]) else "")
-    )  # fmt: skip
-    out.append(ctx.table(t, caption))
-    return "\n".join(out)
+        + "".join(f"{n}. " for n in notes))
+    return "\n".join([opening, ctx.table(t, caption, methods)])
 
 
 def moving_values(ts: dict, start: float, natural_frequency: float) -> dict:
@@ -202,17 +210,16 @@ def _study_rows(t: Table, dof: str, levels: dict) -> tuple[list[str], str]:
     y0 = levels["default"]["values"]["y_max"]
     off = abs(y0 - best["value"]) / abs(best["value"]) if best["value"] else math.nan
     within = math.isfinite(off) and off <= STUDY_AGREEMENT
-    verdict = (f"{dof}: the default grid's y_max/D = {fmt(y0)} is "
+    verdict = (f"{dof.replace('dof', '-DOF')}: the default grid's y_max/D = {fmt(y0)} is "
                f"{'within' if within else 'not within'} {100 * STUDY_AGREEMENT:g} % "
                f"of the {best['kind']} value {fmt(best['value'])} ({100 * off:.2f} %)")
     return cfls, verdict
 
 
 def section13(ctx: Context) -> str:
-    out = []
     names = [n for study in ctx.plan.study.values() for n in study.values()]
     if any(ctx.run(n) is None for n in names):
-        return "\n".join(out + [ctx.missing(*names)])
+        return ctx.missing(*names)
     t = Table("table13_study", "Moving-body study: grid, time step and outer radius",
               {"dof": "dof", "study": "study", "quantity": "quantity", "low": "coarsest/1st",
                "mid": "default/2nd", "high": "finest/3rd", "convergence": "convergence",
@@ -226,25 +233,34 @@ def section13(ctx: Context) -> str:
         all_levels[dof] = levels
         cfls, verdict = _study_rows(t, dof, levels)
         verdicts.append(verdict)
-    flags = "; ".join(f"{k}: {v}" for k, v in FLAGS.items() if k != "n/a")
-    radii_text = ", ".join(f"{f:g}" for f in STUDY_RADII)
-    caption = (
-        f"Each value is over its run's saturated free-vibration window (vivsim.post.metrics; the "
-        f"window uncertainty is the change over the window's second half). Grids scale n_theta "
-        f"and n_r by 2/3, 1, 3/2 (r_outer kept); time steps are CFL 0.5 (default), "
-        f"{', '.join(c[3:] for c in cfls)}; outer radii are 1, {radii_text} "
-        f"times the default with n_r scaled by ln(2 r_outer) (the log-polar cells keep their "
-        f"shape); the outer-radius rows give the change of the default-radius value against the "
-        f"largest radius, no order. An order, Richardson value and GCI are printed only for "
-        f"monotone, asymptotic data (vivsim.report.metrics.observed_order; flags: {flags}). "
-        f"{'. '.join(verdicts)}."
-        + (" These runs use the wake-oscillator model, which has no grid: the grid and radius "
-           "rows are the same by construction (no grid), and are flagged." if no_grid else "")
-    )  # fmt: skip
-    out.append(ctx.table(t, caption))
+    opening = lead(
+        f"{'; '.join(verdicts)}.",
+        "These runs use the wake-oscillator model, which has no grid: the grid and radius rows "
+        "are the same by construction (no grid), and are flagged." if no_grid else "")
+    caption = ("Each value is over its run's saturated free-vibration window; an order, "
+               "Richardson value and GCI only for monotone, asymptotic data (else the flag in "
+               "'convergence'), and the outer-radius rows give the change against the largest "
+               "radius.")
+    table = ctx.table(t, caption, _study_methods(cfls))
     path = figures.study(all_levels, ctx.figure_path("fig13_study"), ctx.mode.label)
     cap = ("y_max/D of the 1-DOF and 2-DOF cylinders at Ur = 5 against the grid's cell size, "
            "the time step and the outer radius (each relative to the default run's)."
            + (" Wake-oscillator model: no grid." if no_grid else ""))
-    out.append(ctx.figure(path, "Moving-body convergence study", cap))
-    return "\n".join(out)
+    figure = ctx.figure(path, "Moving-body convergence study", cap)
+    return "\n".join([opening, table, figure])
+
+
+def _study_methods(cfls: list[str]) -> str:
+    flags = "; ".join(f"{k}: {v}" for k, v in FLAGS.items() if k != "n/a")
+    radii_text = ", ".join(f"{f:g}" for f in STUDY_RADII)
+    return (
+        f"Each value is over its run's saturated free-vibration window (vivsim.post.metrics; "
+        f"the window uncertainty is the change over the window's second half). Grids scale "
+        f"n_theta and n_r by 2/3, 1, 3/2 (r_outer kept); time steps are CFL 0.5 (default), "
+        f"{', '.join(c[3:] for c in cfls)}; outer radii are 1, {radii_text} times the default "
+        f"with n_r scaled by ln(2 r_outer) (the log-polar cells keep their shape); the "
+        f"outer-radius rows give the change of the default-radius value against the largest "
+        f"radius, no order. An order, Richardson value and GCI are printed only for monotone, "
+        f"asymptotic data (vivsim.report.metrics.observed_order; flags: {flags}). The default "
+        f"grid 'agrees' with the best estimate (the Richardson value, else the finest grid) "
+        f"when within {100 * STUDY_AGREEMENT:g} %.")

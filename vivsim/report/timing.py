@@ -10,6 +10,7 @@ import time
 
 from vivsim._version import __version__
 from vivsim.report.context import Context, solves_flow
+from vivsim.report.prose import lead
 from vivsim.report.tables import Table, fmt
 
 
@@ -35,7 +36,6 @@ def machine() -> dict[str, str]:
 
 def section8(ctx: Context) -> str:
     report_wall_s = time.perf_counter() - ctx.started
-    out = []
     t = Table("table8_timing", "Wall time of each run (from the run file's summary)",
               {"run": "run", "model": "fluid model", "grid": "grid", "dt": "dt (s)",
                "steps": "steps", "simulated_s": "simulated (s)", "wall_s": "wall (s)",
@@ -64,35 +64,38 @@ def section8(ctx: Context) -> str:
               simulated_s=sim, wall_s=wall, wall_per_simulated_s=wall / sim if sim else math.nan,
               status=status)  # fmt: skip
     fixed = ctx.run(ctx.plan.grids["default"])
-    speed = ""
+    speed, speed_methods = "", ""
     if fixed is not None and solves_flow(fixed):
-        speed = _versus_openfoam(fixed, ctx.ref["openfoam"])
-    caption = (
-        f"{ran} runs ran now, {reused} were reused from the cache (their wall time is that of "
-        f"the run that wrote the file) and {failed} failed; the runs took {fmt(total)} s of "
-        f"wall time in all, the whole report {fmt(report_wall_s)} s.{speed}"
-    )
-    out.append(ctx.table(t, caption))
+        speed, speed_methods = _versus_openfoam(fixed, ctx.ref["openfoam"])
+    opening = lead(
+        f"{ran} runs ran now, {reused} were reused from the cache and {failed} failed; the runs "
+        f"took {fmt(total)} s of wall time in all, the whole report {fmt(report_wall_s)} s.",
+        speed)
+    table = ctx.table(t, "A reused run's wall time is that of the run that wrote the file.", (
+        "Wall times are the run files' summaries (wall_time_s); a forked run's includes the "
+        "free phase it shares with its group. " + speed_methods))
     m = Table("table8_machine", "The machine and the software",
               {"item": "item", "value": "value"})
     for k, v in machine().items():
         m.add(item=k, value=v)
     m.add(item="report wall time (s)", value=f"{report_wall_s:.1f}")
     m.add(item="runs executed / reused / failed", value=f"{ran} / {reused} / {failed}")
-    out.append(ctx.table(m, "Where the times above were measured."))
-    return "\n".join(out)
+    return "\n".join([opening, table, ctx.table(m, "Where the times above were measured.")])
 
 
-def _versus_openfoam(fixed, foam: dict) -> str:
-    """Speed of the fixed-cylinder run against the OpenFOAM reference case, like for like."""
+def _versus_openfoam(fixed, foam: dict) -> tuple[str, str]:
+    """Speed of the fixed-cylinder run against the OpenFOAM reference case, like for like:
+    the opening's sentence and the Methods' details."""
     wall, steps = fixed.value("wall_time_s"), fixed.value("steps")
     cells = int(fixed.result.attrs.get("fluid_cells", 0))
     per_sim = wall / float(fixed.result.timeseries["t"][-1])
     per_cell_step = 1e6 * wall / (cells * steps) if cells and steps else math.nan
     ref = foam["cost"]["us_per_cell_step"]
-    return (f" The fixed cylinder ({cells} cells, {int(steps)} steps) took {fmt(per_sim)} wall s "
-            f"per simulated s and {fmt(per_cell_step)} us per cell and step, against "
-            f"{foam['re150']['wall_s_per_sim_s']} s and {ref} us for the OpenFOAM reference case "
-            f"(pimpleFoam, {foam['cost']['cells']} cells, one core of this machine kind); the "
-            f"per-cell figure is the fair one when the grids differ, and vivsim shares the 2 cores "
-            f"with the other runs of the pool.")
+    sentence = (f"The fixed cylinder took {fmt(per_cell_step)} us per cell and step and "
+                f"{fmt(per_sim)} wall s per simulated s, against {ref} us and "
+                f"{foam['re150']['wall_s_per_sim_s']} s for the OpenFOAM reference case.")
+    methods = (f"The fixed cylinder has {cells} cells and ran {int(steps)} steps; the OpenFOAM "
+               f"reference case is pimpleFoam on {foam['cost']['cells']} cells, one core of "
+               f"this machine kind. The per-cell figure is the fair one when the grids differ, "
+               f"and vivsim shares the 2 cores with the other runs of the pool.")
+    return sentence, methods

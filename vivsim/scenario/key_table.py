@@ -1,6 +1,7 @@
-"""The README's table of scenario keys, generated from the pydantic models.
+"""The table of scenario keys in docs/scenarios.md, generated from the pydantic models.
 
-`python -m vivsim.scenario.key_table` prints it; a test fails when the README's copy is stale.
+`python -m vivsim.scenario.key_table` prints it; a test fails when the copy in
+docs/scenarios.md is stale (tests/scenario/test_key_table.py).
 """
 
 from __future__ import annotations
