@@ -12,6 +12,9 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e ".[dev,cluster]"
+	@# compile the Navier-Stokes kernels into numba's cache once, at install (~1 min on 2
+	@# cores); later runs and the tests load them
+	$(BIN)/python -c "from vivsim.fluid.navier_stokes import warm_up; warm_up()"
 	touch $(STAMP)
 
 # the Navier-Stokes FSI solver with NN control on a coarse grid: a few minutes on 2 cores

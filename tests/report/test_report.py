@@ -65,12 +65,31 @@ def _build(out: Path, progress=None) -> Path:
                         robustness=ROBUSTNESS)  # fmt: skip
 
 
+#: figure file name -> (its size in inches, vivsim.post.style.layout_problems at saving),
+#: recorded while the module fixture builds the report
+SAVED: dict[str, tuple] = {}
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    import matplotlib.figure
+
+    from vivsim.post import style
+
     out = tmp_path_factory.mktemp("report")
     calls = []
+    real = matplotlib.figure.Figure.savefig
+
+    def savefig(fig, fname, *args, **kwargs):
+        assert kwargs.get("bbox_inches") is None
+        assert matplotlib.rcParams["savefig.bbox"] in (None, "standard")
+        SAVED[Path(fname).name] = (tuple(fig.get_size_inches()), style.layout_problems(fig))
+        return real(fig, fname, *args, **kwargs)
+
     start = time.perf_counter()
-    path = _build(out, lambda done, total: calls.append((done, total)))
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+        path = _build(out, lambda done, total: calls.append((done, total)))
     return out, path, time.perf_counter() - start, calls
 
 
@@ -265,36 +284,19 @@ def test_openings_and_captions_have_three_sentences_at_most(report):
     assert "bisected down to" in methods[14] and "bisected" not in sections[14]
 
 
-#: the sections that draw figures (re-drawn from the fixture's runs, all reused)
-FIGURE_SECTIONS = [1, 2, 3, 4, 5, 6, 13, 14]
-
-
-def test_every_report_figure_keeps_its_artists_on_the_canvas(report, tmp_path, monkeypatch):
+def test_every_report_figure_keeps_its_artists_on_the_canvas(report):
     """No legend, axes or marker of a report figure is clipped or hidden, in the PNG and the
-    PDF alike: checked at each save (vivsim.post.style.layout_problems, 1 px of slack), and
-    each file has the figure's own size (nothing cropped at saving)."""
-    import matplotlib.figure
+    PDF alike: checked at each save of the fixture's report (vivsim.post.style.
+    layout_problems, 1 px of slack), and each file has the figure's own size (nothing
+    cropped at saving)."""
     from PIL import Image
 
     from vivsim.post import style
 
-    out = tmp_path / "figures"
-    shutil.copytree(report[0], out)
-    seen = {}
-    real = matplotlib.figure.Figure.savefig
-
-    def savefig(fig, fname, *args, **kwargs):
-        assert kwargs.get("bbox_inches") is None
-        assert matplotlib.rcParams["savefig.bbox"] in (None, "standard")
-        seen[Path(fname).name] = (tuple(fig.get_size_inches()), style.layout_problems(fig))
-        return real(fig, fname, *args, **kwargs)
-
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
-    build_report(out, quick=True, jobs=1, scenarios=SCENARIOS, models="wake", urs=URS,
-                 sections=FIGURE_SECTIONS, robustness=ROBUSTNESS)  # fmt: skip
+    out = report[0]
     for stem in FIGURES:
-        (w, h), problems = seen[f"{stem}.png"]
-        assert problems == [] and seen[f"{stem}.pdf"][1] == [], (stem, problems)
+        (w, h), problems = SAVED[f"{stem}.png"]
+        assert problems == [] and SAVED[f"{stem}.pdf"][1] == [], (stem, problems)
         size = Image.open(out / f"{stem}.png").size
         assert abs(size[0] - w * style.DPI) <= 1 and abs(size[1] - h * style.DPI) <= 1, stem
         box = re.search(rb"/MediaBox\s*\[\s*0 0 ([\d.]+) ([\d.]+)\s*\]",
