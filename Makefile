@@ -12,12 +12,9 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e ".[dev,cluster]"
-	@# compile the kernels into numba's cache once, at install (~1 min on 2 cores): the
-	@# Navier-Stokes solver's, then the wake model's and the controllers' through a short
-	@# controlled wake run; later runs and the tests load them
-	$(BIN)/python -c "from vivsim.fluid.navier_stokes import warm_up; warm_up()"
-	tmp=$$(mktemp -d) && $(BIN)/vivsim run wake/wake-nn-composite-uncertain --end 110 -q \
-		--out $$tmp/warm-up.h5 >/dev/null && rm -rf $$tmp
+	@# compile the kernels into numba's cache once, at install (~1 min on 2 cores); later
+	@# runs and the tests load them
+	$(BIN)/python tools/warm_up.py
 	touch $(STAMP)
 
 # the Navier-Stokes FSI solver with NN control on a coarse grid: a few minutes on 2 cores

@@ -1,0 +1,16 @@
+"""Compile vivsim's kernels into numba's cache once, at install (make's install step):
+the Navier-Stokes solver's, then the wake model's, the controllers' and the uncertainty's
+through a short run of every packaged wake scenario (in a temporary folder). Later runs
+and the tests load them from the cache instead of compiling them in each process."""
+
+import tempfile
+from pathlib import Path
+
+import vivsim
+from vivsim.fluid.navier_stokes import warm_up
+from vivsim.scenario.packaged import names
+
+warm_up()
+with tempfile.TemporaryDirectory() as tmp:
+    for name in (n for n in names() if n.startswith("wake/")):
+        vivsim.run(name, Path(tmp) / f"{name.replace('/', '-')}.h5", time__end=110)
