@@ -15,7 +15,7 @@ from vivsim.common.reference import load_reference
 from vivsim.output.result_file import Result
 from vivsim.post import style
 from vivsim.post.plots import plot_result
-from vivsim.report import figures, figures_control
+from vivsim.report import figures
 from vivsim.scenario import load_text
 from vivsim.simulation import runner
 
@@ -55,10 +55,6 @@ def checked(monkeypatch):
     return seen
 
 
-def _run(res, kind):
-    return SimpleNamespace(result=res, switches={"controller on": 30.0, "uncertainty on": 35.0},
-                           controller_start=30.0, uncertainty_start=35.0, kind=kind)  # fmt: skip
-
 @pytest.mark.slow
 
 def test_plot_writes_styled_png_and_pdf(nn, tmp_path, checked):
@@ -69,21 +65,6 @@ def test_plot_writes_styled_png_and_pdf(nn, tmp_path, checked):
     assert round(dpi[0]) == style.DPI
     assert pngs[0].with_suffix(".pdf").read_bytes()[:4] == b"%PDF"
     assert len(checked) == 10  # PNG and PDF of each
-
-@pytest.mark.slow
-
-def test_report_figures_are_styled(nn, tmp_path, checked):
-    runs = {"nn-composite": _run(nn, "nn-composite"), "smc": _run(nn, "smc")}
-    panels = {"without uncertainty": runs, "with uncertainty": runs}
-    figures_control.nn_vs_smc(panels, tmp_path / "fig6.png", "QUICK MODE: a long label " * 4)
-    figures_control.controlled({"with uncertainty": {"nn-composite": runs["nn-composite"]}},
-                               {"with uncertainty": {"nn-composite": 1e-3}},
-                               tmp_path / "fig5.png")  # fmt: skip
-    figures_control.delta({"nn-composite": runs["nn-composite"]}, tmp_path / "fig4.png")
-    figures.free_response({"free": _run(nn, "free")}, {"free": 0.6}, tmp_path / "fig3.png")
-    for stem in ("fig6", "fig5", "fig4", "fig3"):
-        assert (tmp_path / f"{stem}.pdf").exists() and (tmp_path / f"{stem}.png").exists()
-    assert len(checked) == 8  # PNG and PDF of each
 
 @pytest.mark.slow
 

@@ -70,6 +70,27 @@ def _build(out: Path, progress=None) -> Path:
 SAVED: dict[str, tuple] = {}
 
 
+def _style_problems(fig) -> list[str]:
+    """The house style of a figure (vivsim.post.style): at most the column width, no text
+    below the style's font size, no legend over a plot's axes."""
+    import matplotlib.text
+
+    from vivsim.post import style
+
+    fig.canvas.draw()
+    problems = [] if fig.get_figwidth() <= style.WIDTH + 1e-9 else ["wider than WIDTH"]
+    problems += [f"font {t.get_fontsize()} < {style.FONT}: {t.get_text()!r}"
+                 for t in fig.findobj(matplotlib.text.Text)
+                 if t.get_text().strip() and t.get_visible() and t.get_fontsize() < style.FONT]
+    renderer = fig.canvas.get_renderer()
+    for legend in fig.legends + [ax.get_legend() for ax in fig.axes if ax.get_legend()]:
+        box = legend.get_window_extent(renderer)
+        problems += [f"legend over axes {ax.get_label()!r}" for ax in fig.axes
+                     if ax.get_label() != "<colorbar>"
+                     and box.overlaps(ax.get_window_extent(renderer))]
+    return problems
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     import matplotlib.figure
@@ -83,7 +104,8 @@ def report(tmp_path_factory):
     def savefig(fig, fname, *args, **kwargs):
         assert kwargs.get("bbox_inches") is None
         assert matplotlib.rcParams["savefig.bbox"] in (None, "standard")
-        SAVED[Path(fname).name] = (tuple(fig.get_size_inches()), style.layout_problems(fig))
+        SAVED[Path(fname).name] = (tuple(fig.get_size_inches()),
+                                   style.layout_problems(fig) + _style_problems(fig))
         return real(fig, fname, *args, **kwargs)
 
     start = time.perf_counter()
@@ -287,8 +309,8 @@ def test_openings_and_captions_have_three_sentences_at_most(report):
 def test_every_report_figure_keeps_its_artists_on_the_canvas(report):
     """No legend, axes or marker of a report figure is clipped or hidden, in the PNG and the
     PDF alike: checked at each save of the fixture's report (vivsim.post.style.
-    layout_problems, 1 px of slack), and each file has the figure's own size (nothing
-    cropped at saving)."""
+    layout_problems, 1 px of slack, and the house style: width, fonts, no legend over a
+    plot), and each file has the figure's own size (nothing cropped at saving)."""
     from PIL import Image
 
     from vivsim.post import style
