@@ -14,3 +14,8 @@ warm_up()
 with tempfile.TemporaryDirectory() as tmp:
     for name in (n for n in names() if n.startswith("wake/")):
         vivsim.run(name, Path(tmp) / f"{name.replace('/', '-')}.h5", time__end=110)
+    # the rest of what the report runs (prescribed motion, 1-DOF, the classical laws):
+    # its quick version on the wake model, figures included
+    from vivsim.report.build import build_report
+
+    build_report(Path(tmp) / "report", quick=True, jobs=1, models="wake", urs=[4.0, 5.0])
