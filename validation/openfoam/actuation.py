@@ -8,8 +8,9 @@
 OpenFOAM's function-object format) and checks what it recovers: no OpenFOAM needed.
 
 RUN_DIR is a run of one of this folder's actuation cases (its name is the case's:
-rotatingRe100_a*, rotaryOscillationRe100, jetsRe100, forcedRe185_f*). Each run's entry in
-results/validation/openfoam_actuation.json (or --out) is replaced; the others are kept.
+rotatingRe100_a*, rotaryOscillationRe100, jetsRe100; forcedRe185_f<RATIO>, a run of
+forcedRe185). Each run's entry in results/validation/openfoam_actuation.json (or --out) is
+replaced; the others are kept.
 
 Definitions (D = U = rho = 1, span 1; angles from +x, counter-clockwise; rotation
 counter-clockwise positive):
@@ -231,9 +232,9 @@ def analyse(run: Path) -> tuple[str, dict]:
         )
         e["lift_dominant_frequency"] = e.get("St_fft")
         tw = t[w]
-        for k, (_, y) in {"Cl": (0, cl[w]), "Cm": (1, cm[w])}.items():
-            om = 2 * math.pi * 0.165
-            A = np.stack([np.sin(om * tw), np.cos(om * tw), np.ones_like(tw)], axis=1)
+        om = 2 * math.pi * 0.165
+        A = np.stack([np.sin(om * tw), np.cos(om * tw), np.ones_like(tw)], axis=1)
+        for k, y in {"Cl": cl[w], "Cm": cm[w]}.items():
             a_, b_, _ = np.linalg.lstsq(A, y, rcond=None)[0]
             e[f"{k}_at_forcing_amplitude"] = float(math.hypot(a_, b_))
             e[f"{k}_at_forcing_phase_deg_vs_omega"] = float(math.degrees(math.atan2(b_, a_)))
