@@ -44,7 +44,8 @@ def test_key_table_defaults_are_the_components_own():
     assert table["fluid.model"] == fluid_names()[0] == Fluid().model
     wake = WakeOscillator()
     for name, field in WakeOscillatorParameters.model_fields.items():
-        shown = "none" if field.default is None else f"{field.default:.10g}"
+        shown = "none" if field.default is None else (
+            field.default if isinstance(field.default, str) else f"{field.default:.10g}")
         assert table[f"fluid.wake.{name}"] == shown
     defaults = WakeOscillatorParameters().model_dump()
     runtime_wake = {"epsilon": wake.epsilon, "A": wake.A, "cl0": wake.cl0,

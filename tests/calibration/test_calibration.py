@@ -320,6 +320,8 @@ def test_calibrate_command_end_to_end(tmp_path, runner, monkeypatch):
     assert result.exit_code == 0, result.output
     doc = yaml.safe_load(out.read_text())
     assert doc["targets"]["ur"] == [4.0, 5.0, 6.0] and len(doc["fit"]["y_max"]) == 3
+    assert doc["validity"]["reduced_velocity"] == [4.0, 6.0]  # where vivsim warns outside
+    assert doc["validity"]["dof"] == ["x", "y"] and doc["validity"]["reynolds"] == [148.5, 151.5]
     assert out.with_suffix(".png").stat().st_size > 10_000
     loaded = load_text(WAKE.replace("{model: wake-oscillator}",
                                     f"{{model: wake-oscillator, wake: {{calibration: '{out}'}}}}"))

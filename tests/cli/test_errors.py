@@ -144,7 +144,9 @@ output: {fields_every: 0, checkpoint_every: 0}
 def test_divergence_is_one_line_without_runtime_warnings(write_scenario, tmp_path):
     proc = _cli("run", write_scenario(DIVERGING), "--out", tmp_path / "d.h5", "-q")
     assert proc.returncode == 1, proc.stderr
-    assert "RuntimeWarning" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    # one line, after the scenario's physics warnings (here: Ur 0.1, outside the calibration's)
+    lines = [x for x in proc.stderr.strip().splitlines() if not x.startswith("warning: ")]
+    assert "RuntimeWarning" not in proc.stderr and len(lines) == 1
     assert "diverged" in proc.stderr
 
 

@@ -224,5 +224,6 @@ def test_runs_with_extreme_numbers_exit_0_1_or_2(runner, tmp_path, path, value):
     result = runner.invoke(app, ["run", str(p), "--out", str(tmp_path / "r.h5"), "--force", "-q"])
     assert result.exit_code in (0, 1, 2), result.output
     assert "Traceback" not in result.output and "internal error" not in result.output
-    if result.exit_code:
-        assert len(result.output.strip().splitlines()) == 1, result.output
+    if result.exit_code:  # one line, after the scenario's physics warnings (one line each)
+        lines = result.output.strip().splitlines()
+        assert len([x for x in lines if not x.startswith("warning: ")]) == 1, result.output

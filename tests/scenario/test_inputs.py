@@ -52,7 +52,8 @@ def test_a_replaced_policy_file_reruns(runner, write_scenario, tmp_path):
     assert not again["reused"]
     assert again["summary"]["y_max_controlled"] != first["summary"]["y_max_controlled"]
     recorded = json.loads(str(Result(out).attrs["inputs"]))
-    assert list(recorded) == ["controller.policy.file"]
+    # and the calibration that `fluid.wake.calibration: auto` picked for the paper's cylinder
+    assert sorted(recorded) == ["controller.policy.file", "fluid.wake.calibration"]
 
 
 def test_an_edited_calibration_file_reruns(runner, write_scenario, tmp_path):
@@ -100,7 +101,9 @@ def test_a_scenario_without_input_files_keeps_its_hash():
 
     from vivsim.scenario.files import HASH_EXCLUDED
 
-    loaded = load_text(WAKE_FREE)
+    # (the wake model's default, calibration: auto, names the calibration it picks)
+    loaded = load_text(WAKE_FREE.replace("{model: wake-oscillator}",
+                                         "{model: wake-oscillator, wake: {calibration: null}}"))
     canonical = loaded.scenario.model_dump_json(by_alias=True, exclude=HASH_EXCLUDED)
     assert loaded.inputs() == {}
     assert loaded.content_hash == hashlib.sha256(canonical.encode()).hexdigest()[:16]

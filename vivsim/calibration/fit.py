@@ -22,8 +22,10 @@ Fit, in two stages:
 Each trial integrates the model's equations for every Ur at once (vivsim.fluid.
 wake_response).
 
-Output: a YAML file with the coefficients (what `fluid.wake.calibration` reads), the
-targets, the model's response and its errors, the lock-in bands, and the runs used.
+Output: a YAML file with the coefficients (what `fluid.wake.calibration` reads), where
+they hold (`validity`: the targets' Re and m*, dof and fitted Ur range; vivsim warns
+outside it), the targets, the model's response and its errors, the lock-in bands, and
+the runs used.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from vivsim.common.units import DISPLACED_MASS
+from vivsim.fluid.wake_oscillator.calibration_files import validity_of_targets
 
 #: the coefficients the fit sets (keys of fluid.wake); the others keep their defaults
 FITTED = ("epsilon", "A", "stall", "A_exponent", "epsilon_exponent")
@@ -302,13 +305,14 @@ def document(coefficients: dict, targets: Targets, holdout: dict | None, provena
     band = band_check(coefficients, targets, urs, ys)
     curve = band.pop("model_curve")
     cross = leave_one_out(coefficients, targets)
+    recorded = {k: (list(v) if isinstance(v, tuple) else v) for k, v in asdict(targets).items()}
     return {
         "format": 1,
         "description": f"wake-oscillator calibration, Re {targets.reynolds:g}, "
         f"m* = {targets.mass_ratio:g}, dof [{', '.join(targets.dof)}]",
+        "validity": validity_of_targets(recorded),
         "coefficients": coefficients,
-        "targets": {k: (list(v) if isinstance(v, tuple) else v)
-                    for k, v in asdict(targets).items()},  # fmt: skip
+        "targets": recorded,
         "fit": fitted,
         "holdout": checked,
         "leave_one_out": cross,

@@ -23,6 +23,7 @@ try:  # Ctrl-C while the libraries load: no traceback
         exit_codes,
         parse_sets,
         print_summary,
+        print_warnings,
         say,
     )
     from vivsim.common.errors import ScenarioError
@@ -78,11 +79,13 @@ def _check_outputs(loaded: list, args: list, out, resume: bool, force: bool) -> 
 
 
 def _run_one(loaded, out, resume: bool, force: bool, quiet: bool, as_json: bool) -> None:
+    from vivsim.scenario.physics import physics_warnings
     from vivsim.simulation import runner
     from vivsim.simulation.progress import run_progress
 
     final = runner.default_output(loaded, out)
     name = loaded.scenario.name
+    print_warnings(physics_warnings(loaded.scenario))  # once per run, before it (or its reuse)
     if not force and not resume:
         previous = runner.completed_summary(final, loaded)
         if previous is not None:
@@ -113,6 +116,7 @@ def validate(
         import yaml
 
         from vivsim.scenario import derive, derived_table
+        from vivsim.scenario.physics import physics_warnings
         from vivsim.simulation import cost as resources
 
         loaded = _load(scenario, parse_sets(sets))
@@ -120,11 +124,15 @@ def validate(
         resolved = loaded.scenario.model_dump(by_alias=True)
         derived = {**derived_table(derive(loaded.scenario)), "time step dt (s)": est.dt,
                    "steps (-)": est.steps}  # fmt: skip
+        found = physics_warnings(loaded.scenario)
+        picked = _auto_calibration(loaded.scenario)
         if as_json:
             dump_json({"ok": True, "path": str(scenario), "scenario": resolved,
-                       "derived": derived, "estimate": vars(est)})  # fmt: skip
+                       "derived": derived, "estimate": vars(est), "warnings": found})  # fmt: skip
             return
         console.print(yaml.safe_dump(resolved, sort_keys=False), end="", soft_wrap=True)
+        if picked:
+            say(f"# {picked}")
         say("# derived")
         for k, v in derived.items():
             say(f"#   {k}: {v:.6g}")
@@ -132,7 +140,21 @@ def validate(
         say(f"#   memory: {resources.human_bytes(est.memory_bytes)}")
         say(f"#   disk: {resources.human_bytes(est.disk_bytes)}")
         say(f"#   wall time: {resources.human_seconds(est.wall_seconds)}")
+        print_warnings(found)
         say(f"ok: {scenario}")
+
+
+def _auto_calibration(s) -> str:
+    """What `calibration: auto` picked for the scenario's fluid model (the wake oscillator's
+    fluid.wake), as a comment line; '' if it picked nothing."""
+    from vivsim.fluid import registry as fluids
+
+    entry = fluids.entry(s.fluid.model)
+    p = entry.parameters_of(s.fluid)
+    if not getattr(p, "picked_by_auto", False):
+        return ""
+    return (f"fluid.{entry.section}.calibration: auto picked {p.calibration}, the packaged "
+            "calibration that covers this scenario's Re, m* and dof")
 
 
 @app.command()

@@ -195,9 +195,18 @@ def print_summary(summary: dict, path) -> None:
             v = summary[key]
             table.add_row(label, "nan" if isinstance(v, float) and math.isnan(v) else f"{v:.4g}")
     console.print(table)
-    if summary.get("warnings"):
-        say(f"warning: {summary['warnings']}; these metrics are indicative only")
+    # the metrics' own warnings (the physics ones were printed before the run: print_warnings);
+    # a file of an older vivsim has them in `warnings`
+    metric = summary.get("metric_warnings", summary.get("warnings"))
+    if metric:
+        say(f"warning: {metric}; these metrics are indicative only")
     say(f"wrote {path}")
+
+
+def print_warnings(lines: list[str]) -> None:
+    """The physics warnings of a scenario (vivsim.scenario.physics), one line each on stderr."""
+    for line in lines:
+        say(f"warning: {one_line(line)}", err=True)
 
 
 def parse_dof(dof: str | None) -> list[str] | None:

@@ -154,3 +154,6 @@ class ControllerEntry:
     check: Callable[[Any], None] | None = None
     #: floats the kind records per sample (its network weights), for the cost estimate
     recorded_floats: Callable[[Any], int] = lambda c: 0
+    #: warnings(controller, minimum damping ratio) -> one-line warnings about the built
+    #: controller's loops (vivsim.scenario.physics); they never change a result
+    warnings: Callable[[Any, float], list[str]] | None = None

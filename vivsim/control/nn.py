@@ -202,9 +202,15 @@ def _neurons(c) -> int:
     return c.network.neurons
 
 
+def _loop_warnings(controller, minimum: float) -> list[str]:
+    from vivsim.control.learning_loop import damping_warnings
+
+    return damping_warnings(controller, minimum)
+
+
 ENTRIES = (
     ControllerEntry(kind="nn-simple", build=NNSimpleController.from_parameters, keys=KEYS,
-                    recorded_floats=_neurons),
+                    recorded_floats=_neurons, warnings=_loop_warnings),
     ControllerEntry(kind="nn-composite", build=NNCompositeController.from_parameters,
-                    keys=KEYS, recorded_floats=_neurons),
+                    keys=KEYS, recorded_floats=_neurons, warnings=_loop_warnings),
 )  # fmt: skip

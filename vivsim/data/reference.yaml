@@ -134,3 +134,48 @@ forced:
       - {frequency_ratio: 1.0, cd_mean: [1.25, 1.55], cl_rms: [0.20, 0.65]}
       - {frequency_ratio: 1.1, cd_mean: [1.30, 1.60], cl_rms: [0.35, 1.00]}
       - {frequency_ratio: 1.2, cd_mean: [1.25, 1.60], cl_rms: [0.50, 1.20]}
+navier_stokes:
+  # vivsim's own Navier-Stokes results that other parts of vivsim are checked against (not
+  # literature): results/REPORT.md section 2, table 4 'Amplitude and frequency response for
+  # Ur = 5', row 'vivsim paper cylinder, m* = 2.0' (run paper-free: Re 150, m 1.571, K 2.48,
+  # 2-DOF, default grid 256 x 176; section generated 2026-12-17 10:29, solver revision
+  # d7073e696151b127). The packaged calibration paper-re150 is checked against it at m* 2.0
+  # (its `validity`; tests/fluid/test_calibration_auto.py).
+  paper_free: {y_max: 0.6172, x_amplitude: 0.03622, f_ratio: 0.9219}
+physics_checks:
+  # Where `vivsim validate` and `vivsim run` warn that a scenario leaves what vivsim was
+  # validated on (vivsim.scenario.physics); warnings never change a result.
+  reynolds:
+    # Below the onset of vortex shedding the fixed cylinder's wake is steady: the Hopf
+    # bifurcation at Re_c ~ 47 (Provansal, Mathis & Boyer 1987; Jackson 1987: 46.2).
+    shedding_onset: 47.0
+    # Above ~190 the wake becomes three-dimensional (mode A; Williamson 1996, Barkley &
+    # Henderson 1996: 188.5), which a 2-D solver or model cannot represent.
+    three_dimensional: 190.0
+    citation: >-
+      M. Provansal, C. Mathis, L. Boyer, Benard-von Karman instability: transient and forced
+      regimes, J. Fluid Mech. 182 (1987) 1-22; C.P. Jackson, J. Fluid Mech. 182 (1987)
+      23-45; C.H.K. Williamson, Vortex dynamics in the cylinder wake, Annu. Rev. Fluid Mech.
+      28 (1996) 477-539; D. Barkley, R.D. Henderson, J. Fluid Mech. 322 (1996) 215-241
+  grid:
+    # The coarsest grid of vivsim's grid-convergence study of the fixed cylinder at Re 150
+    # (results/REPORT.md section 1, table 2: 168 x 116, r_outer 40, against 256 x 176 and
+    # 384 x 264: mean C_D, C_L amplitude and St within 0.2 % of the finer grids). Coarser
+    # grids were not studied. Another r_outer: n_r scaled by ln(2 r_outer) / ln(80), which
+    # keeps the log-polar cells' shape (as the report's outer-radius study does). Above
+    # Re 150 both counts scale with sqrt(Re / 150): the wall's boundary layer thins as
+    # Re^-1/2 (laminar); below it the study's counts are kept (no coarser grid was studied).
+    reynolds: 150.0
+    n_theta: 168
+    n_r: 116
+    r_outer: 40.0
+  # A learning loop (sliding surface, estimator, network weights; vivsim.control.learning_loop)
+  # whose slowest-decaying oscillatory mode has a damping ratio below this rings after every
+  # disturbance (a common rule of thumb for 'poorly damped' closed loops).
+  min_damping_ratio: 0.1
+  # The fixed cylinder's lift amplitude that an actuator limit (controller.max_force) is
+  # compared with: the low ends of the C_L amplitude bands of the `fixed` entry above (Qu et
+  # al. 2013) at Re 100, 150 and 200, linear in Re between them and held above 200; from 0
+  # at the onset of shedding to Re 100 linear, an estimate: near the onset the amplitude
+  # grows as sqrt(Re - Re_c), so the line lies below it and a warning is certain.
+  lift_amplitude_from: fixed

@@ -111,11 +111,16 @@ class FluidModelBase:
 
 @dataclass(frozen=True)
 class Flow:
-    """What a fluid model is told of the rest of the scenario when it is built."""
+    """What a fluid model is told of the rest of the scenario when it is built (and when
+    its keys are resolved or checked: `FluidEntry.resolve`, `.warnings`)."""
 
     reynolds: float
     #: the structure's reduced velocity U / (f_n D); inf for a fixed or a forced cylinder
     reduced_velocity: float = math.inf
+    #: the structure's m* = m / (rho pi D^2 / 4); inf for a fixed or a forced cylinder
+    mass_ratio: float = math.inf
+    #: the structure's free axes ([] for a fixed or a forced cylinder)
+    dof: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -161,6 +166,12 @@ class FluidEntry:
     coarse: dict = field(default_factory=dict)
     #: compile the model's kernels once (before worker processes read numba's cache)
     warm_up: Callable[[], None] | None = None
+    #: resolve(parameters, flow, active) -> parameters: keys that depend on the rest of the
+    #: scenario, resolved once it is validated (`active`: this is the scenario's model)
+    resolve: Callable[[Any, Flow, bool], Any] | None = None
+    #: warnings(parameters, flow) -> one-line warnings about the physics of a run of this
+    #: model with these keys (vivsim.scenario.physics); they never change a result
+    warnings: Callable[[Any, Flow], list[str]] | None = None
 
     def parameters_of(self, fluid) -> Any:
         """This model's parameters inside a scenario's `fluid` section."""

@@ -53,7 +53,9 @@ SUMMARY = {
     "cl_frequency": ("1", "dominant frequency f D / U of the lift coefficient"),
     "strouhal": ("1", "Strouhal number f D / U of the lift (fixed cylinder; moving runs: "
                  "= cl_frequency, kept for 0.1 files)"),
-    "warnings": ("", "why the free-vibration metrics are indicative only ('' = none)"),
+    "warnings": ("", "the scenario's physics warnings (vivsim.scenario.physics), then "
+                 "metric_warnings, '; '-separated ('' = none)"),
+    "metric_warnings": ("", "why the free-vibration metrics are indicative only ('' = none)"),
     "cl_rms": ("1", "lift coefficient r.m.s. about its mean"),
     "saturation_time": ("s", "time the free amplitude (forced run: the lift) saturates"),
     "y_max_controlled": ("m", "max |y| from 20 s after the controller starts"),

@@ -208,10 +208,20 @@ def _indicative(*rows) -> str:
     return "; ".join(f"{lab}: {r['warnings']}" for lab, r in zip(labels, rows) if r.get("warnings"))
 
 
+def _metric_warnings(point) -> str:
+    """A point's window warnings alone: not the scenario's physics warnings, which are the
+    same at every point (a file of an older vivsim has only `warnings`, which are them)."""
+    s = point.summary
+    return s.get("metric_warnings", s.get("warnings", ""))
+
+
 def section2(ctx: Context) -> str:
     urs = list(ctx.mode.urs)
-    rows = {label: sweep_table(urs, [ctx.runs[n].point for n in names])
-            for label, names in ctx.plan.sweep.items()}  # fmt: skip
+    points = {label: [ctx.runs[n].point for n in names]
+              for label, names in ctx.plan.sweep.items()}  # fmt: skip
+    rows = {label: [{**row, "warnings": _metric_warnings(p)}
+                    for row, p in zip(sweep_table(urs, ps), ps)]
+            for label, ps in points.items()}  # fmt: skip
     table, claims = _sweep_table(ctx, rows)
     amp = np.array([r["y_max_over_D"] for r in rows["2dof"]], dtype=float)
     peak = urs[int(np.nanargmax(amp))] if np.any(np.isfinite(amp)) else math.nan

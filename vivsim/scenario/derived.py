@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 from vivsim.common.units import DIAMETER, DISPLACED_MASS, FREESTREAM_VELOCITY, UNITS
+from vivsim.fluid.base import Flow
 from vivsim.scenario.model import Scenario
 
 
@@ -75,3 +76,11 @@ def derived_table(d: Derived) -> dict[str, float]:
     """'label (unit)' -> value of every derived parameter, in DERIVED_QUANTITIES order."""
     return {f"{label} ({unit})": getattr(d, name)
             for name, (label, unit) in DERIVED_QUANTITIES.items()}  # fmt: skip
+
+
+def flow_of(s: Scenario, d: Derived | None = None) -> Flow:
+    """What the fluid model is told of the scenario (vivsim.fluid.base.Flow): Re and the
+    structure's Ur, m* and dof."""
+    d = derive(s) if d is None else d
+    return Flow(reynolds=s.flow.reynolds, reduced_velocity=d.reduced_velocity,
+                mass_ratio=d.mass_ratio, dof=tuple(s.structure.dof))  # fmt: skip

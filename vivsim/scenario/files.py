@@ -15,6 +15,8 @@ from pydantic import BaseModel, ValidationError
 
 from vivsim.common.errors import ScenarioError, one_line
 from vivsim.common.yaml_input import MAX_SCENARIO_CHARS, parse_yaml, validation_message
+from vivsim.fluid import registry as fluid_registry
+from vivsim.scenario.derived import flow_of
 from vivsim.scenario.limits import check_limits
 from vivsim.scenario.model import Scenario
 
@@ -29,7 +31,29 @@ def scenario_from_dict(data: dict) -> Scenario:
             f"scenario too deeply nested or too large: {type(exc).__name__}"
         ) from None
     check_limits(scenario)
-    return scenario
+    return resolve_fluid(scenario)
+
+
+def resolve_fluid(s: Scenario) -> Scenario:
+    """`s` with the fluid keys that depend on the rest of the scenario resolved, once it is
+    valid (`FluidEntry.resolve`: the wake oscillator's `calibration: auto` picks by Re, m*
+    and dof). The keys set stay the scenario's own, so that a re-validated dump (an
+    override) resolves them again."""
+    entries = [e for e in fluid_registry.entries().values()
+               if e.resolve is not None and e.section is not None]  # fmt: skip
+    if not entries:
+        return s
+    flow = flow_of(s)
+    updates = {e.section: e.resolve(getattr(s.fluid, e.section), flow, e.name == s.fluid.model)
+               for e in entries}  # fmt: skip
+    fluid = _with_fields_set(s.fluid.model_copy(update=updates), s.fluid.model_fields_set)
+    return _with_fields_set(s.model_copy(update={"fluid": fluid}), s.model_fields_set)
+
+
+def _with_fields_set(model: BaseModel, keys: set[str]) -> BaseModel:
+    """A fresh copy (model_copy) told which keys were set: the original's."""
+    object.__setattr__(model, "__pydantic_fields_set__", set(keys))  # frozen: a new copy
+    return model
 
 
 #: keys that do not change a run's numbers, left out of LoadedScenario.content_hash

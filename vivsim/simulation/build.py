@@ -11,8 +11,8 @@ from vivsim.control import registry as controllers
 from vivsim.control.base import NominalPlant
 from vivsim.control.uncertainty import Uncertainty
 from vivsim.fluid import registry as fluids
-from vivsim.fluid.base import Flow
 from vivsim.scenario import Derived, Scenario, derive
+from vivsim.scenario.derived import flow_of
 
 
 @dataclass(frozen=True)
@@ -22,12 +22,6 @@ class Parts:
     body: object
     controller: object | None
     uncertainty: Uncertainty | None
-
-
-def flow_of(s: Scenario, d: Derived | None = None) -> Flow:
-    """What the fluid model is told of the scenario: Re and the structure's Ur."""
-    d = derive(s) if d is None else d
-    return Flow(reynolds=s.flow.reynolds, reduced_velocity=d.reduced_velocity)
 
 
 def fluid_model(s: Scenario, d: Derived | None = None):

@@ -29,6 +29,7 @@ from vivsim.fluid.base import FluidForces
 from vivsim.output.schema import TIMESERIES
 from vivsim.post.metrics import summarize
 from vivsim.scenario import LoadedScenario
+from vivsim.scenario.physics import physics_warnings
 from vivsim.simulation import build, sampling
 from vivsim.simulation import state as continuation
 from vivsim.simulation.schedules import Callback, step_count
@@ -75,6 +76,8 @@ class Simulation:
         #: called around the steps on their schedules, in the order added
         self.callbacks: list[Callback] = []
         self.wall_time = 0.0
+        #: the scenario's physics warnings (vivsim.scenario.physics), one line each
+        self.warnings: list[str] = physics_warnings(s, self.controller)
 
     # ------------------------------------------------------------------ state
 
@@ -256,9 +259,14 @@ class Simulation:
         return self.sampler.arrays()
 
     def summary(self) -> dict:
+        """The run's metrics (vivsim.post.metrics); `warnings` holds the physics warnings
+        and then the metrics' own (`metric_warnings`), '; '-separated."""
         start = self.controller.start if self.controller is not None else None
-        return summarize(self.timeseries(), self.derived.natural_frequency, start,
-                         self.body.steady_from)  # fmt: skip
+        out = summarize(self.timeseries(), self.derived.natural_frequency, start,
+                        self.body.steady_from)  # fmt: skip
+        out["metric_warnings"] = out["warnings"]
+        out["warnings"] = "; ".join([*self.warnings, *filter(None, [out["warnings"]])])
+        return out
 
 
 class _divergence_at:  # noqa: N801 - used as a function: `with _divergence_at(...):`

@@ -72,6 +72,7 @@ def root_attributes(sim: Simulation) -> dict:
         "controller": s.controller_kind,
         "derived": json.dumps({k: v for k, v in vars(d).items()}, default=str),
         "derived_units": json.dumps({k: unit for k, (_, unit) in DERIVED_QUANTITIES.items()}),
+        "warnings": json.dumps(sim.warnings),
         **provenance(),
     }
     for k, v in sim.fluid.settings().items():

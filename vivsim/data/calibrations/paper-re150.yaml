@@ -1,6 +1,20 @@
 # vivsim wake-oscillator calibration (vivsim calibrate); fluid.wake.calibration
 format: 1
 description: wake-oscillator calibration, Re 150, m* = 2.56, dof [x, y]
+# Where this calibration holds (vivsim.fluid.wake_oscillator.calibration_files): `fluid.wake.
+# calibration: auto` picks it for a scenario inside every range, and a scenario that uses it
+# outside one is warned (vivsim.scenario.physics).
+validity:
+  # fitted at Re 150 only (C_L0, St and C_D0 are the fixed cylinder's there); +-1 %: St
+  # (Williamson's fit) changes by about 0.25 % over it and C_L0 (Qu et al. 2013) by about 1 %
+  reynolds: [148.5, 151.5]
+  # fitted at m* 2.56; checked at 2.0 against the Navier-Stokes run of the paper's cylinder
+  # (paper-free, Ur 5: y_max/D 0.6167 from this model, 0.6172 from the solver, results/REPORT.md
+  # table 4; vivsim/data/reference.yaml navier_stokes); between the two untested, bracketed
+  mass_ratio: [2.0, 2.56]
+  dof: [x, y]
+  # the fitted Navier-Stokes points' range (targets.ur); beyond it the coupling is held
+  reduced_velocity: [3.0, 9.0]
 coefficients:
   epsilon: 0.32166356230918186
   A: 5.521349101546929

@@ -45,6 +45,41 @@ def cost(p: NavierStokesParameters) -> Cost:
                 source=f"fluid.grid: n_theta = {g.n_theta}, n_r = {g.n_r}")  # fmt: skip
 
 
+def studied_grid(reynolds: float, r_outer: float) -> tuple[int, int]:
+    """The coarsest (n_theta, n_r) the grid-convergence study supports at this Re and outer
+    radius (vivsim/data/reference.yaml physics_checks.grid: the study's coarsest grid at
+    Re 150, n_r scaled by ln(2 r_outer) / ln(2 r_outer,study), both by sqrt(Re / Re_study)
+    above the study's Re)."""
+    import math
+
+    from vivsim.common.reference import load_reference
+
+    g = load_reference()["physics_checks"]["grid"]
+    scale = math.sqrt(max(1.0, reynolds / g["reynolds"]))
+    radial = math.log(2 * r_outer) / math.log(2 * g["r_outer"])
+    return math.ceil(g["n_theta"] * scale - 1e-9), math.ceil(g["n_r"] * scale * radial - 1e-9)
+
+
+def warnings(p: NavierStokesParameters, flow: Flow) -> list[str]:
+    """A grid coarser than the convergence study supports (one line, with the grid to use)."""
+    from vivsim.common.reference import load_reference
+
+    g, ref = p.grid, load_reference()["physics_checks"]["grid"]
+    n_theta, n_r = studied_grid(flow.reynolds, g.r_outer)
+    if g.n_theta >= n_theta and g.n_r >= n_r:
+        return []
+    at = f"Re {ref['reynolds']:g}, r_outer {ref['r_outer']:g}"
+    if flow.reynolds > ref["reynolds"]:
+        at += f"; scaled by sqrt(Re / {ref['reynolds']:g}) to Re {flow.reynolds:g}"
+    if g.r_outer != ref["r_outer"]:
+        at += f"; n_r scaled to r_outer {g.r_outer:g}"
+    return [f"fluid.grid {g.n_theta} x {g.n_r} (n_theta x n_r) is coarser than the grid-"
+            f"convergence study supports, {n_theta} x {n_r} (its coarsest grid, "
+            f"{ref['n_theta']} x {ref['n_r']} at {at}; results/REPORT.md table 2): the forces "
+            f"and amplitudes are not shown to be grid-independent; use at least "
+            f"fluid.grid.n_theta {n_theta} and n_r {n_r}"]
+
+
 def warm_up() -> None:
     """Compile the kernels before worker processes read numba's cache (once across the
     processes that share it: vivsim.common.kernel_cache.compile_once)."""
@@ -66,4 +101,5 @@ ENTRY = FluidEntry(
     threaded=True,
     coarse=COARSE_GRID,
     warm_up=warm_up,
+    warnings=warnings,
 )

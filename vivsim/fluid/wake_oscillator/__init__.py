@@ -6,6 +6,8 @@ This module is its registry entry (vivsim.fluid.registry); its keys are `fluid.w
 
 from __future__ import annotations
 
+import math
+
 from vivsim.fluid.base import Cost, Flow, FluidEntry
 from vivsim.fluid.wake_oscillator.parameters import (
     WakeOscillatorParameters,
@@ -31,6 +33,56 @@ def cost(p: WakeOscillatorParameters) -> Cost:
     return Cost(source=f"fluid.wake.strouhal: {p.strouhal:g}")
 
 
+def resolve(p: WakeOscillatorParameters, flow: Flow, active: bool) -> WakeOscillatorParameters:
+    """`calibration: auto` picked for the scenario's Re, m* and dof."""
+    return p.resolved(flow, active)
+
+
+def warnings(p: WakeOscillatorParameters, flow: Flow) -> list[str]:
+    """`auto` that found no calibration; a calibration used outside its validity (Re, m*,
+    dof or the fitted Ur range). One line each, with the `vivsim calibrate` that fits it."""
+    from vivsim.fluid.wake_oscillator import calibration_files as cf
+
+    fixed = not flow.dof or not math.isfinite(flow.mass_ratio)
+    command = "" if fixed else cf.calibrate_command(flow.reynolds, flow.mass_ratio, flow.dof,
+                                                    flow.reduced_velocity)  # fmt: skip
+    if p.auto_found_none:
+        if fixed:
+            return ["fluid.wake.calibration: auto found no packaged calibration for a fixed "
+                    "or forced cylinder, so the generic coefficients of Facchinetti et al. "
+                    "(2004) are used; name a calibration file (its C_L0, St and C_D0 are the "
+                    "fixed cylinder's), or set fluid.wake.calibration: null to silence this"]
+        covered = "; ".join(f"{n}: {cf.validity(n).describe()}" for n in cf.PACKAGED)
+        return [f"fluid.wake.calibration: auto found no packaged calibration for Re "
+                f"{flow.reynolds:g}, m* {flow.mass_ratio:.4g}, dof [{', '.join(flow.dof)}] "
+                f"({covered}), so the generic coefficients of Facchinetti et al. (2004) are "
+                f"used, whose lock-in amplitude at low m* is less than half the Navier-Stokes "
+                f"solver's; calibrate this cylinder with `{command}` and name the file in "
+                f"fluid.wake.calibration, or set it to null to silence this"]
+    if p.calibration is None:
+        return []
+    name = p.calibration
+    try:
+        v = cf.validity(name)
+    except ValueError as exc:
+        return [f"fluid.wake.calibration: {exc}; its range cannot be checked"]
+    if fixed:  # a cylinder held still: only the wake's Re (C_L0, St, C_D0) matters
+        lo, hi = v.reynolds
+        if lo <= flow.reynolds <= hi:
+            return []
+        return [f"fluid.wake.calibration '{name}' holds for {v.describe()}; this fixed or "
+                f"forced cylinder's Re {flow.reynolds:g} lies outside it, so its C_L0, St and "
+                f"C_D0 are another Re's; use a calibration fitted at this Re (vivsim "
+                f"calibrate --reynolds {flow.reynolds:g})"]
+    outside = v.outside(flow.reynolds, flow.mass_ratio, flow.dof, flow.reduced_velocity)
+    if not outside:
+        return []
+    verb = "lies" if len(outside) == 1 else "lie"
+    return [f"fluid.wake.calibration '{name}' holds for {v.describe()}; this scenario's "
+            f"{', '.join(outside)} {verb} outside it, where its coefficients are extrapolated "
+            f"(untested); calibrate this cylinder with `{command}`"]
+
+
 ENTRY = FluidEntry(
     name="wake-oscillator",
     description="wake-oscillator coefficients",
@@ -40,4 +92,6 @@ ENTRY = FluidEntry(
     time_step=time_step,
     cost=cost,
     coarse=COARSE,
+    resolve=resolve,
+    warnings=warnings,
 )

@@ -39,7 +39,9 @@ at chosen Ur instead (interpolated linearly in log A between them, held beyond t
 which `vivsim calibrate` solves so that the model's y_max is the Navier-Stokes one at each
 fitted Ur (epsilon keeps its power law). `fluid.wake.calibration` names a
 coefficient file (`vivsim calibrate` writes one; `paper-re150` is packaged) whose values
-fill every coefficient the scenario does not set itself.
+fill every coefficient the scenario does not set itself; its default, `auto`, picks the
+packaged calibration whose validity covers the scenario's Re, m* and dof, and `null`
+keeps Facchinetti's defaults (vivsim.fluid.wake_oscillator.calibration_files).
 
 The added-mass part is returned as `FluidForces.added_mass` for the structure's implicit
 treatment; the wake state (q, q') is advanced by RK4 over the fluid step with the body

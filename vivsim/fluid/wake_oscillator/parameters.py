@@ -6,10 +6,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from vivsim.common.parameters import NonNegative, Positive, Strict, file_digest
 from vivsim.common.units import DIAMETER, FREESTREAM_VELOCITY
+from vivsim.fluid.wake_oscillator.calibration_files import AUTO
 
 #: fluid steps per shedding period for dt: auto
 STEPS_PER_PERIOD = 250
@@ -66,16 +67,22 @@ class WakeOscillatorParameters(Strict):
         "body); written by `vivsim calibrate`",
     )
     calibration: str | None = Field(
-        None,
+        AUTO,
         description="coefficient file of `vivsim calibrate` (a path, or a packaged name: "
-        "paper-re150); its values fill the coefficients not set here",
+        "paper-re150) whose values fill the coefficients not set here; auto = the packaged "
+        "one whose validity covers the scenario's Re, m* and dof (else the generic "
+        "coefficients, with a warning); null = the generic coefficients",
     )
+    #: whether the coefficients are `auto`'s choice for a scenario (`resolved`): then
+    #: `calibration` holds what it picked, a packaged name or None (none covers it)
+    _auto: bool = PrivateAttr(False)
 
     @model_validator(mode="before")
     @classmethod
     def _fill_from_calibration(cls, data):
-        """A calibration's coefficients, under the ones the scenario sets itself."""
-        if isinstance(data, dict) and data.get("calibration") is not None:
+        """A calibration's coefficients, under the ones the scenario sets itself (`auto` is
+        resolved by the scenario: `resolved`)."""
+        if isinstance(data, dict) and data.get("calibration") not in (None, AUTO):
             from vivsim.fluid.wake_oscillator.calibration_files import calibration_coefficients
 
             try:
@@ -87,9 +94,38 @@ class WakeOscillatorParameters(Strict):
             return {**filled, **data}
         return data
 
+    @property
+    def picked_by_auto(self) -> bool:
+        """`auto` chose these coefficients for the scenario (`calibration` names its pick)."""
+        return self._auto and self.calibration is not None
+
+    @property
+    def auto_found_none(self) -> bool:
+        """`auto` found no packaged calibration that covers the scenario: generic coefficients."""
+        return self._auto and self.calibration is None
+
+    def resolved(self, flow, active: bool) -> WakeOscillatorParameters:
+        """`auto` resolved for the scenario's flow (Re, m* and dof, vivsim.fluid.base.Flow):
+        `calibration` becomes the packaged calibration that covers it (which fills the
+        coefficients not set here) or None, as if named. The keys set stay the scenario's
+        own, without `calibration`, so that an override (of Re, say) picks again. For
+        another fluid model (`active` False) nothing is picked: None, as before `auto`."""
+        if self.calibration != AUTO:
+            return self
+        from vivsim.fluid.wake_oscillator.calibration_files import pick_packaged
+
+        own_keys = set(self.model_fields_set) - {"calibration"}
+        picked = pick_packaged(flow.reynolds, flow.mass_ratio, flow.dof) if active else None
+        out = type(self).model_validate(
+            {**self.model_dump(include=own_keys, by_alias=True), "calibration": picked}
+        )
+        out._auto = active
+        object.__setattr__(out, "__pydantic_fields_set__", own_keys)  # frozen: set once here
+        return out
+
     def inputs(self) -> dict[str, str]:
         """The calibration file's content digest (scenario.files.scenario_inputs)."""
-        if self.calibration is None:
+        if self.calibration in (None, AUTO):
             return {}
         from vivsim.fluid.wake_oscillator.calibration_files import calibration_path
 
