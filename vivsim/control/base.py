@@ -154,3 +154,6 @@ class ControllerEntry:
     check: Callable[[Any], None] | None = None
     #: floats the kind records per sample (its network weights), for the cost estimate
     recorded_floats: Callable[[Any], int] = lambda c: 0
+    #: inputs(section): the files the section names, key -> content digest (the scenario's
+    #: hash covers them: vivsim.scenario.files.scenario_inputs)
+    inputs: Callable[[Any], dict] | None = None

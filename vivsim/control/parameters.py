@@ -2,7 +2,7 @@
 
 Its keys are the common ones (vivsim.control.base.CommonKeys: start, max_force,
 sensor_noise), `kind`, each registered kind's own (vivsim.control.registry: the
-sliding-mode family's gains, network, adaptation and variant; pid; lqr; policy) and a
+sliding-mode family's gains, network, adaptation and variant; pid; lqr; policy; fmu) and a
 plug-in's `options` (vivsim.control.plugins). The allowed kinds are the registry's and the
 installed plug-ins' names.
 """
@@ -14,7 +14,7 @@ from typing import Any
 
 from pydantic import Field, ValidationError, create_model, field_validator, model_validator
 
-from vivsim.common.parameters import Strict, file_digest
+from vivsim.common.parameters import Strict
 from vivsim.control import registry
 from vivsim.control.base import CommonKeys
 
@@ -69,12 +69,12 @@ class _Checks(Strict):
 
 
     def inputs(self) -> dict[str, str]:
-        """The policy file's content digest, or a plug-in's (its module's source and its
-        distribution's version): scenario.files.scenario_inputs."""
-        if self.kind == "policy" and self.policy.file is not None:
-            return {"policy.file": file_digest(self.policy.file)}
+        """The digests of the files the kind names (its entry's `inputs`: a policy, an
+        FMU), or a plug-in's (its module's source and its distribution's version):
+        scenario.files.scenario_inputs."""
         if self.kind in registry.kinds():
-            return {}
+            entry = registry.entries().get(self.kind)
+            return entry.inputs(self) if entry is not None and entry.inputs else {}
         from vivsim.control.plugins import plugin_digest
 
         return {"kind": plugin_digest(self.kind)}

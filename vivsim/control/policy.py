@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import Field
 
-from vivsim.common.parameters import Strict
+from vivsim.common.parameters import Strict, file_digest
 from vivsim.control.base import ControllerEntry
 from vivsim.control.external import ExternalController
 
@@ -118,8 +118,14 @@ def check_policy(c) -> None:
     load_policy(c.policy.file)
 
 
+def policy_inputs(c) -> dict[str, str]:
+    """The policy file's content digest (scenario.files.scenario_inputs)."""
+    return {"policy.file": file_digest(c.policy.file)} if c.policy.file is not None else {}
+
+
 ENTRIES = (
     ControllerEntry(kind="policy", build=PolicyController.from_parameters, check=check_policy,
+                    inputs=policy_inputs,
                     keys={"policy": (Policy, Field(default_factory=Policy,
                                                    description="learned policy (kind policy)"))}),
 )  # fmt: skip

@@ -16,6 +16,7 @@ MODULES = (
     "vivsim.control.classical",
     "vivsim.control.external",
     "vivsim.control.policy",
+    "vivsim.control.fmu",
 )
 
 
