@@ -157,3 +157,6 @@ class ControllerEntry:
     #: warnings(controller, minimum damping ratio) -> one-line warnings about the built
     #: controller's loops (vivsim.scenario.physics); they never change a result
     warnings: Callable[[Any, float], list[str]] | None = None
+    #: inputs(section): the files the section names, key -> content digest (the scenario's
+    #: hash covers them: vivsim.scenario.files.scenario_inputs)
+    inputs: Callable[[Any], dict] | None = None
