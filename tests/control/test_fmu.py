@@ -14,6 +14,7 @@ import json
 import math
 import os
 import re
+import subprocess
 import sys
 import zipfile
 
@@ -281,7 +282,8 @@ def test_the_fmu_file_content_is_in_the_scenario_hash(fmus, tmp_path):
     path = tmp_path / "c.fmu"
     path.write_bytes(fmus["pd"].read_bytes())
     first = _scenario(path)
-    assert list(first.inputs()) == ["controller.fmu.file"]
+    # the wake calibration that `auto` picked is an input too
+    assert "controller.fmu.file" in first.inputs()
     digest = first.content_hash
     assert _scenario(path).content_hash == digest
     path.write_bytes(fmus["pd_serial"].read_bytes())  # another FMU under the same name
@@ -420,12 +422,19 @@ def test_the_cli_runs_an_fmu_exits_2_for_a_bad_one_and_1_for_a_failing_one(
                      f"'{fmus['pd']}'}}}}\n", good)  # fmt: skip
     assert code == 0, line
     recorded = json.loads(str(Result(good).attrs["inputs"]))
-    assert recorded == {"controller.fmu.file": file_digest(fmus["pd"])}
+    assert recorded["controller.fmu.file"] == file_digest(fmus["pd"])
     code, line = run(short + "controller: {kind: fmu, start: 5.0, fmu: {file: nothere.fmu}}\n")
     assert code == 2 and "controller.fmu.file: 'nothere.fmu' does not exist" in line
-    code, line = run(short + f"controller: {{kind: fmu, start: 5.0, fmu: {{file: "
-                     f"'{fmus['faulty']}', start_values: {{fail_at: 8.0}}}}}}\n")
-    assert code == 1, line
+    # a process of its own: pythonfmu's FMUs run their Python in the host's interpreter,
+    # and one that raised in its do_step can crash the host's collector later (cppfmu #3,
+    # a pythonfmu matter; compiled FMUs, Simulink's among them, share no interpreter)
+    failing = write_scenario(short + f"controller: {{kind: fmu, start: 5.0, fmu: {{file: "
+                             f"'{fmus['faulty']}', start_values: {{fail_at: 8.0}}}}}}\n")
+    proc = subprocess.run([sys.executable, "-m", "vivsim", "run", str(failing), "--out",
+                           str(tmp_path / "f.h5"), "-q"], capture_output=True, text=True,
+                          timeout=120)  # fmt: skip
+    code, line = proc.returncode, (proc.stdout + proc.stderr).strip()
+    assert code == 1 and len(line.splitlines()) == 1 and "Traceback" not in line, line
     assert re.search(r"the FMU '.*faulty.fmu' failed in fmi2DoStep at t = 8\.0\d* s: .*"
                      r"boom in the controller", line), line
 
@@ -433,6 +442,6 @@ def test_the_cli_runs_an_fmu_exits_2_for_a_bad_one_and_1_for_a_failing_one(
 def test_an_fmu_output_that_is_not_finite_is_one_line(fmus):
     sim = Simulation(_scenario(fmus["faulty"], start=5.0, fmu={"start_values": {
         "give_nan": True}}, **{"time.end": 10.0}))  # fmt: skip
-    with pytest.raises(FMUError, match=r"gave nan for its output 'u' at t = 5 s") as err:
+    with pytest.raises(FMUError, match=r"gave nan for its output 'u' at t = 5\.0\d* s") as err:
         sim.run()
     assert "\n" not in str(err.value) and FMUError.exit_code == 1
