@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
 .PHONY: run demo scenarios test test-fast lint docs bench bench-quick compare robustness \
-	validation-quick report report-quick clean
+	control-map validation-quick report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -46,12 +46,12 @@ docs: $(STAMP)
 test: $(STAMP) lint
 	$(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
-# every benchmark (hours): results/benchmarks/RESULTS.md, THREADS.md, FAIR.md, and the
-# headline figures appended to results/benchmarks/history.csv
 # the inner loop: the unit tests, without the slow, validation and reliability ones
 test-fast: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto --dist loadgroup -x -m "not slow and not validation and not reliability"
 
+# every benchmark (hours): results/benchmarks/RESULTS.md, THREADS.md, FAIR.md, and the
+# headline figures appended to results/benchmarks/history.csv
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py
 
@@ -64,6 +64,10 @@ compare: $(STAMP)
 
 robustness: $(STAMP)
 	$(BIN)/python validation/robustness.py --out results/robustness/ROBUSTNESS.md
+
+# where each controller works: suppression maps on the wake model, spot checks on the solver
+control-map: $(STAMP)
+	$(BIN)/python validation/control_map.py --out results/control_map/CONTROL_MAP.md
 
 # every script of benchmarks/ and validation/ in --quick (tests/benchmarks/test_scripts.py)
 validation-quick: $(STAMP)

@@ -71,6 +71,7 @@ nav:
       - The report: validation/report.md
       - Controller comparison: validation/comparison.md
       - Robustness: validation/robustness.md
+      - Where each controller works: validation/control-map.md
       - CFL study: validation/cfl-study.md
       - The 1-DOF gap: validation/one-dof.md
       - Navier–Stokes solver: validation/navier-stokes.md
@@ -79,6 +80,7 @@ nav:
       - Benchmarks: performance/results.md
       - Threads: performance/threads.md
       - Against OpenFOAM: performance/fair.md
+      - Environment throughput: performance/environment.md
   - Reliability: reliability.md
   - Failure behaviour: failure-behaviour.md
   - Architecture: architecture.md

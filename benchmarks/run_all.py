@@ -11,8 +11,10 @@ ms per step on 1, 2, ... threads and two runs sharing the machine (bench_threads
 written to THREADS.md); fair, vivsim against OpenFOAM in developed flow on the same cores
 (openfoam_fair.py, also written to FAIR.md; skipped where OpenFOAM is not installed);
 from-rest, the first milestone's side-by-side (validation/openfoam/compare.py); wake, the
-wake-oscillator model (bench_wake.py); coupled, one 200 s free-vibration run on the
-default grid and the Ur 3..9 sweep with --jobs 2 (bench_coupled.py).
+wake-oscillator model (bench_wake.py); env, the Gymnasium environment's throughput on
+the Navier-Stokes model, 1 and 2 environments in parallel (bench_env.py); coupled, one
+200 s free-vibration run on the default grid and the Ur 3..9 sweep with --jobs 2
+(bench_coupled.py).
 Setup, warm-up (compilation) and run time are reported separately. Each benchmark runs in
 a child process of its own.
 
@@ -20,7 +22,7 @@ The headline figures of every benchmark (benchmarks/harness.py `figure`) are app
 the history file, one row per figure: date, commit, host_cpu, figure, value, unit.
 
 --quick passes --quick to every benchmark (seconds each, numbers meaningless) and writes
-RESULTS.md, THREADS.md, FAIR.md and history.csv into --out-dir or a temporary directory,
+RESULTS.md, THREADS.md, FAIR.md, ENV.md and history.csv into --out-dir or a temporary directory,
 never into results/.
 """
 
@@ -38,7 +40,7 @@ import harness
 HERE = Path(__file__).resolve().parent
 NS_RESULTS = harness.RESULTS / "validation" / "NS_RESULTS.md"
 SECTIONS = ("navier-stokes", "roofline", "cost-growth", "threads", "fair", "from-rest", "wake",
-            "coupled")
+            "env", "coupled")
 
 
 class Runner:
@@ -145,6 +147,13 @@ def main(argv=None) -> None:
             parts += [
                 "\n## Wake oscillator and the structure/controller loop\n",
                 run([py, "benchmarks/bench_wake.py", *quick], timeout or 600),
+            ]
+        if "env" in only:
+            env = [py, "benchmarks/bench_env.py", *quick, "--out", str(out_dir / "ENV.md")]
+            parts += [
+                "\n## Gymnasium environment on the Navier-Stokes model (decisions per second)\n",
+                f"`{' '.join(env[1:-2])}` (also written to `{harness.shown(env[-1])}`)\n\n",
+                run(env, timeout or 3600),
             ]
         if "coupled" in only:
             coupled = [py, "benchmarks/bench_coupled.py", *quick]

@@ -25,6 +25,7 @@ PAGES = {
     "validation/report.md": ("REPORT.md", "vivsim report"),
     "validation/comparison.md": ("validation/COMPARISON.md", "make compare"),
     "validation/robustness.md": ("robustness/ROBUSTNESS.md", "make robustness"),
+    "validation/control-map.md": ("control_map/CONTROL_MAP.md", "make control-map"),
     "validation/cfl-study.md": ("validation/CFL_STUDY.md", "python validation/cfl_study.py"),
     "validation/one-dof.md": ("validation/ONE_DOF.md", "python validation/openfoam/one_dof.py"),
     "validation/navier-stokes.md": ("validation/NS_RESULTS.md",
@@ -32,6 +33,7 @@ PAGES = {
     "performance/results.md": ("benchmarks/RESULTS.md", "make bench"),
     "performance/threads.md": ("benchmarks/THREADS.md", "make bench"),
     "performance/fair.md": ("benchmarks/FAIR.md", "make bench"),
+    "performance/environment.md": ("benchmarks/ENV.md", "make bench"),
 }
 #: files the pages link to: (glob under results/, folder in the site)
 BESIDE = (
@@ -39,6 +41,8 @@ BESIDE = (
     ("*.csv", "validation"),
     ("robustness/*.png", "validation"),
     ("robustness/*.csv", "validation"),
+    ("control_map/*.png", "validation"),
+    ("control_map/*.csv", "validation"),
     ("validation/*.csv", "validation"),
     ("benchmarks/*.csv", "performance"),
 )

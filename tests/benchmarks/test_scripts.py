@@ -76,6 +76,7 @@ ARGS = {
     "benchmarks/bench_navier_stokes.py": ["bench", "--quick"],
     "benchmarks/bench_threads.py": ["--quick"],
     "benchmarks/bench_wake.py": ["--quick"],
+    "benchmarks/bench_env.py": ["--quick"],
     "benchmarks/bench_coupled.py": ["--quick", "--out", "{tmp}"],
     "benchmarks/roofline.py": ["--quick"],
     "benchmarks/cost_growth.py": ["--quick"],
@@ -87,6 +88,8 @@ ARGS = {
     "validation/compare_controllers.py": ["--quick", "--out", "{tmp}/COMPARISON.md"],
     "validation/harsh_uncertainty.py": ["--quick"],
     "validation/robustness.py": ["--quick", "--out", "{tmp}/ROBUSTNESS.md"],
+    "validation/control_map.py": ["--quick", "--spot-checks", "wake-oscillator", "--out",
+                                  "{tmp}/CONTROL_MAP.md"],
     "validation/openfoam/compare.py": ["--quick"],
     "validation/openfoam/one_dof.py": ["--quick", "--out", "{tmp}/ONE_DOF.md"],
     "validation/openfoam/actuation.py": ["--quick", "--out", "{tmp}/actuation.json"],
@@ -105,6 +108,27 @@ def check_bench_threads(tmp: Path, out: str) -> None:
 def check_bench_wake(tmp: Path, out: str) -> None:
     assert "| scenarios/demo.yaml | 2 |" in out
     assert out.count("| scenarios/") == 5
+
+
+def check_bench_env(tmp: Path, out: str) -> None:
+    rows = [line.split(" | ") for line in out.splitlines() if line.startswith("| quick |")]
+    assert [r[2] for r in rows] == ["1 env, 1 thread", "2 envs, 1 thread each",
+                                    "1 env, 2 threads"]  # fmt: skip
+    assert all(float(r[3].split(",")[0]) > 0 for r in rows) and rows[0][5] == "1.00x, 1.00x |"
+
+
+def check_control_map(tmp: Path, out: str) -> None:
+    with open(tmp / "map.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert sorted(r["map"] for r in rows) == ["disturbance"] * 2 + ["plant"] * 2
+    with open(tmp / "spot_checks.csv") as f:
+        (spot,) = list(csv.DictReader(f))
+    # a spot check on the map's own model at a map point is that point, to the digit
+    same = next(r for r in rows if (r["map"], r["a"], r["b"]) == (spot["map"], spot["a"],
+                                                                 spot["b"]))  # fmt: skip
+    assert spot["nn-composite_suppression"] == same["nn-composite_suppression"]
+    assert "in 3 of 3 (point, controller) pairs" in out
+    assert (tmp / "control_map.png").stat().st_size > 10_000 and (tmp / "control_map.pdf").exists()
 
 
 def check_bench_coupled(tmp: Path, out: str) -> None:
@@ -186,6 +210,7 @@ SCRIPTS = {
     "benchmarks/bench_navier_stokes.py": check_bench_navier_stokes,
     "benchmarks/bench_threads.py": check_bench_threads,
     "benchmarks/bench_wake.py": check_bench_wake,
+    "benchmarks/bench_env.py": check_bench_env,
     "benchmarks/bench_coupled.py": check_bench_coupled,
     "benchmarks/roofline.py": check_roofline,
     "benchmarks/cost_growth.py": check_cost_growth,
@@ -195,6 +220,7 @@ SCRIPTS = {
     "validation/compare_controllers.py": check_compare_controllers,
     "validation/harsh_uncertainty.py": check_harsh_uncertainty,
     "validation/robustness.py": check_robustness,
+    "validation/control_map.py": check_control_map,
     "validation/openfoam/compare.py": check_openfoam_compare,
     "validation/openfoam/one_dof.py": check_openfoam_one_dof,
     "validation/openfoam/actuation.py": check_openfoam_actuation,

@@ -54,15 +54,17 @@ TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "t
           "table8_timing", "table8_machine", "table9_timestep", "table11_forced",
           "table12_reynolds", "table13_study", "table14_calibration")  # fmt: skip
 TABLES += ("table10_robustness",)  # the committed draws of `make robustness`
+CONTROL_MAP = ROOT / "results" / "control_map" / "map.csv"
+TABLES += ("table15_control_map", "table15_spot_checks")  # `make control-map`'s, committed
 FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
            "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
-           "fig13_study", "fig14_calibration")  # fmt: skip
+           "fig13_study", "fig14_calibration", "fig15_control_map")  # fmt: skip
 
 
 def _build(out: Path, progress=None) -> Path:
     return build_report(out, quick=True, jobs=1, scheduler=None, scenarios=SCENARIOS,
                         progress=progress, models="wake", urs=URS,
-                        robustness=ROBUSTNESS)  # fmt: skip
+                        robustness=ROBUSTNESS, control_map=CONTROL_MAP)  # fmt: skip
 
 
 #: figure file name -> (its size in inches, vivsim.post.style.layout_problems at saving),
@@ -377,7 +379,8 @@ def test_a_kept_section_without_provenance_is_labelled_once():
     assert _captions(renumber("\n".join(merged.values())), "Table") == [1, 2]
 
 
-@pytest.mark.parametrize("arg, needle", [("15", "15 is not a section"),
+@pytest.mark.parametrize("arg, needle", [(str(len(SECTIONS) + 1),
+                                          f"{len(SECTIONS) + 1} is not a section"),
                                          ("two", "'two' is not allowed")])
 def test_bad_sections_are_one_line_errors(report, arg, needle):
     result = CliRunner().invoke(app, ["report", "--out", str(report[0]), "--quick", "--sections",

@@ -44,6 +44,9 @@ from vivsim.report.sections import SECTIONS, restrict
 #: the randomised robustness benchmark's draws (`make robustness` writes them; relative to
 #: the working directory, or `vivsim report --robustness FILE`)
 ROBUSTNESS = Path("results/robustness/draws.csv")
+#: the controllers' suppression maps (`make control-map` writes them; relative to the
+#: working directory)
+CONTROL_MAP = Path("results/control_map/map.csv")
 
 def build_report(
     target: Path,
@@ -56,6 +59,7 @@ def build_report(
     urs: list[float] | None = None,
     sections: list[int] | None = None,
     robustness: Path | None = None,
+    control_map: Path | None = None,
 ) -> Path:
     """Run (or reuse) every run the report needs and write target/REPORT.md; returns its path.
 
@@ -65,6 +69,8 @@ def build_report(
     sections: regenerate only these (numbers of SECTIONS), with only the runs they read,
     into the existing target/REPORT.md (vivsim.report.assemble); None: all of them.
     robustness: the draws of the randomised benchmark (default ROBUSTNESS).
+    control_map: the suppression maps' map.csv (default CONTROL_MAP; section 15 says when
+    it is missing).
     """
     start = time.perf_counter()
     target = Path(target)
@@ -81,7 +87,8 @@ def build_report(
     (target / MARKER).write_text(f"vivsim {__version__}: this folder holds a vivsim report\n")
     runs = execute(restrict(plan, numbers), target / "runs", jobs, scheduler, progress)
     ctx = Context(target, plan, runs, mode, load_reference(), started=start,
-                  robustness=robustness)  # fmt: skip
+                  robustness=robustness,
+                  control_map=CONTROL_MAP if control_map is None else Path(control_map))
     now = _dt.datetime.now().strftime("%Y-%m-%d %H:%M")
     stamp = section_stamp(now, __version__, solver_revision())
     new, methods = {}, {}

@@ -34,6 +34,8 @@ class Context:
     started: float = 0.0
     #: the randomised benchmark's draws (section 10)
     robustness: Path = Path("results/robustness/draws.csv")
+    #: the controllers' suppression maps (section 15; spot_checks.csv beside it)
+    control_map: Path = Path("results/control_map/map.csv")
     tables: list[Path] = field(default_factory=list)
     figures: list[Path] = field(default_factory=list)
     #: the Methods paragraphs of the section being written (`take_methods` empties it)

@@ -16,6 +16,7 @@ from vivsim.report.sections_control import section4, section5, section6
 from vivsim.report.sections_controllability import section7
 from vivsim.report.sections_flow import section1, section2
 from vivsim.report.sections_free import section3
+from vivsim.report.sections_map import section15
 from vivsim.report.sections_study import section9, section10
 from vivsim.report.sections_validation import section11, section12, section13
 from vivsim.report.sections_workbench import section14
@@ -52,6 +53,7 @@ SECTIONS: tuple[Section, ...] = (
     Section("Moving-body convergence study (Re 150, m* = 2.56, Ur = 5)", section13,
             ("study",)),
     Section("Calibrated wake oscillator (`vivsim calibrate`)", section14),
+    Section("Where each controller works", section15),
 )  # fmt: skip
 
 
