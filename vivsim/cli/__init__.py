@@ -16,8 +16,14 @@ __all__ = ["app", "main"]
 
 
 def main() -> None:  # console-script entry point
+    from vivsim.cli.common import leave_after_fmu_failure
+
     try:
         app()
     except KeyboardInterrupt:  # between Typer's own steps
         sys.stderr.write("interrupted\n")
         raise SystemExit(130) from None
+    except SystemExit as exc:  # the command's exit code
+        if isinstance(exc.code, int):
+            leave_after_fmu_failure(exc.code)
+        raise

@@ -7,6 +7,7 @@ usage errors are one line, and Ctrl-C at any moment, imports included, exits 130
 
 from __future__ import annotations
 
+import os
 import sys
 
 try:  # Ctrl-C while the libraries load: no traceback
@@ -69,6 +70,18 @@ class OneLineErrors(TyperGroup):
         return rv
 
 
+def leave_after_fmu_failure(code: int) -> None:
+    """Exit with `code` without the interpreter's teardown if an FMU failed in this
+    process (else return): an FMU built with pythonfmu runs its Python in this interpreter,
+    and one that raised can leave it in a state that crashes the collector at exit (a
+    segmentation fault instead of the exit code; cppfmu issue 3). What the run wrote is
+    closed by then."""
+    if _state.get("skip_teardown"):
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+
+
 def say(text: str, err: bool = False) -> None:
     """One line of user-visible text, never wrapped, never interpreted."""
     (err_console if err else console).print(text, soft_wrap=True)
@@ -95,6 +108,8 @@ def exit_codes():
     except VivsimError as exc:
         kind = "error" if isinstance(exc, ScenarioError) else "run failed"
         say(f"{kind}: {one_line(exc)}", err=True)
+        if type(exc).__name__ == "FMUError":  # vivsim.control.fmu: see `leave`
+            _state["skip_teardown"] = True
         raise typer.Exit(exc.exit_code) from None
     except MemoryError:
         say("run failed: out of memory", err=True)

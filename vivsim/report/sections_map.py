@@ -149,6 +149,18 @@ def map_figure(rows: list[dict], spots: list[dict], path: Path, label: str = "")
     return save(fig, path, label)
 
 
+METHODS = (
+    "validation/control_map.py's docstring defines the maps: each point is one free run to "
+    "t_on = 100 s and the three controllers (robust variant, default gains) forked from it to "
+    "200 s; suppression = 100 (1 - y_max,controlled / y_max,free), y_max,controlled over "
+    "[t_on + 20 s, 200 s]. Where the free amplitude is small (off lock-in) the same residual "
+    "is a smaller suppression: map.csv gives the controlled y_max and RMS beside it. The wake "
+    "model takes its packaged calibration where one covers the point and the generic "
+    "coefficients elsewhere (map.csv's calibration column); the spot checks' free y_max "
+    "against the map's shows what that does. Its CONTROL_MAP.md beside map.csv has the date, "
+    "the machine, every point and the spot checks on the Navier-Stokes solver.")
+
+
 def section15(ctx: Context) -> str:
     path = ctx.control_map
     if not path.is_file():
@@ -156,6 +168,21 @@ def section15(ctx: Context) -> str:
     rows = read_rows(path)
     spots_path = path.with_name("spot_checks.csv")
     spots = attach_map(rows, read_rows(spots_path) if spots_path.is_file() else [])
+    caption = (f"From `make control-map` ({path.name}, {len(rows)} points), copied here as it "
+               "was measured, not rerun by `vivsim report`.")
+    fig = map_figure(rows, spots, ctx.figure_path("fig15_control_map"), ctx.mode.label)
+    parts = [lead(*summary_sentences(rows, spots)[:3]),
+             ctx.table(_counts_table(rows), caption, METHODS),
+             ctx.figure(fig, "Suppression maps of the three controllers",
+                        "Left: the disturbance's angular frequency and the actuator fraction "
+                        "at the paper's cylinder; right: the plant (m*, Ur) under the paper's "
+                        "uncertainty. White: the 98 % contour; red circles: the spot checks.")]
+    if spots:
+        parts.append(ctx.table(_spots_table(spots), summary_sentences(rows, spots)[-1]))
+    return "\n".join(parts)
+
+
+def _counts_table(rows: list[dict]) -> Table:
     t = Table("table15_control_map", f"Map points at {TARGET:g} % suppression or more",
               {"map": "map", "points": "points", **{k: LABELS[k] for k in CONTROLLERS},
                "worst": "composite's worst point"})  # fmt: skip
@@ -163,53 +190,20 @@ def section15(ctx: Context) -> str:
         part = [r for r in rows if r["map"] == name]
         if part:
             worst = min(part, key=lambda r: r["nn-composite_suppression"])
-            t.add(
-                map=WHAT[name],
-                points=len(part),
-                worst=(f"{worst['nn-composite_suppression']:.2f} % at {where(worst)}"),
-                **{k: sum(r[f"{k}_suppression"] >= TARGET for r in part) for k in CONTROLLERS},
-            )
-    fig = map_figure(rows, spots, ctx.figure_path("fig15_control_map"), ctx.mode.label)
-    caption = (
-        f"From `make control-map` ({path.name}, {len(rows)} points), copied here as it "
-        "was measured, not rerun by `vivsim report`."
-    )
-    methods = (
-        "validation/control_map.py's docstring defines the maps: each point is one free run to "
-        "t_on = 100 s and the three controllers (robust variant, default gains) forked from "
-        "it to 200 s; suppression = 100 (1 - y_max,controlled / y_max,free), y_max,controlled "
-        "over [t_on + 20 s, 200 s]. Where the free amplitude is small (off lock-in) the same "
-        "residual is a smaller suppression: map.csv gives the controlled y_max and RMS "
-        "beside it. The wake model takes its packaged calibration where one covers the "
-        "point and the generic coefficients elsewhere (map.csv's calibration column); the "
-        "spot checks' free y_max against the map's shows what that does. Its CONTROL_MAP.md "
-        "beside map.csv has the date, the "
-        "machine, every point and the spot checks on the Navier-Stokes solver."
-    )
-    parts = [
-        lead(*summary_sentences(rows, spots)[:3]),
-        ctx.table(t, caption, methods),
-        ctx.figure(
-            fig,
-            "Suppression maps of the three controllers",
-            "Left: the disturbance's angular frequency and the actuator fraction "
-            "at the paper's cylinder; right: the plant (m*, Ur) under the paper's "
-            "uncertainty. White: the 98 % contour; red circles: the spot checks.",
-        ),
-    ]
-    if spots:
-        s = Table("table15_spot_checks", "Spot checks: suppression (%) on "
-                  f"{spots[0]['model']} (the map's value)",
-                  {"point": "point", **{k: LABELS[k] for k in CONTROLLERS}})  # fmt: skip
-        for r in spots:
-            s.add(
-                point=where(r),
-                **{
-                    k: (f"{r[f'{k}_suppression']:.2f} ({_fmt(r[f'map_{k}'])})") for k in CONTROLLERS
-                },
-            )
-        parts.append(ctx.table(s, summary_sentences(rows, spots)[-1]))
-    return "\n".join(parts)
+            t.add(map=WHAT[name], points=len(part),
+                  worst=f"{worst['nn-composite_suppression']:.2f} % at {where(worst)}",
+                  **{k: sum(r[f"{k}_suppression"] >= TARGET for r in part)
+                     for k in CONTROLLERS})  # fmt: skip
+    return t
+
+
+def _spots_table(spots: list[dict]) -> Table:
+    t = Table("table15_spot_checks", f"Spot checks: suppression (%) on {spots[0]['model']} "
+              "(the map's value)", {"point": "point", **{k: LABELS[k] for k in CONTROLLERS}})
+    for r in spots:
+        t.add(point=where(r), **{k: f"{r[f'{k}_suppression']:.2f} ({_fmt(r[f'map_{k}'])})"
+                                 for k in CONTROLLERS})  # fmt: skip
+    return t
 
 
 def _fmt(v) -> str:
