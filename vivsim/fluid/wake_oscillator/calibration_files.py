@@ -14,6 +14,8 @@ holds at its targets' Re and m* (within VALIDITY_TOLERANCE), dof and fitted Ur r
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 from dataclasses import dataclass
 from functools import cache
@@ -53,12 +55,20 @@ def read_calibration(name: str) -> dict:
     except (OSError, UnicodeDecodeError):
         raise ValueError(f"'{name}' cannot be read; allowed: {allowed}") from None
     try:
-        doc = yaml.safe_load(text)
+        doc = _parsed(text)
     except yaml.YAMLError:
         raise ValueError(f"'{name}' is not YAML; allowed: {allowed}") from None
     if not isinstance(doc, dict) or not isinstance(doc.get("coefficients"), dict):
         raise ValueError(f"'{name}' has no 'coefficients' mapping; allowed: {allowed}")
-    return doc
+    return copy.deepcopy(doc)
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed(text: str):
+    """The YAML document of a calibration file's text, parsed once per text: every scenario
+    that `auto` resolves reads the packaged files (thousands of lines of fit data), and
+    parsing them each time cost a tenth of a second per scenario (the caller copies)."""
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))  # noqa: S506
 
 
 def calibration_coefficients(name: str) -> dict:
