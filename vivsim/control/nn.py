@@ -41,7 +41,7 @@ import numpy as np
 from vivsim.common.parameters import default_of
 from vivsim.control.base import CommonKeys, ControllerEntry, NominalPlant
 from vivsim.control.rbf import RBFNetwork
-from vivsim.control.sliding_parameters import KEYS, Network, gains_of, variant_of
+from vivsim.control.sliding_parameters import KEYS, Network, check_gains, gains_of, variant_of
 from vivsim.control.smc import SlidingModeController, sliding_surface
 from vivsim.control.variants import VARIANTS, Variant
 
@@ -85,7 +85,7 @@ class NNSimpleController(SlidingModeController):
     def from_parameters(cls, c, plant: NominalPlant) -> NNSimpleController:
         """The controller of a scenario's `controller` section, on the nominal plant."""
         v = variant_of(c)
-        return cls(plant, start=c.start, gains=gains_of(c, v), neurons=c.network.neurons,
+        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n), neurons=c.network.neurons,
                    seed=c.network.seed, max_force=c.max_force, sensor_noise=c.sensor_noise,
                    variant=v)  # fmt: skip
 
@@ -210,7 +210,8 @@ def _loop_warnings(controller, minimum: float) -> list[str]:
 
 ENTRIES = (
     ControllerEntry(kind="nn-simple", build=NNSimpleController.from_parameters, keys=KEYS,
-                    recorded_floats=_neurons, warnings=_loop_warnings),
+                    recorded_floats=_neurons, warnings=_loop_warnings, check=check_gains),
     ControllerEntry(kind="nn-composite", build=NNCompositeController.from_parameters,
-                    keys=KEYS, recorded_floats=_neurons, warnings=_loop_warnings),
+                    keys=KEYS, recorded_floats=_neurons, warnings=_loop_warnings,
+                    check=check_gains),
 )  # fmt: skip

@@ -11,6 +11,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from vivsim.common.parameters import NonNegative, Positive, Strict
+from vivsim.control.base import PAPER_PLANT
 from vivsim.control.variants import DEFAULT_VARIANT, SCALINGS, VARIANTS, Variant, resolve_variant
 
 
@@ -18,6 +19,12 @@ def _variant_default(name: str) -> str:
     """'; null = the variant's (robust X, paper Y)' from the one table of variant settings."""
     values = ", ".join(f"{v} {getattr(row, name)}" for v, row in VARIANTS.items())
     return f"; null = the variant's ({values})"
+
+
+#: how unset gains follow the plant (`controller.gains.scaling`)
+GAIN_SCALINGS = ("absolute", "plant")
+#: the gains that carry 1/s, and Gamma (1/s^2): what `scaling: plant` scales
+RATE_GAINS = ("lambda", "k_C", "lambda_D", "k_SE")
 
 
 class Gains(Strict):
@@ -33,9 +40,16 @@ class Gains(Strict):
         "k_C)",
     )
     k_D: NonNegative = Field(6.0, description="estimation weight in the composite update (-)")
+    scaling: Literal[GAIN_SCALINGS] = Field(
+        "absolute",
+        description="absolute = the values as given (the paper's, for its plant); plant = "
+        "the gains not given scaled to this plant: lambda, k_C, lambda_D and k_SE by "
+        "omega_n / omega_n,paper, Gamma by its square (robust variant only)",
+    )
 
     def as_dict(self) -> dict[str, float | None]:
-        return self.model_dump(by_alias=True)
+        """The gains by their scenario names (the scaling rule left out)."""
+        return self.model_dump(by_alias=True, exclude={"scaling"})
 
 
 #: the paper's k_SE (its table), used by the paper variant when the scenario gives none
@@ -104,10 +118,41 @@ def variant_of(c) -> Variant:
     )
 
 
-def gains_of(c, v: Variant) -> dict[str, float]:
+def gains_of(c, v: Variant, omega_n: float | None = None) -> dict[str, float]:
     """The section's gains, k_SE by the variant's rule (k_SE = rate * k_C) where unset, and
-    the unset ones left to the law's defaults."""
+    the unset ones left to the law's defaults. With `gains.scaling: plant` the gains the
+    section does not set are the paper's scaled to this plant's omega_n = sqrt(K/m)
+    (`scaled_defaults`); the ones it sets are kept as given."""
     gains = dict(c.gains.as_dict())
+    if c.gains.scaling == "plant":
+        if omega_n is None:
+            raise ValueError("controller.gains.scaling: plant needs the plant's omega_n")
+        given = {Gains.model_fields[f].alias or f for f in c.gains.model_fields_set}
+        gains = {**scaled_defaults(omega_n, v), **{k: gains[k] for k in given if k in gains}}
     if v.estimator_rate > 0 and gains.get("k_SE") is None:
         gains["k_SE"] = v.estimator_rate * gains.get("k_C", DEFAULT_GAINS["k_C"])
     return {k: x for k, x in gains.items() if x is not None}
+
+
+def scaled_defaults(omega_n: float, v: Variant) -> dict[str, float | None]:
+    """The default gains for a plant of natural angular frequency omega_n: the rates
+    (1/s) in proportion to omega_n / omega_n,paper and Gamma (1/s^2, the learning
+    bandwidth Gamma |mu|^2 against omega_n^2) to its square, so that the loops keep their
+    place relative to the plant's dynamics; k_D is a ratio and stays. k_SE follows the
+    variant's rule from the scaled k_C."""
+    r = omega_n / PAPER_PLANT.omega_n
+    out = dict(DEFAULT_GAINS)
+    for k in RATE_GAINS:
+        if out.get(k) is not None:
+            out[k] = out[k] * r
+    out["Gamma"] = out["Gamma"] * r * r
+    return out
+
+
+def check_gains(c) -> None:
+    """`gains.scaling: plant` belongs to the robust variant: the paper variant keeps the
+    paper's values (one line, exit 2)."""
+    if c.gains.scaling == "plant" and c.variant == "paper":
+        raise ValueError("controller.gains.scaling: 'plant' scales the robust variant's gains; "
+                         "the paper variant keeps the paper's values (set scaling: absolute "
+                         "or variant: robust)")

@@ -37,6 +37,7 @@ from vivsim.control.sliding_parameters import (
     KEYS,
     PAPER_K_SE,
     Network,
+    check_gains,
     gains_of,
     variant_of,
 )
@@ -146,7 +147,7 @@ class SlidingModeController:
     def from_parameters(cls, c, plant: NominalPlant) -> SlidingModeController:
         """The controller of a scenario's `controller` section, on the nominal plant."""
         v = variant_of(c)
-        return cls(plant, start=c.start, gains=gains_of(c, v), max_force=c.max_force,
+        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n), max_force=c.max_force,
                    sensor_noise=c.sensor_noise, seed=c.network.seed,
                    soft_start=v.soft_start)  # fmt: skip
 
@@ -270,4 +271,5 @@ class SlidingModeController:
         return np.zeros(self.n_states)
 
 
-ENTRIES = (ControllerEntry(kind="smc", build=SlidingModeController.from_parameters, keys=KEYS),)
+ENTRIES = (ControllerEntry(kind="smc", build=SlidingModeController.from_parameters, keys=KEYS,
+                           check=check_gains),)
