@@ -85,9 +85,9 @@ class NNSimpleController(SlidingModeController):
     def from_parameters(cls, c, plant: NominalPlant) -> NNSimpleController:
         """The controller of a scenario's `controller` section, on the nominal plant."""
         v = variant_of(c)
-        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n), neurons=c.network.neurons,
-                   seed=c.network.seed, max_force=c.max_force, sensor_noise=c.sensor_noise,
-                   variant=v)  # fmt: skip
+        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n),
+                   neurons=c.network.neurons, seed=c.network.seed, max_force=c.max_force,
+                   sensor_noise=c.sensor_noise, variant=v)  # fmt: skip
 
     def _build_layout(self) -> None:
         self.layout.add("w", self.network.neurons)

@@ -147,8 +147,8 @@ class SlidingModeController:
     def from_parameters(cls, c, plant: NominalPlant) -> SlidingModeController:
         """The controller of a scenario's `controller` section, on the nominal plant."""
         v = variant_of(c)
-        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n), max_force=c.max_force,
-                   sensor_noise=c.sensor_noise, seed=c.network.seed,
+        return cls(plant, start=c.start, gains=gains_of(c, v, plant.omega_n),
+                   max_force=c.max_force, sensor_noise=c.sensor_noise, seed=c.network.seed,
                    soft_start=v.soft_start)  # fmt: skip
 
     def _build_layout(self) -> None:
