@@ -90,7 +90,7 @@ def _scenario(model: str, mass_ratio: float, ur: float, uncertainty: dict):
     return loaded
 
 
-def run_point(model: str, points: list[tuple]) -> list[dict]:
+def run_point(model: str, points: list[tuple], scaling: str = "absolute") -> list[dict]:
     """One free run and each controller forked from it, for each (map, a, b, uncertainty,
     m*, Ur) of `points` that share the free run (the uncertainty starts after t_on)."""
     from vivsim.post.metrics import free_vibration_metrics
@@ -113,8 +113,10 @@ def run_point(model: str, points: list[tuple]) -> list[dict]:
                "calibration": str(calibration) if model == "wake-oscillator" else "",
                "y_free": ref["y_max"]}  # fmt: skip
         for kind in CONTROLLERS:
-            c = with_overrides(loaded, name=f"control-map-{kind}",
-                               controller={"kind": kind, "start": T_ON})  # fmt: skip
+            section = {"kind": kind, "start": T_ON}
+            if scaling != "absolute":
+                section["gains"] = {"scaling": scaling}
+            c = with_overrides(loaded, name=f"control-map-{kind}", controller=section)
             m = robustness._controlled(free, c, T_ON, ref["y_max"])
             row.update({f"{kind}_{k}": v for k, v in m.items()})
         rows.append(row)
@@ -170,6 +172,8 @@ def main(argv=None) -> int:
         default=None,
         help="CONTROL_MAP.md (default results/control_map/CONTROL_MAP.md)",
     )
+    ap.add_argument("--gain-scaling", default="absolute", choices=["absolute", "plant"],
+                    help="controller.gains.scaling of every controlled run (default absolute)")
     ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     args = ap.parse_args(argv)
     q = args.quick
@@ -187,7 +191,7 @@ def main(argv=None) -> int:
     start = time.perf_counter()
     found: dict[str, list] = {"map": [], "spot": []}
     with robustness.pool(jobs, threads_per_worker(jobs, available_cores()), q) as workers:
-        futures = {workers.submit(run_point, model, t): (kind, model, t)
+        futures = {workers.submit(run_point, model, t, args.gain_scaling): (kind, model, t)
                    for kind, model, t in work}  # fmt: skip
         for n, fut in enumerate(as_completed(futures), start=1):
             kind, model, t = futures[fut]
@@ -218,6 +222,10 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
         w.writerows({k: _fmt(v) for k, v in r.items()} for r in rows)
 
 
+GAINS = {"absolute": "default gains (the paper's)",
+         "plant": "the paper's gains scaled to each plant (controller.gains.scaling: plant)"}
+
+
 def _line(r: dict, *first: str) -> str:
     """A table row: the point's own cells, the free y_max and each controller's suppression."""
     cells = [*first, f"{r['y_free']:.3f}", *(f"{r[f'{k}_suppression']:.2f}" for k in CONTROLLERS)]
@@ -234,13 +242,14 @@ def write_outputs(out: Path, rows, spots, args, jobs: int, wall: float) -> None:
     map_figure(rows, spots, out.with_name("control_map.png"))
     cmd = (
         f"python validation/control_map.py --jobs {jobs} --model {args.model} "
-        f"--spot-checks {args.spot_checks}{' --quick' if args.quick else ''}"
+        f"--spot-checks {args.spot_checks} --gain-scaling {args.gain_scaling}"
+        f"{' --quick' if args.quick else ''}"
     )
     lines = [
         f"# Where each controller works: suppression maps on the {args.model} model\n",
         f"`{cmd}`: {len(rows)} map points and {len(spots)} spot checks, {wall:.0f} s wall on "
         f"{jobs} worker processes ({time.strftime('%Y-%m-%d')}, {harness.cpu_model()}). "
-        "Robust variant, default gains (the paper's), network seed 1. Definitions in the "
+        f"Robust variant, {GAINS[args.gain_scaling]}, network seed 1. Definitions in the "
         "script's docstring; suppression in %.\n",
         "## Summary\n",
         *(f"- {line}" for line in summary_sentences(rows, spots)),
