@@ -133,7 +133,9 @@ def main(argv=None) -> None:
         "wall s (best, median) | against 1 env, 1 thread (best, median) |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
+    print("\n".join(lines), flush=True)
     for label, grid in grids.items():
+        shown = len(lines)
         rows = measure(grid, rounds, decisions)
         base = rows[0]
         for r in rows:
@@ -147,7 +149,7 @@ def main(argv=None) -> None:
             key = f"env_{label}_{r['name'].replace(', ', '_').replace(' ', '_')}"
             harness.figure(f"{key}_decisions_per_s", r["median"], "1/s")
         harness.figure(f"env_{label}_two_env_speedup", rows[1]["median"] / base["median"], "x")
-        print("\n".join(lines[-3:] if len(lines) > 6 else lines), flush=True)
+        print("\n".join(lines[shown:]), flush=True)  # this grid's rows as they are measured
     text = "\n".join(lines) + "\n"
     if args.out is not None or not args.quick:
         out = harness.output_file(args.out, harness.RESULTS / "benchmarks" / "ENV.md", args.quick)

@@ -52,8 +52,8 @@ sys.path.insert(0, str(ROOT / "validation"))
 import harness  # noqa: E402
 import robustness  # noqa: E402
 
-CONTROLLERS = robustness.CONTROLLERS
-LABELS = {"smc": "SMC", "nn-simple": "simple learning", "nn-composite": "composite learning"}
+from vivsim.report.sections_map import CONTROLLERS, LABELS  # noqa: E402 - one place
+
 T_ON, T_UNCERTAINTY, END, SETTLE = 100.0, 105.0, 200.0, 20.0
 REYNOLDS, MASS_RATIO, UR = 150.0, 2.0, 5.0
 OMEGAS = tuple(float(w) for w in 0.25 * 2.0 ** np.arange(0.0, 5.01, 0.5))  # 0.25 ... 8
