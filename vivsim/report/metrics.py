@@ -172,6 +172,22 @@ def percent_difference(value: float, reference: float) -> float:
     return 100.0 * (value - reference) / reference
 
 
+#: two codes 'agree' on a value within this many percent (issue 30's criterion)
+CODES_AGREEMENT = 3.0
+#: a reference below this in magnitude is compared in absolute terms (its percentage says
+#: little), agreeing within NEAR_ZERO_TOLERANCE
+NEAR_ZERO = 0.05
+NEAR_ZERO_TOLERANCE = 0.01
+
+
+def codes_agree(mine: float, theirs: float) -> tuple[float, bool]:
+    """(percent difference, agreement) of a value against another code's: within
+    CODES_AGREEMENT %, or within NEAR_ZERO_TOLERANCE where |theirs| < NEAR_ZERO."""
+    d = percent_difference(mine, theirs)
+    near_zero = abs(theirs) < NEAR_ZERO and abs(mine - theirs) < NEAR_ZERO_TOLERANCE
+    return d, bool(abs(d) <= CODES_AGREEMENT or near_zero)
+
+
 def reduction_percent(better: float, worse: float) -> float:
     """100 (worse - better) / worse: how much smaller `better` is (the paper's cost table)."""
     return -percent_difference(better, worse)

@@ -16,14 +16,18 @@ import numpy as np
 
 from vivsim.post.metrics import dominant_frequency
 from vivsim.report.context import Context
-from vivsim.report.metrics import percent_difference
+from vivsim.report.metrics import (
+    CODES_AGREEMENT,
+    NEAR_ZERO,
+    NEAR_ZERO_TOLERANCE,
+    codes_agree,
+    percent_difference,
+)
 from vivsim.report.prose import lead
 from vivsim.report.tables import Table, fmt, pct
 
 #: both codes' statistics over the last this many time units of a run
 WINDOW = 100.0
-#: two codes 'agree' on a value within this many percent (issue 30's criterion)
-AGREEMENT = 3.0
 #: no shedding: the lift's half peak-to-peak below this fraction of |mean C_L|
 STEADY = 1e-3
 #: shedding 'decays': the last tenth of the window's amplitude below this fraction of the
@@ -139,7 +143,7 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
     t = Table("table16_openfoam", "Flow actuation at Re 100: vivsim against OpenFOAM on the "
               "same cases", {"case": "case", "quantity": "quantity", "vivsim": "vivsim",
                              "openfoam": "OpenFOAM", "difference": "difference (%)",
-                             "agree": f"within {AGREEMENT:g} %"})  # fmt: skip
+                             "agree": f"within {CODES_AGREEMENT:g} %"})  # fmt: skip
     compared, agree, not_run = 0, 0, []
     others = {OPENFOAM_CASES[role] for role in ctx.plan.actuation}
     for case, name in cases.items():
@@ -156,11 +160,9 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
             theirs = entry.get(jets_key if jets else of_key)
             mine = stats[name][key]
             theirs = math.nan if theirs is None else float(theirs)
-            d = percent_difference(mine, theirs)
-            if not math.isfinite(d):
+            if not math.isfinite(percent_difference(mine, theirs)):
                 continue
-            small = abs(theirs) < 0.05  # a near-zero mean: its percentage says little
-            ok = abs(d) <= AGREEMENT or (small and abs(mine - theirs) < 0.01)
+            d, ok = codes_agree(mine, theirs)
             compared, agree = compared + 1, agree + ok
             t.add(case=case, quantity=label, vivsim=fmt(mine), openfoam=fmt(theirs),
                   difference=pct(d), agree="yes" if ok else "no")
@@ -169,9 +171,9 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
                if not_run else "")
     if not compared and not t.rows:
         return lead(f"No OpenFOAM run of these cases has been analysed yet.{missing}")
-    opening = lead(f"{agree} of {compared} values agree with OpenFOAM within {AGREEMENT:g} %."
-                   if compared else "No OpenFOAM run of these cases has been analysed yet.",
-                   missing.strip())
+    opening = lead(f"{agree} of {compared} values agree with OpenFOAM within "
+                   f"{CODES_AGREEMENT:g} %." if compared else
+                   "No OpenFOAM run of these cases has been analysed yet.", missing.strip())
     caption = ("Both codes over the last 100 time units of the same case; the jets' forces "
                "include the jets' reaction in both.")
     methods = (
@@ -181,9 +183,10 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
         "Rotation: rotatingWallVelocity; jets: the cylinder patch split into two 10-degree "
         "slots with a cosine wall-normal velocity, flow rate Q = 0.05 U D, its forceCoeffs "
         "(pressure and viscous stress) plus the reaction of the momentum flux through the "
-        "slots. A value whose reference is below 0.05 in magnitude agrees within 0.01 "
-        "absolute (its percentage is not meaningful). OpenFOAM's windows (its runs' last "
-        f"100 time units): {_windows(openfoam, cases)}; vivsim's: t = 100-200.")
+        f"slots. A value whose reference is below {NEAR_ZERO:g} in magnitude agrees within "
+        f"{NEAR_ZERO_TOLERANCE:g} absolute (its percentage is not meaningful). OpenFOAM's "
+        f"windows (its runs' last 100 time units): {_windows(openfoam, cases)}; vivsim's: "
+        f"t = 100-200.")
     return "\n".join([opening, ctx.table(t, caption, methods)])
 
 

@@ -11,9 +11,17 @@ from vivsim.body.motion import williamson_strouhal
 from vivsim.post.metrics import dominant_frequency, window
 from vivsim.report import figures
 from vivsim.report.context import Context, solves_flow
-from vivsim.report.metrics import FLAGS, grid_spacing, observed_order, percent_difference
+from vivsim.report.metrics import (
+    CODES_AGREEMENT,
+    FLAGS,
+    codes_agree,
+    grid_spacing,
+    observed_order,
+    percent_difference,
+)
 from vivsim.report.prose import lead
 from vivsim.report.runs_validation import STUDY_RADII
+from vivsim.report.sections_actuation import openfoam_results
 from vivsim.report.tables import Table, fmt, pct
 from vivsim.scenario import derive
 
@@ -91,6 +99,75 @@ def section11(ctx: Context) -> str:
         f"within its band. The two secondhand point values come from a public benchmark file "
         f"naming this source; which paper they are from is not stated, so they are not used "
         f"as bands.")
+    return "\n".join([opening, ctx.table(t, caption, methods),
+                      _forced_against_openfoam(ctx, runs, ref["strouhal_fixed"])])
+
+
+#: OpenFOAM's case of the forced run at f/f_0 (validation/openfoam/forcedRe185, run as
+#: forcedRe185_f<ratio>)
+def forced_case(ratio: float) -> str:
+    return f"forcedRe185_f{ratio:.1f}"
+
+
+#: the quantities compared with OpenFOAM: label -> OpenFOAM's key
+FORCED_COMPARED = {"mean C_D": "mean_Cd", "C_L rms": "Cl_rms",
+                   "C_L amplitude at f": "Cl_at_f_amplitude",
+                   "f_L / f": "lift_dominant_frequency_over_f"}  # fmt: skip
+
+
+def forced_window_stats(ts: dict, start: float, end: float, f: float) -> dict:
+    """A forced run's values over [start, end], as actuation.py takes OpenFOAM's: the
+    means, C_L's r.m.s. about its mean, its amplitude at the forcing frequency f (least
+    squares) and its dominant frequency over f."""
+    w = (ts["t"] >= start) & (ts["t"] <= end)
+    t, cl = ts["t"][w], ts["cl"][w]
+    basis = np.stack([np.sin(2 * math.pi * f * t), np.cos(2 * math.pi * f * t),
+                      np.ones_like(t)], axis=1)  # fmt: skip
+    a, b, _ = np.linalg.lstsq(basis, cl, rcond=None)[0]
+    return {"mean C_D": float(ts["cd"][w].mean()), "C_L rms": float(cl.std()),
+            "C_L amplitude at f": float(math.hypot(a, b)),
+            "f_L / f": dominant_frequency(t, cl) / f}  # fmt: skip
+
+
+def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
+    """Section 11's second table: each forced run against OpenFOAM's run of the same
+    case, over OpenFOAM's window."""
+    openfoam = openfoam_results(ctx.openfoam_actuation)
+    t = Table("table11_openfoam", "Forced transverse oscillation: vivsim against OpenFOAM "
+              "on the same cases", {"ratio": "f/f_0", "quantity": "quantity", "vivsim": "vivsim",
+                                    "openfoam": "OpenFOAM", "difference": "difference (%)",
+                                    "agree": f"within {CODES_AGREEMENT:g} %"})  # fmt: skip
+    compared, agree, not_run, windows = 0, 0, [], []
+    for ratio, run in runs.items():
+        entry = openfoam.get(forced_case(ratio))
+        if entry is None:
+            not_run.append(f"{ratio:g}")
+            continue
+        start, end = entry["window"]
+        windows.append(f"f/f_0 {ratio:g}: t = {start:.0f}-{end:.0f}")
+        mine = forced_window_stats(run.result.timeseries, start, end, ratio * strouhal)
+        for label, key in FORCED_COMPARED.items():
+            theirs = entry.get(key)
+            if theirs is None or not math.isfinite(mine[label]):
+                continue
+            d, ok = codes_agree(mine[label], float(theirs))
+            compared, agree = compared + 1, agree + ok
+            t.add(ratio=ratio, quantity=label, vivsim=fmt(mine[label]), openfoam=fmt(theirs),
+                  difference=pct(d), agree="yes" if ok else "no")
+    missing = (f"OpenFOAM has not been run at f/f_0 = {', '.join(not_run)}: compared with "
+               f"nothing here." if not_run else "")
+    if not compared:
+        return lead("No OpenFOAM run of the forced cases has been analysed yet.", missing)
+    opening = lead(f"Against OpenFOAM on the same cases, {agree} of {compared} values agree "
+                   f"within {CODES_AGREEMENT:g} %.", missing)
+    caption = ("Both codes over OpenFOAM's window of the same prescribed motion; 1 in f_L / f "
+               "means the lift is locked on to the forcing.")
+    methods = (
+        "OpenFOAM v1912 (pimpleFoam, the reference mesh of ../shared/reference/openfoam "
+        "translating rigidly with the cylinder, one core; validation/openfoam/forcedRe185 with "
+        "vivsim's ramp), analysed by validation/openfoam/actuation.py into "
+        "results/validation/openfoam_actuation.json. Both codes' force is the fluid's on the "
+        "body in the inertial frame. Windows (vivsim's the same): " + "; ".join(windows) + ".")
     return "\n".join([opening, ctx.table(t, caption, methods)])
 
 
