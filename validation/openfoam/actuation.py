@@ -20,10 +20,11 @@ counter-clockwise positive):
   Cm = M_z / (0.5 rho U^2 D^2)  (counter-clockwise positive). forceCoeffs' own CmPitch is
   about -z in OpenFOAM v1912 (its pitch axis is rebuilt as dragDir x liftDir... = -z), so
   Cm = -CmPitch; this script takes M_z from moment.dat.
-Window: the last 100 time units (t >= t_end - 100) for the Re 100 cases, t >= 75 for the
-forced ones. Cl amplitude = (max - min) / 2 over the window; the mean over whole lift
-cycles is given too. Frequencies: FFT peak of Cl - mean (Hann window, zero padding) and
-upward zero crossings of Cl - mean. Steady (no shedding): Cl amplitude < 1e-3 |mean Cl|.
+Window: the last 100 time units (t >= t_end - 100) for the Re 100 cases, t >= FORCED_START
+for the forced ones (their ramp ends by t = 19.2, 3 periods at f/f_0 = 0.8). Cl amplitude
+= (max - min) / 2 over the window; the mean over whole lift cycles is given too.
+Frequencies: FFT peak of Cl - mean (Hann window, zero padding) and upward zero crossings
+of Cl - mean. Steady (no shedding): Cl amplitude < 1e-3 |mean Cl|.
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 OUT = ROOT / "results" / "validation" / "openfoam_actuation.json"
+#: the forced cases' window starts here (D/U): 30 time units, 6 or more periods, after
+#: the ramp, so that a run to t = 100 gives 50 (10 periods at f/f_0 = 1)
+FORCED_START = 50.0
 
 
 def _vec(s: str) -> list[float]:
@@ -202,7 +206,7 @@ def analyse(run: Path) -> tuple[str, dict]:
     t, cd, cl, mz = forces(run)
     forced = case.startswith("forced")
     tend = float(t[-1])
-    t0 = 75.0 if forced else tend - 100.0
+    t0 = FORCED_START if forced else tend - 100.0
     w = t >= t0
     # the run's folder by its case name: where it ran on this machine is not kept
     e = {"case": case, "run_dir": run.name, "window": [float(t[w][0]), float(t[w][-1])]}
