@@ -5,8 +5,13 @@ package's face: `vivsim.run`, `vivsim.load` and `__version__`; everything else l
 one folder per concept (README, 'Architecture').
 """
 
-from vivsim._version import __version__
-from vivsim.common.kernel_cache import key_numba_cache as _key_numba_cache
+from vivsim.common import interrupt as _interrupt
+
+if _interrupt.command_line_starting():  # Ctrl-C from here on: one line, no traceback
+    _interrupt.hold()
+
+from vivsim._version import __version__  # noqa: E402
+from vivsim.common.kernel_cache import key_numba_cache as _key_numba_cache  # noqa: E402
 
 _key_numba_cache()  # before any kernel module imports numba
 

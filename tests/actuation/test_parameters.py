@@ -30,6 +30,10 @@ BAD = [
     ("zero width", "actuator: {kind: jets, jets: {width: 0}}", "actuator.jets.width"),
     ("negative width", "actuator: {kind: jets, jets: {width: -5}}", "actuator.jets.width"),
     ("slots too wide", "actuator: {kind: jets, jets: {width: 200}}", "actuator.jets.width"),
+    # 64 cells around, 5.625 degrees each: 5 degrees covers one cell of the slot at 90
+    ("a slot of one cell", "actuator: {kind: jets, jets: {width: 5}}", "actuator.jets.width"),
+    ("negative lqr lag", "actuator: {kind: rotation, gain: -1.2}\ncontroller: {kind: lqr, "
+     "start: 1, lqr: {lag: -0.5}}", "controller.lqr.lag"),
     ("zero limit", "actuator: {kind: rotation, limit: 0}", "actuator.limit"),
     ("negative limit", "actuator: {kind: rotation, limit: -1}", "actuator.limit"),
     ("unknown kind", "actuator: {kind: plasma}", "actuator.kind"),

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -172,9 +173,18 @@ def check_cfl_study(tmp: Path, out: str) -> None:
 def check_compare_controllers(tmp: Path, out: str) -> None:
     with open(tmp / "COMPARISON.csv", newline="") as f:
         rows = list(csv.DictReader(f))
-    assert [r["controller"] for r in rows] == ["none", "pid", "lqr", "smc", "nn-simple",
-                                               "nn-composite"]
-    assert "the largest suppression is" in (tmp / "COMPARISON.md").read_text()
+    pairs = [(r["actuator"], r["controller"]) for r in rows]
+    assert pairs == [*(("force", k) for k in ("none", "pid", "lqr", "smc", "nn-simple",
+                                             "nn-composite")),
+                     ("rotation", "pid"), ("rotation", "lqr"), ("rotation", "lqr-blind"),
+                     ("jets", "pid"), ("jets", "lqr")]  # fmt: skip
+    for r in rows:  # the flow actuators' power is the solver's, the force's u y'
+        assert math.isfinite(float(r["power_mean"])) and float(r["command_peak"]) >= 0
+    flow = [r for r in rows if r["actuator"] != "force"]
+    assert all(abs(float(r["command_peak"])) <= (2.0 if r["actuator"] == "rotation" else 0.1)
+               + 1e-12 for r in flow)  # fmt: skip
+    text = (tmp / "COMPARISON.md").read_text()
+    assert "the largest suppression per actuator" in text and "vivsim identify" in text
 
 
 def check_harsh_uncertainty(tmp: Path, out: str) -> None:

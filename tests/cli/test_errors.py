@@ -175,16 +175,30 @@ def test_ctrl_c_while_importing_is_130_without_traceback(write_scenario, tmp_pat
     assert "Traceback" not in proc.stderr and "interrupted" in proc.stderr
 
 
+#: the console script `vivsim`, announcing on stderr that the interpreter has started:
+#: a Ctrl-C before that lands in Python's own start-up (site, the standard streams), which
+#: prints its traceback before any of vivsim's code runs
+CONSOLE_SCRIPT = """
+import sys
+sys.argv = ["vivsim", *sys.argv[1:]]
+sys.stderr.write("started\\n")
+sys.stderr.flush()
+from vivsim.cli import main
+main()
+"""
+
+
 def test_real_ctrl_c_at_start_up_never_prints_a_traceback(write_scenario):
     path = write_scenario(SHORT)
-    for delay in (0.15, 0.3, 0.5):
-        proc = subprocess.Popen([sys.executable, "-m", "vivsim.cli", "validate", str(path)],
+    for delay in (0.05, 0.1, 0.2, 0.4):
+        proc = subprocess.Popen([sys.executable, "-c", CONSOLE_SCRIPT, "validate", str(path)],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert proc.stderr.readline() == "started\n"
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60)
-        assert proc.returncode in (0, 130, -signal.SIGINT), err
-        assert "Traceback" not in err, err
+        assert proc.returncode in (0, 130), err
+        assert "Traceback" not in err and "Exception ignored" not in err, err
 
 
 def test_run_refuses_to_overwrite_and_reuses_an_identical_result(runner, write_scenario,

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import re
 
+import pytest
+import yaml
+
 from vivsim.cli import app
 
 TINY = """\
@@ -26,7 +29,9 @@ def test_identify_fits_a_negative_magnus_gain_and_writes_the_key(runner, write_s
     assert result.exit_code == 0, result.output
     gain = float(re.search(r"actuator.gain (\S+)", result.output).group(1))
     assert gain < 0  # counter-clockwise spin, flow in +x: lift towards -y (Magnus)
-    assert "actuator:\n  gain:" in out.read_text()
+    written = yaml.safe_load(out.read_text())  # the keys a scenario merges, as numbers
+    assert written["actuator"]["gain"] == pytest.approx(gain, rel=1e-3)
+    assert written["controller"]["lqr"]["lag"] > 0
 
 
 def test_identify_refuses_a_scenario_without_a_flow_actuator(runner, write_scenario):

@@ -81,6 +81,51 @@ def test_lqr_closed_loop_poles_are_scipys_and_the_hamiltonians(plant):
         np.testing.assert_allclose(np.abs(poles), 101 ** 0.25 * plant.omega_n, rtol=1e-9)
 
 
+def _behind_a_lag(c, plant, lag):
+    """d/dx of the closed loop on the plant behind a first-order actuator lag,
+    x = [y, y', f_a, z], f_a' = (u - f_a) / lag, by central differences of the
+    controller's own evaluate."""
+    n = 3 + c.n_states
+    jac = np.zeros((n, n))
+    for j in range(n):
+        cols = []
+        for h in (1e-6, -1e-6):
+            x = np.zeros(n)
+            x[j] = h
+            out = c.evaluate(0.0, x[0], x[1], 0.0, x[3:])
+            ay = plant.f(x[0], x[1], 0.0) + plant.b * x[2]
+            cols.append(np.concatenate([[x[1], ay, (out.u - x[2]) / lag], out.dz]))
+        jac[:, j] = (cols[0] - cols[1]) / 2e-6
+    return jac
+
+
+@pytest.mark.parametrize("plant", PLANTS, ids=["paper", "heavy-damped"])
+def test_lqr_with_a_vanishing_lag_is_the_instantaneous_design(plant):
+    k = lqr_gain(plant, lag=1e-6)[0]
+    # f_a follows u: u (1 + K_a) = -K [y, y'], the instantaneous design's law
+    np.testing.assert_allclose(k[:2] / (1 + k[2]), lqr_gain(plant)[0], rtol=1e-4)
+
+
+@pytest.mark.parametrize("lag", [0.3, 1.0, 3.0])
+def test_lqr_designed_for_the_actuators_lag_stabilises_the_lagged_plant(lag):
+    """Behind a lag of the order of the shedding period the lag-blind design loses its
+    margin (unstable from about lag 1 s on the paper's plant); the design that models
+    the lag keeps every pole in the left half plane and decays faster."""
+    aware = _controller("lqr", PAPER_PLANT, lqr={"lag": lag})
+    blind = _controller("lqr", PAPER_PLANT)
+    slowest = {name: max(np.linalg.eigvals(_behind_a_lag(c, PAPER_PLANT, lag)).real)
+               for name, c in (("aware", aware), ("blind", blind))}  # fmt: skip
+    assert slowest["aware"] < 0
+    assert slowest["aware"] < slowest["blind"]
+    # the model's own poles: those of the augmented design, and its estimate's -1/lag
+    a, b, _, _ = lqr_matrices(PAPER_PLANT, 1.0, 0.1, 0.01, lag)
+    k = np.r_[aware.gain, aware.lag_gain]
+    design = np.linalg.eigvals(a - b @ k[None, :])
+    poles = np.linalg.eigvals(_behind_a_lag(aware, PAPER_PLANT, lag))
+    np.testing.assert_allclose(np.sort_complex(poles),
+                               np.sort_complex(np.r_[design, -1.0 / lag]), rtol=1e-5, atol=1e-6)
+
+
 def test_lqr_lift_cancellation_is_affine_with_slope_minus_one():
     c = _controller("lqr", PAPER_PLANT, lqr={"cancel_lift": True})
     u0, u1 = (c.evaluate(0.0, 0.1, 0.2, f, np.zeros(0)) for f in (0.0, 0.5))

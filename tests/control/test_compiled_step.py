@@ -25,6 +25,7 @@ CASES = [
     ("pid", {"sensor_noise": 0.01}),
     ("lqr", {"lqr": {"cancel_lift": True}, "max_force": 0.5}),
     ("lqr", {}),
+    ("lqr", {"lqr": {"lag": 0.8}, "max_force": 0.5}),
     ("external", {"max_force": 0.2}),
 ]
 

@@ -14,13 +14,17 @@ def open_loop(p: ActuatorParameters, t: float) -> float:
     return c.mean + c.amplitude * math.sin(2.0 * math.pi * c.frequency * t)
 
 
+def within_limit(p: ActuatorParameters, command: float) -> float:
+    """The command clipped to +-limit (unchanged without a limit)."""
+    if p.limit is None:
+        return command
+    return min(max(command, -p.limit), p.limit)
+
+
 def from_controller(p: ActuatorParameters, u: float) -> float:
     """The command of a controller's output u: u / gain where a gain is given (u is a lift,
     N/m), else u itself, within +-limit."""
-    command = u / p.gain if p.gain is not None else u
-    if p.limit is not None:
-        command = min(max(command, -p.limit), p.limit)
-    return command
+    return within_limit(p, u / p.gain if p.gain is not None else u)
 
 
 def controller_limit(p: ActuatorParameters) -> float | None:

@@ -28,6 +28,14 @@ def slot_profile(theta: np.ndarray, centre: float, width: float) -> np.ndarray:
     return np.where(inside, np.cos(math.pi * d / width), 0.0)
 
 
+def covered_cells(n_theta: int, angle_deg: float, width_deg: float) -> int:
+    """How many wall cells of an n_theta grid (cell centres at (i + 1/2) 2 pi / n_theta)
+    the slot centred at angle_deg covers: where its profile is nonzero."""
+    theta_c = (np.arange(n_theta) + 0.5) * (2.0 * math.pi / n_theta)
+    shape = slot_profile(theta_c, math.radians(angle_deg), math.radians(width_deg))
+    return int(np.count_nonzero(shape))
+
+
 def jets_pattern(theta_c: np.ndarray, theta_f: np.ndarray, radius: float, angles_deg,
                  width_deg: float, weights):
     """Q = 1: slot i carries weight_i through a cosine profile, its discrete flux
@@ -42,7 +50,7 @@ def jets_pattern(theta_c: np.ndarray, theta_f: np.ndarray, radius: float, angles
         if cells < 2:
             raise ValueError(f"actuator.jets.width: {width_deg:g} degrees covers {cells} wall "
                              f"cell(s) of this grid ({theta_c.size} around); allowed: at "
-                             f"least 2, a width >= {2 * math.degrees(dtheta):.3g} degrees")
+                             f"least 2, a width > {2 * math.degrees(dtheta):.3g} degrees")
         normal += weight * shape / (shape.sum() * radius * dtheta)
     return normal, np.zeros(theta_f.size)
 

@@ -28,8 +28,9 @@ def identify(
     sets: Optional[list[str]] = SetOption,
 ):
     """Run the scenario's open-loop command, step it by --step at --at, and fit the lift's
-    answer: the static gain (N/m per unit command, `actuator.gain`) and a first-order lag.
-    The shedding before the step sets the fitted oscillation (vivsim.post.identify)."""
+    answer: the static gain (N/m per unit command, `actuator.gain`) and a first-order lag
+    (`controller.lqr.lag`), the transfer function lift = G c / (tau s + 1) from command to
+    lift. The shedding before the step sets the fitted oscillation (vivsim.post.identify)."""
     with exit_codes():
         from vivsim.post.identify import fit_step
 
@@ -41,11 +42,23 @@ def identify(
         say(f"identify {s.name}: a step of {step:g} in the command at t = {t_step:g} s moves "
             f"the mean lift by {fit.gain * step:.4g} N/m: actuator.gain {fit.gain:.4g} N/m per "
             f"unit command, first-order lag {fit.tau:.3g} s (R^2 {fit.r_squared:.3f}; shedding "
-            f"period {fit.period:.3g} s before the step)")
+            f"period {fit.period:.3g} s before the step); lift = {fit.gain:.4g} c / "
+            f"({fit.tau:.3g} s + 1)")
         if out is not None:
-            out.write_text(f"# vivsim identify {scenario} --step {step:g} --at {t_step:g}\n"
+            _write_atomic(out, f"# vivsim identify {scenario} --step {step:g} --at {t_step:g}: "
+                           f"lift = {fit.gain:.4g} c / ({fit.tau:.4g} s + 1)\n"
                            f"actuator:\n  gain: {fit.gain:.6g}   # N/m of lift per unit "
-                           f"command; lag {fit.tau:.4g} s\n")
+                           f"command\ncontroller:\n  lqr:\n    lag: {fit.tau:.6g}   # s, "
+                           f"the LQR's design includes it\n")
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """The whole file or none of it (a partial file beside it is replaced into place)."""
+    import os
+
+    partial = path.with_name(f".{path.name}.partial")
+    partial.write_text(text)
+    os.replace(partial, path)
 
 
 def _checked(s, scenario: Path, step: float, at: float | None, out: Path | None) -> float:

@@ -33,6 +33,13 @@ class DivergenceError(VivsimError):
         self.step = step
         self.cfl = cfl
 
+    def __reduce__(self):  # keyword-only fields: pickled whole across a process pool
+        return _divergence, (str(self), self.t, self.step, self.cfl)
+
+
+def _divergence(message: str, t: float, step: int, cfl: float) -> DivergenceError:
+    return DivergenceError(message, t=t, step=step, cfl=cfl)
+
 
 class OutputError(VivsimError):
     """An output that cannot be written (unwritable directory, full disk, locked file)."""

@@ -29,6 +29,13 @@ integral(q_y K y^2 + q_v m y'^2 + r u^2 / K) dt (each term an energy per length)
 The lift is a measured disturbance: with `cancel_lift` the command adds -f_L (feed-forward
 cancellation, as the sliding-mode law does; du_dlift = -1, the structure resolves the
 added-mass loop); without it (the default) LQR is the pure state-feedback baseline.
+
+A flow actuator (rotation, jets) makes its lift through the wake, with a lag: `vivsim
+identify` fits f_a = G c / (tau s + 1) from command c to lift (G the actuator's `gain`,
+tau `lqr.lag`). With lag tau > 0 the design is on the plant augmented by that lag, state
+[y, y', f_a], f_a' = (u - f_a) / tau (u = G c, in N/m), with no weight on f_a:
+u = -K_lqr [y, y', f_a_hat]. The controller carries its model of the actuator's lift,
+f_a_hat' = (u - f_a_hat) / tau from the u it sent (saturated), z = [f_a_hat].
 """
 
 from __future__ import annotations
@@ -75,6 +82,10 @@ class LQR(Strict):
     cancel_lift: bool = Field(
         False, description="add the feed-forward -f_L of the measured lift (false = pure "
         "state feedback)",
+    )  # fmt: skip
+    lag: NonNegative = Field(
+        0.0, description="the actuator's first-order lag tau from command to lift (s; "
+        "`vivsim identify`): the design includes it; 0 = an instantaneous actuator",
     )  # fmt: skip
 
 
@@ -227,18 +238,24 @@ class PIDController(_Feedback):
 
 # -- LQR -----------------------------------------------------------------------------------
 def lqr_matrices(plant: NominalPlant, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
-                 r=_lqr_default("r")):  # fmt: skip
-    """(A, B, Q, R) of the nominal plant with the plant-scaled weights."""
+                 r=_lqr_default("r"), lag=_lqr_default("lag")):  # fmt: skip
+    """(A, B, Q, R) of the nominal plant with the plant-scaled weights; with lag > 0, of
+    the plant behind the actuator's lag (state [y, y', f_a], module docstring)."""
     m, c, k = plant.mass, plant.damping, plant.stiffness
+    if lag > 0:
+        a = np.array([[0.0, 1.0, 0.0], [-k / m, -c / m, plant.b], [0.0, 0.0, -1.0 / lag]])
+        b = np.array([[0.0], [0.0], [1.0 / lag]])
+        return a, b, np.diag([q_y * k, q_v * m, 0.0]), np.array([[r / k]])
     a = np.array([[0.0, 1.0], [-k / m, -c / m]])
     b = np.array([[0.0], [plant.b]])
     return a, b, np.diag([q_y * k, q_v * m]), np.array([[r / k]])
 
 
 def lqr_gain(plant: NominalPlant, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
-             r=_lqr_default("r")) -> np.ndarray:  # fmt: skip
-    """K_lqr (1 x 2): u = -K_lqr [y, y'] minimises the plant-scaled quadratic cost."""
-    a, b, q, rr = lqr_matrices(plant, q_y, q_v, r)
+             r=_lqr_default("r"), lag=_lqr_default("lag")) -> np.ndarray:  # fmt: skip
+    """K_lqr (1 x 2, or 1 x 3 with a lag): u = -K_lqr [y, y'(, f_a)] minimises the
+    plant-scaled quadratic cost."""
+    a, b, q, rr = lqr_matrices(plant, q_y, q_v, r, lag)
     import scipy.linalg  # only for an LQR design (import cost kept off every run)
 
     p = scipy.linalg.solve_continuous_are(a, b, q, rr)
@@ -246,31 +263,44 @@ def lqr_gain(plant: NominalPlant, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v
 
 
 class LQRController(_Feedback):
-    """u = -K_lqr [y, y'] (- f_L with cancel_lift); no controller state."""
+    """u = -K_lqr [y, y'] (- f_L with cancel_lift); with an actuator lag, - K_a f_a_hat
+    and z = [f_a_hat] (module docstring)."""
 
     kind = "lqr"
     compiled_law = True
-    n_states = 0
 
     def __init__(self, plant, *, start, q_y=_lqr_default("q_y"), q_v=_lqr_default("q_v"),
-                 r=_lqr_default("r"), cancel_lift=_lqr_default("cancel_lift"), **common):
+                 r=_lqr_default("r"), cancel_lift=_lqr_default("cancel_lift"),
+                 lag=_lqr_default("lag"), **common):  # fmt: skip
         super().__init__(plant, start=start, **common)
-        self.gain = lqr_gain(plant, q_y, q_v, r)[0]
+        if lag < 0:
+            raise ValueError(f"lag must be >= 0, got {lag}")
+        self.lag = float(lag)
+        self.n_states = 1 if self.lag > 0 else 0
+        k = lqr_gain(plant, q_y, q_v, r, self.lag)[0]
+        self.gain = k[:2]
+        self.lag_gain = float(k[2]) if self.lag > 0 else 0.0
         self.cancel_lift = bool(cancel_lift)
 
     def kernel(self) -> tuple:
         """The law's constants for the compiled step (vivsim.control.kernels.LQR)."""
         return self._kernel_of(kernels.LQR, (self.gain[0], self.gain[1], self._limit(),
-                                             1.0 if self.cancel_lift else 0.0))
+                                             1.0 if self.cancel_lift else 0.0,
+                                             self.lag_gain, self.lag))  # fmt: skip
 
     def evaluate(self, t, y, vy, lift, z, rates: bool = True) -> ControlOutput:
         ym, vym = y + self._noise[0], vy + self._noise[1]
         u_cmd = -(self.gain[0] * ym + self.gain[1] * vym)
+        if self.lag > 0:
+            u_cmd -= self.lag_gain * z[0]
         if self.cancel_lift:
             u_cmd -= lift
         u = self.saturate(u_cmd)
         slope = -1.0 if self.cancel_lift and u == u_cmd else 0.0
-        return ControlOutput(u=u, delta_hat=0.0, dz=np.zeros(0), du_dlift=slope)
+        dz = np.zeros(self.n_states)
+        if rates and self.lag > 0:
+            dz[0] = (u - z[0]) / self.lag  # the actuator's lift, as the design models it
+        return ControlOutput(u=u, delta_hat=0.0, dz=dz, du_dlift=slope)
 
 
 def _common(c) -> dict:

@@ -143,16 +143,23 @@ def _pid(fp, ip, latched, y, vy, z, rates):
 
 
 @njit(cache=True)
-def _lqr(fp, ip, latched, y, vy, lift):
-    """LQRController.evaluate: fp = [K_y, K_v, max_force, cancel_lift]."""
+def _lqr(fp, ip, latched, y, vy, lift, z, rates):
+    """LQRController.evaluate: fp = [K_y, K_v, max_force, cancel_lift, K_a, lag]; with
+    lag > 0, z = [f_a_hat]."""
     ym, vym = y + latched[NOISE_Y], vy + latched[NOISE_V]
     u_cmd = -(fp[0] * ym + fp[1] * vym)
+    lagged = fp[5] > 0.0
+    if lagged:
+        u_cmd -= fp[4] * z[0]
     cancel = fp[3] != 0.0
     if cancel:
         u_cmd -= lift
     u = saturate(u_cmd, ip[0], fp[2])
     slope = -1.0 if cancel and u == u_cmd else 0.0
-    return u, 0.0, slope, np.zeros(0)
+    dz = np.zeros(1 if lagged else 0)
+    if rates and lagged:
+        dz[0] = (u - z[0]) / fp[5]
+    return u, 0.0, slope, dz
 
 
 @njit(cache=True)
@@ -163,7 +170,7 @@ def evaluate(code, fp, ip, centres, widths, scales, latched, t, y, vy, lift, z, 
     if code == PID:
         return _pid(fp, ip, latched, y, vy, z, rates)
     if code == LQR:
-        return _lqr(fp, ip, latched, y, vy, lift)
+        return _lqr(fp, ip, latched, y, vy, lift, z, rates)
     if code == HELD:
         return saturate(latched[COMMAND], ip[0], fp[0]), 0.0, 0.0, np.zeros(0)
     return 0.0, 0.0, 0.0, np.zeros(z.size)

@@ -15,6 +15,7 @@ from typing import Annotated, Literal
 from pydantic import Field, create_model, model_validator
 
 from vivsim.actuation.parameters import ActuatorParameters
+from vivsim.actuation.profiles import covered_cells
 from vivsim.body.parameters import StructureParameters
 from vivsim.common.parameters import NonNegative, Positive, Strict
 from vivsim.control.parameters import ControllerParameters
@@ -127,8 +128,6 @@ class Scenario(Strict):
         return "none" if self.controller is None else self.controller.kind
 
 
-
-
 def check_actuator(s: Scenario) -> None:
     """The `actuator` section against the rest: the fluid model must model the wall for a
     flow actuator, the controller must be able to drive it, one limit, and an open-loop
@@ -144,8 +143,9 @@ def check_actuator(s: Scenario) -> None:
     if controlled and not a.command.is_zero:
         raise ValueError("actuator.command: an open-loop command runs only without a "
                          f"controller; controller.kind is '{c.kind}': remove one of them")
-    if kind != "force" and s.structure.motion is not None and not a.command.is_zero:
-        pass  # a flow actuator on a prescribed motion: allowed (forced, actuated cylinder)
+    grid = getattr(s.fluid, "grid", None)
+    if kind == "jets" and grid is not None:
+        check_slots(a.jets, grid.n_theta)
     if not controlled:
         return
     from vivsim.control import registry as controllers
@@ -169,3 +169,14 @@ def check_actuator(s: Scenario) -> None:
                          f"lift per unit command, N/m; e.g. from `vivsim identify`)"
                          + (" or the pid gains in the command's units" if c.kind == "pid"
                             else ""))
+
+
+def check_slots(jets, n_theta: int) -> None:
+    """Each slot must cover two wall cells or more: its profile is resolved at all."""
+    for angle in jets.angles:
+        cells = covered_cells(n_theta, angle, jets.width)
+        if cells < 2:
+            raise ValueError(f"actuator.jets.width: {jets.width:g} degrees covers {cells} wall "
+                             f"cell(s) of the slot at {angle:g} degrees with fluid.grid.n_theta "
+                             f"{n_theta}; allowed: at least 2 (any width > "
+                             f"{2 * 360.0 / n_theta:.3g} degrees)")

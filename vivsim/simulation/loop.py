@@ -171,9 +171,7 @@ class Simulation:
         if not a.acts_on_flow:
             return 0.0
         if self.controller is None:
-            command = actuation.open_loop(a, t + self.dt)
-            if a.limit is not None:
-                command = min(max(command, -a.limit), a.limit)
+            command = actuation.within_limit(a, actuation.open_loop(a, t + self.dt))
         elif self.body.controller_active:
             st = self.state
             u = self.controller.evaluate(t, st.body[1], st.body[3], st.forces.fy, z,
