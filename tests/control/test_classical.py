@@ -27,19 +27,26 @@ def _controller(kind, plant, **keys):
     return build(ControllerParameters(kind=kind, start=0.0, **keys), plant)
 
 
-def _closed_loop_matrix(c, plant):
+def _closed_loop_matrix(c, plant, lag: float = 0.0):
     """d/dx of [y', y'', z'] at rest, x = [y, y', z], by central differences of the
-    controller's own evaluate (so the implementation, not a formula, is tested)."""
-    n = 2 + c.n_states
+    controller's own evaluate (so the implementation, not a formula, is tested); with
+    lag > 0, of the plant behind a first-order actuator lag, x = [y, y', f_a, z] with
+    f_a' = (u - f_a) / lag."""
+    lagged = int(lag > 0)
+    n = 2 + lagged + c.n_states
     jac = np.zeros((n, n))
     for j in range(n):
         cols = []
         for h in (1e-6, -1e-6):
             x = np.zeros(n)
             x[j] = h
-            out = c.evaluate(0.0, x[0], x[1], 0.0, x[2:])
-            ay = plant.f(x[0], x[1], 0.0) + plant.b * out.u
-            cols.append(np.concatenate([[x[1], ay], out.dz]))
+            out = c.evaluate(0.0, x[0], x[1], 0.0, x[2 + lagged:])
+            if lagged:
+                ay = plant.f(x[0], x[1], 0.0) + plant.b * x[2]
+                cols.append(np.concatenate([[x[1], ay, (out.u - x[2]) / lag], out.dz]))
+            else:
+                ay = plant.f(x[0], x[1], 0.0) + plant.b * out.u
+                cols.append(np.concatenate([[x[1], ay], out.dz]))
         jac[:, j] = (cols[0] - cols[1]) / 2e-6
     return jac
 
@@ -81,24 +88,6 @@ def test_lqr_closed_loop_poles_are_scipys_and_the_hamiltonians(plant):
         np.testing.assert_allclose(np.abs(poles), 101 ** 0.25 * plant.omega_n, rtol=1e-9)
 
 
-def _behind_a_lag(c, plant, lag):
-    """d/dx of the closed loop on the plant behind a first-order actuator lag,
-    x = [y, y', f_a, z], f_a' = (u - f_a) / lag, by central differences of the
-    controller's own evaluate."""
-    n = 3 + c.n_states
-    jac = np.zeros((n, n))
-    for j in range(n):
-        cols = []
-        for h in (1e-6, -1e-6):
-            x = np.zeros(n)
-            x[j] = h
-            out = c.evaluate(0.0, x[0], x[1], 0.0, x[3:])
-            ay = plant.f(x[0], x[1], 0.0) + plant.b * x[2]
-            cols.append(np.concatenate([[x[1], ay, (out.u - x[2]) / lag], out.dz]))
-        jac[:, j] = (cols[0] - cols[1]) / 2e-6
-    return jac
-
-
 @pytest.mark.parametrize("plant", PLANTS, ids=["paper", "heavy-damped"])
 def test_lqr_with_a_vanishing_lag_is_the_instantaneous_design(plant):
     k = lqr_gain(plant, lag=1e-6)[0]
@@ -113,7 +102,7 @@ def test_lqr_designed_for_the_actuators_lag_stabilises_the_lagged_plant(lag):
     the lag keeps every pole in the left half plane and decays faster."""
     aware = _controller("lqr", PAPER_PLANT, lqr={"lag": lag})
     blind = _controller("lqr", PAPER_PLANT)
-    slowest = {name: max(np.linalg.eigvals(_behind_a_lag(c, PAPER_PLANT, lag)).real)
+    slowest = {name: max(np.linalg.eigvals(_closed_loop_matrix(c, PAPER_PLANT, lag)).real)
                for name, c in (("aware", aware), ("blind", blind))}  # fmt: skip
     assert slowest["aware"] < 0
     assert slowest["aware"] < slowest["blind"]
@@ -121,7 +110,7 @@ def test_lqr_designed_for_the_actuators_lag_stabilises_the_lagged_plant(lag):
     a, b, _, _ = lqr_matrices(PAPER_PLANT, 1.0, 0.1, 0.01, lag)
     k = np.r_[aware.gain, aware.lag_gain]
     design = np.linalg.eigvals(a - b @ k[None, :])
-    poles = np.linalg.eigvals(_behind_a_lag(aware, PAPER_PLANT, lag))
+    poles = np.linalg.eigvals(_closed_loop_matrix(aware, PAPER_PLANT, lag))
     np.testing.assert_allclose(np.sort_complex(poles),
                                np.sort_complex(np.r_[design, -1.0 / lag]), rtol=1e-5, atol=1e-6)
 
