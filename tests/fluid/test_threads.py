@@ -9,18 +9,14 @@ import numba
 import numpy as np
 import pytest
 from conftest import WAKE_FREE
-from numba import njit
+from serial_kernels import KERNELS, REFERENCES, kernel_outputs, serial_compile
 
 from vivsim.batch.sweep import threads_per_worker, with_pool_threads
 from vivsim.body.base import BodyMotion
 from vivsim.cli import app
 from vivsim.common.cores import available_cores
 from vivsim.common.errors import ScenarioError
-from vivsim.fluid.navier_stokes import convection as ns_convection
 from vivsim.fluid.navier_stokes import poisson
-from vivsim.fluid.navier_stokes import predictor as ns_predictor
-from vivsim.fluid.navier_stokes import projection as ns_projection
-from vivsim.fluid.navier_stokes import response as ns_response
 from vivsim.fluid.navier_stokes.grid import PolarGrid
 from vivsim.fluid.navier_stokes.model import NavierStokes
 from vivsim.fluid.navier_stokes.threads import kernel_threads
@@ -71,85 +67,15 @@ def test_two_dof_run_is_bit_identical_on_one_and_two_threads():
     _assert_identical(one, two)
 
 
-def _kernel_outputs(k: dict, threads: int) -> dict[str, np.ndarray]:
-    """Every parallel kernel of a step on random fields of a small grid."""
-    rng = np.random.default_rng(13)
-    g = PolarGrid(48, 24, 10.0, None)
-    nr, n = g.n_r, g.n_theta
-    ur, ut, p = (rng.standard_normal(s) for s in ((nr + 1, n), (nr, n), (nr, n)))
-    vel = [rng.standard_normal(n) for _ in range(3)]
-    bnd = (rng.standard_normal(n), rng.standard_normal(n))
-    geom = (g.r_f, g.r_c, g.r_m, g.dr, g.delta, g.dtheta)
-    padded = (ns_convection.pad_theta(ur), ns_convection.pad_theta(ut))
-    padded_vel = tuple(ns_convection.pad_theta_1d(v) for v in vel)
-    coef_r = [rng.standard_normal(nr - 1) for _ in range(4)]
-    coef_t = [rng.standard_normal(nr) for _ in range(4)]
-    lo, mid, hi, eth = poisson.poisson_coefficients(g)
-    inv, cp = poisson.thomas_factors(lo, mid, hi, eth, poisson.theta_eigenvalues(n), True)
-    out = {}
-    for quick in (True, False):
-        out[f"hr {quick}"] = np.zeros_like(ur)
-        k["radial_momentum_terms"](padded, padded_vel, geom, 0.01, quick, out[f"hr {quick}"])
-        out[f"ht {quick}"] = np.empty_like(ut)
-        k["angular_momentum_terms"](padded, bnd, padded_vel, geom, 0.01, quick,
-                                    out[f"ht {quick}"])  # fmt: skip
-    out["hr fused"], out["ht fused"] = np.zeros_like(ur), np.empty_like(ut)
-    k["momentum_terms"](padded, bnd, padded_vel, geom, 0.01, True, out["hr fused"],
-                        out["ht fused"])
-    out["sum"] = p.copy()
-    k["_add_responses"](out["sum"].reshape(-1), 0.3, ur[1:].reshape(-1), -0.7,
-                        ut.reshape(-1))
-    out["padded"] = k["pad_theta_into"](ut, np.empty((nr, n + 4)))
-    out["p + phi"] = k["add_into"](p, ut, np.empty_like(p))
-    out["cfl"] = np.array(k["max_cfl_rate"](ur, ut, vel[0], vel[1], g.dr, g.r_c, g.dtheta))
-    out["div"] = k["divergence"](ur, ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(p))
-    out["div / dt"] = k["divergence"](ur, ut, g.r_f, g.r_c, g.dr, g.dtheta, np.empty_like(p),
-                                      0.003)  # fmt: skip
-    out["ur"], out["ut"] = ur.copy(), ut.copy()
-    k["project"](out["ur"], out["ut"], p, g.delta, g.r_c, g.dtheta, 0.1)
-    out["rhs_ur"] = k["predictor_rhs_ur"](ur, 0.3 * ur, 0.2 * ur, p, 1.5, 0.5, 0.01, 0.002,
-                                          *coef_r, g.delta, *bnd, np.empty((nr - 1, n)))
-    out["rhs_ut"] = k["predictor_rhs_ut"](ut, 0.3 * ut, 0.2 * ut, p, 1.5, 0.5, 0.01, 0.002,
-                                          *coef_t, g.r_c, g.dtheta, *bnd, *bnd,
-                                          np.empty_like(ut))  # fmt: skip
-    out["rhs fused ur"], out["rhs fused ut"] = np.empty((nr - 1, n)), np.empty_like(ut)
-    k["predictor_rhs"]((ur, ut), (0.3 * ur, 0.2 * ur, 0.3 * ut, 0.2 * ut), p, 1.5, 0.5, 0.01,
-                       0.002, tuple(coef_r), tuple(coef_t), (g.delta, g.r_c, g.dtheta),
-                       (*bnd, *bnd, *bnd), out["rhs fused ur"], out["rhs fused ut"])
-    out["ur, p fused"], out["ut, p fused"], out["p fused"] = ur.copy(), ut.copy(), np.empty_like(p)
-    k["project_with_pressure"](out["ur, p fused"], out["ut, p fused"], p, g.delta, g.r_c,
-                               g.dtheta, 0.1, ut, out["p fused"])
-    out["modes"] = np.fft.rfft(p, axis=1)
-    k["thomas_solve"](out["modes"], lo, inv, cp, True, threads)
-    return out
-
-
-KERNELS = {"radial_momentum_terms": ns_convection, "angular_momentum_terms": ns_convection,
-           "max_cfl_rate": ns_convection, "divergence": ns_projection, "project": ns_projection,
-           "predictor_rhs_ur": ns_predictor, "predictor_rhs_ut": ns_predictor,
-           "momentum_terms": ns_convection, "_add_responses": ns_response,
-           "pad_theta_into": ns_convection, "add_into": ns_projection,
-           "thomas_solve": poisson, "predictor_rhs": ns_predictor,
-           "project_with_pressure": ns_projection}  # fmt: skip
-
-
-#: the reference kernels that only this test calls (the step runs their fused forms): they
-#: are checked against the fused ones and across thread counts, not compiled serially too
-REFERENCES = ("radial_momentum_terms", "angular_momentum_terms", "predictor_rhs_ur",
-              "predictor_rhs_ut", "project", "add_into")
-
-
 @two_threads
 def test_each_parallel_kernel_equals_its_serial_compile():
     """prange is range in a serial compile of the same source: the step's parallel kernels
     must give its bits exactly, on 1 and 2 threads (no thread-dependent reduction or
     rounding); the fused passes must equal the reference kernels they fuse."""
     parallel = {name: getattr(module, name) for name, module in KERNELS.items()}
-    serial = {name: f if name in REFERENCES else
-              njit(fastmath=ns_convection.FASTMATH, error_model="numpy")(f.py_func)
+    serial = {name: f if name in REFERENCES else serial_compile(name, KERNELS[name])
               for name, f in parallel.items()}  # fmt: skip
-    serial["thomas_solve"] = njit(parallel["thomas_solve"].py_func)  # as declared: no fastmath
-    reference = _kernel_outputs(serial, 1)
+    reference = kernel_outputs(serial, 1)
     assert np.array_equal(reference["hr fused"], reference["hr True"])  # one pass = two
     assert np.array_equal(reference["ht fused"], reference["ht True"])
     # the step's fused passes = the kernels they fuse
@@ -164,7 +90,7 @@ def test_each_parallel_kernel_equals_its_serial_compile():
     try:
         for threads in (1, 2):
             numba.set_num_threads(threads)
-            _assert_identical(reference, _kernel_outputs(parallel, threads))
+            _assert_identical(reference, kernel_outputs(parallel, threads))
     finally:
         numba.set_num_threads(before)
 
