@@ -29,10 +29,9 @@ def test_only_the_command_line_is_starting(monkeypatch, argv, orig, starting):
 def test_release_hands_back_pythons_handler_not_the_start_up_one():
     before = signal.getsignal(signal.SIGINT)
     try:
-        previous = _interrupt.hold()
-        assert _interrupt.holding() and previous is before
-        again = _interrupt.hold()  # the package held it; vivsim.cli holds it again
-        _interrupt.release(again)
+        _interrupt.hold()  # as the package's import does for the command line
+        assert _interrupt.holding()
+        _interrupt.release()  # as vivsim.cli does once loaded
         assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     finally:
         signal.signal(signal.SIGINT, before)

@@ -8,17 +8,14 @@ import sys
 
 from vivsim.common import interrupt as _interrupt
 
-# the command line's start-up (not a library import of vivsim.cli): Ctrl-C leaves quietly
-_starting = _interrupt.command_line_starting() or _interrupt.holding()
-_previous = _interrupt.hold() if _starting else None
 try:  # Ctrl-C while the libraries load: no traceback
     from vivsim.cli import commands, identify, studies  # noqa: F401 - they register the commands
     from vivsim.cli.app import app
 except KeyboardInterrupt:
     sys.stderr.write("interrupted\n")
     raise SystemExit(130) from None
-finally:
-    _interrupt.release(_previous)
+finally:  # held since the package's import where this is the command line
+    _interrupt.release()
 
 __all__ = ["app", "main"]
 

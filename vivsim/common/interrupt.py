@@ -2,9 +2,9 @@
 
 Until the libraries are loaded nothing has been written, so the start-up handler leaves
 at once (os._exit). Raising KeyboardInterrupt instead could land in an import's weakref
-callback, where Python prints it as an ignored exception and carries on. vivsim.cli hands
-SIGINT back to Python's own handler once its imports are done: a run's Ctrl-C then
-checkpoints as always.
+callback, where Python prints it as an ignored exception and carries on. The package's
+import holds SIGINT for the command line alone; vivsim.cli hands it back to Python's own
+handler once its imports are done: a run's Ctrl-C then checkpoints as always.
 """
 
 from __future__ import annotations
@@ -38,20 +38,16 @@ def holding() -> bool:
     return signal.getsignal(signal.SIGINT) is leave_at_start_up
 
 
-def hold(handler=leave_at_start_up):
-    """Install the start-up handler; returns the one it replaced (None where it installed
-    nothing: off the main thread, where signals cannot be handled)."""
+def hold() -> None:
+    """Install the start-up handler (not off the main thread, where signals cannot be
+    handled)."""
     try:
-        return signal.signal(signal.SIGINT, handler)
+        signal.signal(signal.SIGINT, leave_at_start_up)
     except ValueError:
-        return None
+        pass
 
 
-def release(previous) -> None:
-    """Hand SIGINT back: to the handler `hold` replaced, or Python's where that was the
-    start-up handler itself (installed by the package's import)."""
-    if previous is None:
-        return
-    if previous is leave_at_start_up:
-        previous = signal.default_int_handler
-    signal.signal(signal.SIGINT, previous)
+def release() -> None:
+    """Hand SIGINT back to Python's handler where the start-up handler holds it."""
+    if holding():
+        signal.signal(signal.SIGINT, signal.default_int_handler)

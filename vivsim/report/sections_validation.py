@@ -103,9 +103,9 @@ def section11(ctx: Context) -> str:
                       _forced_against_openfoam(ctx, runs, ref["strouhal_fixed"])])
 
 
-#: OpenFOAM's case of the forced run at f/f_0 (validation/openfoam/forcedRe185, run as
-#: forcedRe185_f<ratio>)
 def forced_case(ratio: float) -> str:
+    """OpenFOAM's case of the forced run at f/f_0: validation/openfoam/forcedRe185, run as
+    forcedRe185_f<ratio>."""
     return f"forcedRe185_f{ratio:.1f}"
 
 
