@@ -68,6 +68,7 @@ robustness: $(STAMP)
 # where each controller works: suppression maps on the wake model, spot checks on the solver
 control-map: $(STAMP)
 	$(BIN)/python validation/control_map.py --out results/control_map/CONTROL_MAP.md
+	$(BIN)/python validation/rejection_check.py --out results/control_map/REJECTION.md
 
 # every script of benchmarks/ and validation/ in --quick (tests/benchmarks/test_scripts.py)
 validation-quick: $(STAMP)

@@ -73,6 +73,7 @@ nav:
       - Controller comparison: validation/comparison.md
       - Robustness: validation/robustness.md
       - Where each controller works: validation/control-map.md
+      - Predicted against measured rejection: validation/rejection.md
       - CFL study: validation/cfl-study.md
       - The 1-DOF gap: validation/one-dof.md
       - Navier–Stokes solver: validation/navier-stokes.md

@@ -26,6 +26,7 @@ PAGES = {
     "validation/comparison.md": ("validation/COMPARISON.md", "make compare"),
     "validation/robustness.md": ("robustness/ROBUSTNESS.md", "make robustness"),
     "validation/control-map.md": ("control_map/CONTROL_MAP.md", "make control-map"),
+    "validation/rejection.md": ("control_map/REJECTION.md", "make control-map"),
     "validation/cfl-study.md": ("validation/CFL_STUDY.md", "python validation/cfl_study.py"),
     "validation/one-dof.md": ("validation/ONE_DOF.md", "python validation/openfoam/one_dof.py"),
     "validation/navier-stokes.md": ("validation/NS_RESULTS.md",

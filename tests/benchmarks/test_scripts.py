@@ -91,6 +91,9 @@ ARGS = {
     "validation/robustness.py": ["--quick", "--out", "{tmp}/ROBUSTNESS.md"],
     "validation/control_map.py": ["--quick", "--spot-checks", "wake-oscillator", "--out",
                                   "{tmp}/CONTROL_MAP.md"],
+    # after control_map: the quick map it wrote, beside the prediction
+    "validation/rejection_check.py": ["--map", "{tmp}/../validation_control_map.py/map.csv",
+                                      "--out", "{tmp}/REJECTION.md"],
     "validation/openfoam/compare.py": ["--quick"],
     "validation/openfoam/one_dof.py": ["--quick", "--out", "{tmp}/ONE_DOF.md"],
     "validation/openfoam/actuation.py": ["--quick", "--out", "{tmp}/actuation.json"],
@@ -130,6 +133,14 @@ def check_control_map(tmp: Path, out: str) -> None:
     assert spot["nn-composite_suppression"] == same["nn-composite_suppression"]
     assert "in 3 of 3 (point, controller) pairs" in out
     assert (tmp / "control_map.png").stat().st_size > 10_000 and (tmp / "control_map.pdf").exists()
+
+
+def check_rejection_check(tmp: Path, out: str) -> None:
+    rows = [line for line in (tmp / "REJECTION.md").read_text().splitlines()
+            if line.startswith("| ") and "of 4 |" in line]  # fmt: skip
+    assert [r.split(" | ")[0] for r in rows] == ["| SMC", "| simple learning",
+                                                 "| composite learning"]  # fmt: skip
+    assert (tmp / "rejection.png").stat().st_size > 10_000 and (tmp / "rejection.pdf").exists()
 
 
 def check_bench_coupled(tmp: Path, out: str) -> None:
@@ -231,6 +242,7 @@ SCRIPTS = {
     "validation/harsh_uncertainty.py": check_harsh_uncertainty,
     "validation/robustness.py": check_robustness,
     "validation/control_map.py": check_control_map,
+    "validation/rejection_check.py": check_rejection_check,
     "validation/openfoam/compare.py": check_openfoam_compare,
     "validation/openfoam/one_dof.py": check_openfoam_one_dof,
     "validation/openfoam/actuation.py": check_openfoam_actuation,

@@ -35,7 +35,6 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from vivsim.common.units import DISPLACED_MASS
 from vivsim.fluid.wake_oscillator.calibration_files import validity_of_targets
 
 #: the coefficients the fit sets (keys of fluid.wake); the others keep their defaults
@@ -103,23 +102,11 @@ def model_response(coefficients: dict, mass_ratio: float, damping_ratio: float, 
                    urs, A=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
     """The wake model's y_max/D, x'/D and f_y/f_n at each Ur (free vibration from rest);
     `A`: the coupling at each Ur instead of the coefficients' (stage 2 of the fit)."""
+    from vivsim.fluid.wake_oscillator import free_response_at
     from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
-    from vivsim.fluid.wake_oscillator.response import free_response
 
-    p = WakeOscillatorParameters(**coefficients)
-    urs = np.asarray(urs, dtype=float)
-    mass = mass_ratio * DISPLACED_MASS
-    omega_n = 2 * np.pi / urs  # U = D = 1: f_n = 1 / Ur
-    k = mass * omega_n**2
-    c = 2 * damping_ratio * mass * omega_n
-    scaled = [p.at_reduced_velocity(u) for u in urs]
-    coupling = np.array([a for a, _ in scaled]) if A is None else np.asarray(A, dtype=float)
-    y, x, f = free_response(
-        np.array([e for _, e in scaled]), coupling, k, k, c, c,
-        p.cl0, p.strouhal, p.stall, p.cd0, p.added_mass_coefficient * DISPLACED_MASS, mass,
-        "x" in dof, RESPONSE_TIME, MODEL_DT, RESPONSE_TIME / 2,
-    )  # fmt: skip
-    return y, x, f * urs
+    return free_response_at(WakeOscillatorParameters(**coefficients), mass_ratio,
+                            damping_ratio, dof, urs, A, RESPONSE_TIME, MODEL_DT)  # fmt: skip
 
 
 def coupling_table(coefficients: dict, targets: Targets, urs=None, y_max=None) -> dict:

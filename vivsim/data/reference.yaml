@@ -192,6 +192,11 @@ physics_checks:
   # whose slowest-decaying oscillatory mode has a damping ratio below this rings after every
   # disturbance (a common rule of thumb for 'poorly damped' closed loops).
   min_damping_ratio: 0.1
+  # The suppression of y_max (%) that every case of the paper's reproduction and of the
+  # robustness benchmark reaches with composite learning (the robustness issue's target):
+  # below it, the sliding-mode family's predicted disturbance rejection
+  # (vivsim.control.rejection) says the controller cannot do what it was shown to do.
+  min_suppression: 98.0
   # The fixed cylinder's lift amplitude that an actuator limit (controller.max_force) is
   # compared with: the low ends of the C_L amplitude bands of the `fixed` entry above (Qu et
   # al. 2013) at Re 100, 150 and 200, linear in Re between them and held above 200; from 0

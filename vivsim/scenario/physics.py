@@ -14,6 +14,12 @@ Thresholds and their sources: vivsim/data/reference.yaml, `physics_checks`.
    loop (s' = -k_C s is first order), the classical designs place their poles.
 4. An actuator limit (controller.max_force) below the fixed cylinder's lift amplitude at
    the flow's Re, C_L x (1/2) rho U^2 D: no controller can hold the body still.
+5. A learning law (`nn-simple`, `nn-composite`) under an `uncertainty` whose disturbance
+   or actuator loss the loop's predicted rejection (vivsim.control.rejection) cannot
+   suppress to `min_suppression` (98 %) of the free amplitude, which the wake oscillator
+   estimates (its packaged calibration where one covers the cylinder). `smc`, the paper's
+   baseline, is predicted as well but not warned about: it reaches 98 % on few cases, the
+   paper's own included.
 """
 
 from __future__ import annotations
@@ -23,7 +29,7 @@ import math
 import numpy as np
 
 from vivsim.common.reference import load_reference
-from vivsim.common.units import FORCE_SCALE, UNITS
+from vivsim.common.units import DIAMETER, FORCE_SCALE, FREESTREAM_VELOCITY, UNITS
 from vivsim.control import registry as controllers
 from vivsim.control.base import NominalPlant
 from vivsim.fluid import registry as fluids
@@ -50,6 +56,11 @@ def physics_warnings(s: Scenario, controller=None) -> list[str]:
                 controller = kind.build(c, plant)
             found += kind.warnings(controller, checks["min_damping_ratio"])
         found += actuator_warnings(c.max_force, s.flow.reynolds, checks)
+        if s.uncertainty is not None and c.kind in LEARNING_LAWS:
+            if controller is None:
+                plant = NominalPlant(mass=d.mass, stiffness=d.stiffness_y, damping=d.damping_y)
+                controller = controllers.entries()[c.kind].build(c, plant)
+            found += rejection_warnings(s, d, flow, controller, checks)
     return found
 
 
@@ -67,6 +78,10 @@ def reynolds_warnings(reynolds: float, limits: dict) -> list[str]:
                 f"two-dimensional: its forces and amplitudes are not the real ones; use "
                 f"Re <= {three_d:g} for a 2-D laminar comparison"]
     return []
+
+
+#: the controllers whose predicted rejection is checked (module docstring, item 5)
+LEARNING_LAWS = ("nn-simple", "nn-composite")
 
 
 def lift_amplitude(reynolds: float, checks: dict | None = None) -> float:
@@ -97,3 +112,56 @@ def actuator_warnings(max_force: float | None, reynolds: float, checks: dict) ->
             f"Qu et al. 2013's bands interpolated in Re, x rho U^2 D / 2): no controller can "
             f"hold the body still against it; raise controller.max_force above {lift:.3g} "
             f"{unit}"]
+
+
+def shedding_strouhal(reynolds: float) -> float:
+    """The fixed cylinder's St (the low ends of the `fixed` bands of reference.yaml, linear
+    in Re, held beyond the first and last Re)."""
+    bands = load_reference()["fixed"]
+    points = sorted((float(k[2:]), v["strouhal"][0]) for k, v in bands.items()
+                    if k.startswith("re") and "strouhal" in v)  # fmt: skip
+    res, sts = zip(*points)
+    return float(np.interp(reynolds, res, sts))
+
+
+def free_amplitude(s: Scenario, d, flow) -> float:
+    """The free vibration's y_max (m), from the wake oscillator: the scenario's own
+    coefficients on that model, else `calibration: auto` for this cylinder."""
+    from vivsim.fluid.wake_oscillator import free_response_at
+    from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
+
+    wake = s.fluid.wake if s.fluid.model == "wake-oscillator" else WakeOscillatorParameters()
+    p = wake.resolved(flow, True)
+    omega_n = math.sqrt(d.stiffness_y / d.mass)
+    zeta = d.damping_y / (2.0 * d.mass * omega_n)
+    y, _, _ = free_response_at(p, d.mass_ratio, zeta, s.structure.dof, [d.reduced_velocity])
+    return float(y[0]) * DIAMETER
+
+
+def rejection_warnings(s: Scenario, d, flow, controller, checks: dict) -> list[str]:
+    """A learning law whose predicted suppression under the scenario's uncertainty is
+    below `min_suppression` (module docstring, item 5)."""
+    from vivsim.control.learning_loop import activation_energy
+    from vivsim.control.rejection import closed_loop, residual
+
+    u, g, target = s.uncertainty, controller.gains, checks["min_suppression"]
+    loop = closed_loop(controller.kind, g, d.mass, d.stiffness_y, d.damping_y, d.b,
+                       d.stiffness_y, u.stiffness_fraction, u.actuator_fraction,
+                       g["Gamma"] * activation_energy(controller.network))  # fmt: skip
+    shedding = 2.0 * math.pi * shedding_strouhal(s.flow.reynolds) * FREESTREAM_VELOCITY / DIAMETER
+    lift = lift_amplitude(s.flow.reynolds, checks) * FORCE_SCALE
+    r = residual(loop, u.disturbance.amplitude, u.disturbance.angular_frequency, lift, shedding)
+    y_free = free_amplitude(s, d, flow)
+    predicted = r.suppression(y_free) if y_free > 0 else float("-inf")
+    if not predicted < target:
+        return []
+    w = u.disturbance.angular_frequency
+    why = ("its linearised loop is unstable" if not r.stable else
+           f"residual {r.total / DIAMETER:.3g} D against a free amplitude of "
+           f"{y_free / DIAMETER:.3g} D (wake-oscillator estimate)")  # fmt: skip
+    return [f"controller ({controller.kind}): the predicted suppression of y_max under this "
+            f"uncertainty is {predicted:.3g} % < {target:g} % (vivsim.control.rejection: the "
+            f"disturbance at {w:.3g} rad/s = {w / (2 * math.pi * d.natural_frequency):.2g} "
+            f"omega_n, actuator_fraction {u.actuator_fraction:g}; {why}): the learning loop "
+            f"cannot track this disturbance; raise controller.gains.Gamma or k_C (the loop's "
+            f"bandwidths), or expect less suppression"]

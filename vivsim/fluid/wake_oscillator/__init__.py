@@ -33,6 +33,31 @@ def cost(p: WakeOscillatorParameters) -> Cost:
     return Cost(source=f"fluid.wake.strouhal: {p.strouhal:g}")
 
 
+def free_response_at(p: WakeOscillatorParameters, mass_ratio: float, damping_ratio: float,
+                     dof, urs, A=None, t_end: float = 250.0, dt: float = 0.02):  # fmt: skip
+    """y_max/D, x'/D and f_y/f_n of the free vibration from rest at each Ur (compiled, all
+    points at once; vivsim.fluid.wake_oscillator.response), over the second half of
+    [0, t_end]; `A`: the coupling at each Ur instead of the coefficients'."""
+    import numpy as np
+
+    from vivsim.common.units import DISPLACED_MASS
+    from vivsim.fluid.wake_oscillator.response import free_response
+
+    urs = np.asarray(urs, dtype=float)
+    mass = mass_ratio * DISPLACED_MASS
+    omega_n = 2 * np.pi / urs  # U = D = 1: f_n = 1 / Ur
+    k = mass * omega_n**2
+    c = 2 * damping_ratio * mass * omega_n
+    scaled = [p.at_reduced_velocity(u) for u in urs]
+    coupling = np.array([a for a, _ in scaled]) if A is None else np.asarray(A, dtype=float)
+    y, x, f = free_response(
+        np.array([e for _, e in scaled]), coupling, k, k, c, c,
+        p.cl0, p.strouhal, p.stall, p.cd0, p.added_mass_coefficient * DISPLACED_MASS, mass,
+        "x" in dof, t_end, dt, t_end / 2,
+    )  # fmt: skip
+    return y, x, f * urs
+
+
 def resolve(p: WakeOscillatorParameters, flow: Flow, active: bool) -> WakeOscillatorParameters:
     """`calibration: auto` picked for the scenario's Re, m* and dof."""
     return p.resolved(flow, active)
