@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
 .PHONY: run demo scenarios test test-fast lint docs bench bench-quick compare robustness \
-	control-map validation-quick report report-quick clean
+	control-map robustness-wide validation-quick report report-quick clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -64,6 +64,11 @@ compare: $(STAMP)
 
 robustness: $(STAMP)
 	$(BIN)/python validation/robustness.py --out results/robustness/ROBUSTNESS.md
+
+# the wide randomised benchmark (m* 1-10, Ur 3-9, disturbance 0.5-8 rad/s, actuator -70..+50 %)
+robustness-wide: $(STAMP)
+	$(BIN)/python validation/robustness.py --distribution wide --model wake-oscillator --draws 200 --out results/robustness/wide/wake-oscillator/ROBUSTNESS.md
+	$(BIN)/python validation/robustness.py --distribution wide --model navier-stokes --draws 12 --out results/robustness/wide/navier-stokes/ROBUSTNESS.md
 
 # where each controller works: suppression maps on the wake model, spot checks on the solver
 control-map: $(STAMP)

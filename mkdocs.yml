@@ -72,10 +72,13 @@ nav:
       - The report: validation/report.md
       - Controller comparison: validation/comparison.md
       - Robustness: validation/robustness.md
+      - "Robustness, wide: wake oscillator": validation/robustness-wide.md
+      - "Robustness, wide: Navier–Stokes": validation/robustness-wide-ns.md
       - Where each controller works: validation/control-map.md
       - Predicted against measured rejection: validation/rejection.md
       - CFL study: validation/cfl-study.md
       - The 1-DOF gap: validation/one-dof.md
+      - Forced oscillation against OpenFOAM: validation/forced-openfoam.md
       - Navier–Stokes solver: validation/navier-stokes.md
   - Performance:
       - performance/index.md

@@ -40,7 +40,6 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import as_completed
 from pathlib import Path
 
 import numpy as np
@@ -193,7 +192,7 @@ def main(argv=None) -> int:
     with robustness.pool(jobs, threads_per_worker(jobs, available_cores()), q) as workers:
         futures = {workers.submit(run_point, model, t, args.gain_scaling): (kind, model, t)
                    for kind, model, t in work}  # fmt: skip
-        for n, fut in enumerate(as_completed(futures), start=1):
+        for n, fut in enumerate(robustness.finished(futures), start=1):
             kind, model, t = futures[fut]
             found[kind].extend(fut.result())
             wall = time.perf_counter() - start

@@ -18,9 +18,18 @@ suppression 100 (1 - y_max,controlled / y_max,free); the peak |u| over the contr
 Fixed cases from the paper's free run at t = 100 s: nominal, sensor noise of 1 and 5 % of
 the free y_max, saturation at 2x and 1x the free run's peak lift, for SMC and composite.
 
-Writes ROBUSTNESS.md and, beside it, draws.csv and robustness.png (default
+Writes ROBUSTNESS.md and, beside it, draws.csv and robustness.png (wide:
+robustness-wide-<model>.png) (default
 results/robustness/; the report's section 9 summarises results/robustness/draws.csv).
 Prints a line per finished task. --jobs 1 runs in this process.
+
+--distribution wide (the control-across-the-plant issue): m* in [1, 10] (mass m* pi D^2 / 4,
+so the cylinder's mass changes too), Ur in [3, 9], actuator fraction in [-0.7, 0.5], the
+disturbance's angular frequency in [0.5, 8] rad/s, the rest as above, from the same seed;
+each draw also gets vivsim.control.rejection's predicted suppression per controller
+(`<kind>_predicted`, from the draw's measured free y_max and the fixed cylinder's lift of
+its model). Its outputs go beside --out (default results/robustness/wide/ROBUSTNESS.md), and
+its summary adds the draws where the prediction allows 98 % for composite learning.
 
 --quick: one draw and two fixed cases on the tiny grid, every time scaled down (the
 controller on at 2 s, 2 s of control, the window from t_on + 1 s), in this process; the
@@ -68,17 +77,21 @@ def quick_draw(d: dict) -> dict:
     return {**d, "t_on": 2.0, "t_uncertainty": 2.0 + 0.1 * (d["t_uncertainty"] - d["t_on"])}
 
 
-def draw(rng: np.random.Generator) -> dict:
-    """One set of conditions; the order of the draws is part of the benchmark's definition."""
-    d = {
-        "reynolds": rng.uniform(100, 200),
-        "ur": rng.uniform(4, 7),
-        "stiffness_fraction": rng.uniform(-0.4, 0.4),
-        "actuator_fraction": rng.uniform(-0.5, 0.3),
-        "amplitude": rng.uniform(0, 1.2),
-        "omega": rng.uniform(0.5, 3.0),
-        "t_on": rng.uniform(70, 90),
-    }
+#: each distribution's ranges (docstring); the order of the draws is part of its definition
+DISTRIBUTIONS = {
+    "default": {"reynolds": (100, 200), "ur": (4, 7), "stiffness_fraction": (-0.4, 0.4),
+                "actuator_fraction": (-0.5, 0.3), "amplitude": (0, 1.2),
+                "omega": (0.5, 3.0), "t_on": (70, 90)},
+    "wide": {"mass_ratio": (1, 10), "reynolds": (100, 200), "ur": (3, 9),
+             "stiffness_fraction": (-0.4, 0.4), "actuator_fraction": (-0.7, 0.5),
+             "amplitude": (0, 1.2), "omega": (0.5, 8.0), "t_on": (70, 90)},
+}  # fmt: skip
+PAPER_MASS = 1.571  # kg: the default distribution's cylinder (m* 2)
+
+
+def draw(rng: np.random.Generator, distribution: str = "default") -> dict:
+    """One set of conditions, drawn in the distribution's key order."""
+    d = {k: rng.uniform(lo, hi) for k, (lo, hi) in DISTRIBUTIONS[distribution].items()}
     d["t_uncertainty"] = d["t_on"] + rng.uniform(-5, 15)
     return d
 
@@ -107,9 +120,44 @@ def _base(model: str, d: dict):
 
     return with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
         "name": "robustness-free", "flow.reynolds": d["reynolds"],
-        "structure": {"dof": ["x", "y"], "mass": 1.571, "reduced_velocity": d["ur"]},
+        "structure": {"dof": ["x", "y"], "mass": mass_of(d), "reduced_velocity": d["ur"]},
         "time.end": d["t_on"] + CONTROLLED_TIME, "output.fields_every": 0.0,
         "output.checkpoint_every": 0.0, **_fluid_keys(model)})  # fmt: skip
+
+
+def mass_of(d: dict) -> float:
+    from vivsim.common.units import DISPLACED_MASS
+
+    return d["mass_ratio"] * DISPLACED_MASS if "mass_ratio" in d else PAPER_MASS
+
+
+def predicted(free_sim, kind: str, d: dict, y_free: float) -> float:
+    """vivsim.control.rejection's suppression (%) of `kind` at draw `d`, from the draw's
+    free y_max and the fixed cylinder's lift of the model (the wake's C_L0 and St, or the
+    reference's bands for Navier-Stokes)."""
+    import math
+
+    from vivsim.common.units import FORCE_SCALE
+    from vivsim.control.base import NominalPlant
+    from vivsim.control.learning_loop import activation_energy
+    from vivsim.control.parameters import make_controller
+    from vivsim.control.rejection import closed_loop, residual
+    from vivsim.scenario.physics import lift_amplitude, shedding_strouhal
+
+    dv = free_sim.derived
+    plant = NominalPlant(mass=dv.mass, stiffness=dv.stiffness_y, damping=dv.damping_y)
+    c = make_controller(kind, plant, start=0.0)
+    mu2 = activation_energy(c.network) if kind != "smc" else 0.0
+    loop = closed_loop(kind, c.gains, dv.mass, dv.stiffness_y, dv.damping_y, dv.b,
+                       dv.stiffness_y, d["stiffness_fraction"], d["actuator_fraction"],
+                       c.gains["Gamma"] * mu2)  # fmt: skip
+    fluid = free_sim.fluid
+    if hasattr(fluid, "cl0"):  # the wake oscillator: its own fixed-cylinder lift
+        cl, st = fluid.cl0, fluid.strouhal
+    else:
+        cl, st = lift_amplitude(d["reynolds"]), shedding_strouhal(d["reynolds"])
+    r = residual(loop, d["amplitude"], d["omega"], cl * FORCE_SCALE, 2 * math.pi * st)
+    return r.suppression(y_free)
 
 
 def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
@@ -146,6 +194,8 @@ def run_draw(model: str, index: int, d: dict) -> dict:
                                 controller={"kind": kind, "start": d["t_on"]})  # fmt: skip
         for key, v in _controlled(free, loaded, d["t_on"], ref["y_max"]).items():
             row[f"{kind}_{key}"] = v
+        if "mass_ratio" in d:  # the wide distribution: the prediction beside it
+            row[f"{kind}_predicted"] = predicted(free, kind, d, ref["y_max"])
     return row
 
 
@@ -187,7 +237,8 @@ QUICK_FIXED_CASES = ("nominal", "saturation 1x peak lift")
 
 
 class _InProcess:
-    """A stand-in for the pool with --jobs 1: each task runs when it is submitted."""
+    """A stand-in for the pool with --jobs 1: each task runs in this process when
+    `finished` reaches it, so progress is printed task by task."""
 
     def __init__(self, threads: int, quick: bool):
         _set_threads(threads, quick)
@@ -196,10 +247,7 @@ class _InProcess:
         from concurrent.futures import Future
 
         fut = Future()
-        try:
-            fut.set_result(func(*args))
-        except Exception as exc:  # noqa: BLE001 - handed over like the pool's
-            fut.set_exception(exc)
+        fut.task = (func, args)
         return fut
 
     def __enter__(self):
@@ -207,6 +255,21 @@ class _InProcess:
 
     def __exit__(self, *exc):
         return False
+
+
+def finished(futures):
+    """The futures as they finish: the pool's as they complete, the stand-in's in order,
+    each run as it is reached."""
+    if not all(hasattr(f, "task") for f in futures):
+        yield from as_completed(futures)
+        return
+    for fut in futures:
+        func, args = fut.task
+        try:
+            fut.set_result(func(*args))
+        except Exception as exc:  # noqa: BLE001 - handed over like the pool's
+            fut.set_exception(exc)
+        yield fut
 
 
 def pool(jobs: int, threads: int, quick: bool = False):
@@ -228,16 +291,21 @@ def main(argv=None) -> int:
                     help="ROBUSTNESS.md (default results/robustness/ROBUSTNESS.md); "
                          "draws.csv and robustness.png beside it")
     ap.add_argument("--no-fixed", action="store_true", help="skip the fixed cases")
+    ap.add_argument("--distribution", default="default", choices=list(DISTRIBUTIONS),
+                    help="the draws' ranges (docstring); wide: no fixed cases")
     ap.add_argument("--quick", action="store_true", help=harness.QUICK_HELP)
     args = ap.parse_args(argv)
     q = args.quick
     args.draws = args.draws if args.draws is not None else (1 if q else 24)
     args.jobs = args.jobs if args.jobs is not None else (1 if q else os.cpu_count() or 1)
-    out = harness.output_file(args.out, harness.RESULTS / "robustness" / "ROBUSTNESS.md", q)
+    wide = args.distribution == "wide"
+    folder = harness.RESULTS / "robustness" / ("wide" if wide else "")
+    out = harness.output_file(args.out, folder / "ROBUSTNESS.md", q)
+    args.no_fixed = args.no_fixed or wide
     if q:
         quick_mode()
     rng = np.random.default_rng(SEED)
-    draws = [draw(rng) for _ in range(args.draws)]
+    draws = [draw(rng, args.distribution) for _ in range(args.draws)]
     if q:
         draws = [quick_draw(d) for d in draws]
     start = time.perf_counter()
@@ -258,7 +326,7 @@ def main(argv=None) -> int:
                 futures[workers.submit(run_fixed, args.model, list(part))] = ("fixed", part)
         for i, d in enumerate(draws):
             futures[workers.submit(run_draw, args.model, i, d)] = ("draw", i)
-        for n, fut in enumerate(as_completed(futures), start=1):
+        for n, fut in enumerate(finished(futures), start=1):
             kind, key = futures[fut]
             if kind == "fixed":
                 fixed += fut.result()
@@ -290,7 +358,11 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         w.writeheader()
         w.writerows({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()}
                     for r in rows)  # fmt: skip
-    figure(rows, out.with_name("robustness.png"))
+    wide = "mass_ratio" in rows[0]
+    wide_flag = " --distribution wide" if wide else ""
+    # the docs site puts every figure of the benchmarks in one folder: a name of its own
+    png = f"robustness-wide-{args.model}.png" if wide else "robustness.png"
+    figure(rows, out.with_name(png))
     from vivsim.report.sections_study import robustness_sentences, robustness_summary
 
     s = robustness_summary(rows)
@@ -298,29 +370,34 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         "# Robustness of the controllers: randomised draws on the "
         f"{args.model} model\n",
         f"`python validation/robustness.py --draws {args.draws} --jobs {args.jobs} --model "
-        f"{args.model}{' --quick' if args.quick else ''}`: {len(rows)} draws (seed {SEED}) "
+        f"{args.model}{wide_flag}{' --quick' if args.quick else ''}`: {len(rows)} draws "
+        f"({args.distribution} distribution, seed {SEED}) "
         f"and {len(fixed)} fixed cases, "
         f"{wall:.0f} s wall on {args.jobs} worker processes "
         f"({time.strftime('%Y-%m-%d')}). Robust variant (the default), the paper's gains, "
         "network seed 1. Definitions in the script's docstring; y in D.\n",
         "## Summary\n",
-        robustness_sentences(s) + "\n",
-        "![suppression and RMS per draw](robustness.png)\n",
+        robustness_sentences(s) + ("\n\n" + reachable_sentence(rows) if wide else "") + "\n",
+        f"![suppression and RMS per draw]({png})\n",
         "## Draws\n",
-        "| draw | Re | Ur | stiff. | act. | A (m/s^2) | w (rad/s) | t_on | t_unc | free y_max | "
+        ("| draw | m* " if wide else "| draw ")
+        + "| Re | Ur | stiff. | act. | A (m/s^2) | w (rad/s) | t_on | t_unc | free y_max | "
         "SMC % | simple % | composite % | SMC RMS | simple RMS | composite RMS | "
-        "composite peak u (N/m) |",
-        "| --- " * 17 + "|",
+        "composite peak u (N/m) |" + (" predicted SMC / simple / composite % |" if wide else ""),
+        "| --- " * (19 if wide else 17) + "|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['draw']} | {r['reynolds']:.0f} | {r['ur']:.2f} | "
+            f"| {r['draw']} | " + (f"{r['mass_ratio']:.2f} | " if wide else "")
+            + f"{r['reynolds']:.0f} | {r['ur']:.2f} | "
             f"{r['stiffness_fraction']:+.2f} | {r['actuator_fraction']:+.2f} | "
             f"{r['amplitude']:.2f} | {r['omega']:.2f} | {r['t_on']:.1f} | "
             f"{r['t_uncertainty']:.1f} | {r['y_free']:.3f} | "
             + " | ".join(f"{r[f'{k}_suppression']:.2f}" for k in CONTROLLERS) + " | "
             + " | ".join(f"{r[f'{k}_rms']:.2e}" for k in CONTROLLERS)
             + f" | {r['nn-composite_u_peak']:.2f} |"
+            + (" " + " / ".join(f"{r[f'{k}_predicted']:.1f}" for k in CONTROLLERS) + " |"
+               if wide else "")
         )
     if fixed:
         lines += [
@@ -342,7 +419,21 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
     text = "\n".join(lines) + "\n"
     harness.write_atomic(out, text)
     print(text)
-    print(f"wrote {out}, {csv_path} and {out.with_name('robustness.png')}")
+    print(f"wrote {out}, {csv_path} and {out.with_name(png)}")
+
+
+def reachable_sentence(rows: list[dict]) -> str:
+    """The wide benchmark's second target: composite learning's suppression on the draws
+    where vivsim.control.rejection predicts it can reach MIN_SUPPRESSION."""
+    from vivsim.report.sections_study import MIN_SUPPRESSION, fmt
+
+    ok = [r["nn-composite_suppression"] for r in rows
+          if r["nn-composite_predicted"] >= MIN_SUPPRESSION]  # fmt: skip
+    reached = sum(v >= MIN_SUPPRESSION for v in ok)
+    met = "meeting" if ok and reached == len(ok) else "short of"
+    return (f"The prediction allows {MIN_SUPPRESSION:g} % for composite learning on {len(ok)} "
+            f"of {len(rows)} draws; it suppresses >= {MIN_SUPPRESSION:g} % on {reached} of "
+            f"them (worst {fmt(min(ok)) if ok else '-'} %), {met} the target of all.")
 
 
 def figure(rows, path: Path) -> None:

@@ -97,6 +97,7 @@ ARGS = {
     "validation/openfoam/compare.py": ["--quick"],
     "validation/openfoam/one_dof.py": ["--quick", "--out", "{tmp}/ONE_DOF.md"],
     "validation/openfoam/actuation.py": ["--quick", "--out", "{tmp}/actuation.json"],
+    "validation/openfoam/forced_compare.py": ["--quick", "--out", "{tmp}/FORCED_OPENFOAM.md"],
 }
 
 
@@ -141,6 +142,14 @@ def check_rejection_check(tmp: Path, out: str) -> None:
     assert [r.split(" | ")[0] for r in rows] == ["| SMC", "| simple learning",
                                                  "| composite learning"]  # fmt: skip
     assert (tmp / "rejection.png").stat().st_size > 10_000 and (tmp / "rejection.pdf").exists()
+
+
+def check_forced_compare(tmp: Path, out: str) -> None:
+    text = (tmp / "FORCED_OPENFOAM.md").read_text()
+    rows = [line for line in text.splitlines() if line.startswith("| 1 | ")]
+    assert [r.split(" | ")[1] for r in rows] == ["mean C_D", "C_L rms", "C_L amplitude at f",
+                                                 "f_L / f"]  # fmt: skip
+    assert "values agree within 3 %" in text and "t = 0.5-1" in text
 
 
 def check_bench_coupled(tmp: Path, out: str) -> None:
@@ -246,6 +255,7 @@ SCRIPTS = {
     "validation/openfoam/compare.py": check_openfoam_compare,
     "validation/openfoam/one_dof.py": check_openfoam_one_dof,
     "validation/openfoam/actuation.py": check_openfoam_actuation,
+    "validation/openfoam/forced_compare.py": check_forced_compare,
 }
 
 

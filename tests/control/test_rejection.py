@@ -32,17 +32,19 @@ def _loop(kind, gains, actuator, stiffness=-0.2, bandwidth=0.0):
 @pytest.mark.parametrize("actuator, omega", [(-0.5, 1.0), (0.3, 4.0)])
 def test_smc_residual_matches_the_integrated_loop(actuator, omega):
     """Each input alone (a disturbance, or the lift through the actuator error), run to
-    its steady state: the amplitude of y over the last 40 s is |H(j w)| times the input's
-    amplitude, to 1 % (the RK4 at dt = 0.01 s and the window's sampling of the peak)."""
+    its steady state (the loop's slowest pole decays faster than 1 1/s): the amplitude
+    of y over the last 25 s is |H(j w)| times the input's amplitude, to 1 % (the RK4 at
+    dt = 0.01 s and the window's sampling of the peak)."""
     c = make("smc", variant="paper")
     loop = _loop("smc", c.gains, actuator)
+    assert max(np.linalg.eigvals(loop.A).real) < -1.0  # e^-20 of the start-up left at 20 s
     for amp, lift in ((0.5, 0.0), (0.0, LIFT)):
         unc = Uncertainty(start=0.0, stiffness_fraction=-0.2, actuator_fraction=actuator,
                           amplitude=amp, angular_frequency=omega,
                           stiffness=PAPER_PLANT.stiffness, b=PAPER_PLANT.b)  # fmt: skip
-        run = simulate(make("smc", variant="paper"), t_end=120.0, dt=0.01, y0=0.0,
+        run = simulate(make("smc", variant="paper"), t_end=45.0, dt=0.01, y0=0.0,
                        lift=lambda t, a=lift: a * math.sin(SHEDDING * t), uncertainty=unc)
-        measured = np.max(np.abs(run.y[run.t >= 80.0]))
+        measured = np.max(np.abs(run.y[run.t >= 20.0]))
         r = residual(loop, amp, omega, lift, SHEDDING)
         predicted = r.disturbance if amp else r.lift
         assert measured == pytest.approx(predicted, rel=0.01), (amp, lift)
