@@ -78,7 +78,7 @@ nav:
       - Predicted against measured rejection: validation/rejection.md
       - CFL study: validation/cfl-study.md
       - The 1-DOF gap: validation/one-dof.md
-      - Forced oscillation against OpenFOAM: validation/forced-openfoam.md
+      - Oscillating cylinders against OpenFOAM: validation/forced-openfoam.md
       - Navier–Stokes solver: validation/navier-stokes.md
   - Performance:
       - performance/index.md

@@ -45,7 +45,8 @@ def make_env():
     return gym.wrappers.TransformObservation(env, lambda o: o / OBS_SCALE, space)
 
 
-def export(model, path: Path, control_every: float) -> Path:
+def export(model, path: Path, control_every: float, obs_scale=OBS_SCALE,
+           action_scale: float = MAX_FORCE) -> Path:
     """The actor's mean network as vivsim.control.policy's .npz."""
     import torch
 
@@ -55,8 +56,9 @@ def export(model, path: Path, control_every: float) -> Path:
     for i, layer in enumerate(layers):
         arrays[f"W{i}"] = layer.weight.detach().numpy().astype(float)
         arrays[f"b{i}"] = layer.bias.detach().numpy().astype(float)
-    np.savez(path, **arrays, activation=np.array("tanh"), obs_scale=OBS_SCALE,
-             action_scale=np.array(MAX_FORCE), control_every=np.array(control_every))  # fmt: skip
+    np.savez(path, **arrays, activation=np.array("tanh"),
+             obs_scale=np.asarray(obs_scale), action_scale=np.array(action_scale),
+             control_every=np.array(control_every))  # fmt: skip
     policy = load_policy(path)
     rng = np.random.default_rng(0)
     for obs in rng.normal(size=(20, 3)):

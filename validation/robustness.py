@@ -29,7 +29,11 @@ disturbance's angular frequency in [0.5, 8] rad/s, the rest as above, from the s
 each draw also gets vivsim.control.rejection's predicted suppression per controller
 (`<kind>_predicted`, from the draw's measured free y_max and the fixed cylinder's lift of
 its model). Its outputs go beside --out (default results/robustness/wide/ROBUSTNESS.md), and
-its summary adds the draws where the prediction allows 98 % for composite learning.
+its summary adds the draws where the prediction allows 98 % for composite learning. Its
+runs go on to t_on + STEADY_CONTROL (90 s), and `<kind>_steady_suppression` is over their
+last STEADY_WINDOW (20 s): the prediction is of the steady state, and a heavy cylinder's
+learning transient after the uncertainty switches on can outlast the main window (whose
+metrics stay those of the default distribution).
 
 --quick: one draw and two fixed cases on the tiny grid, every time scaled down (the
 controller on at 2 s, 2 s of control, the window from t_on + 1 s), in this process; the
@@ -58,6 +62,11 @@ CONTROLLERS = ("smc", "nn-simple", "nn-composite")
 CONTROLLED_TIME = 50.0
 #: the controlled window starts this long after the switch-on
 SETTLE = 20.0
+#: the wide distribution's runs go on to t_on + STEADY_CONTROL, and its steady metrics
+#: are over their last STEADY_WINDOW s: the prediction is of the steady state, and a
+#: heavy cylinder's learning transient after the uncertainty's switch-on outlasts
+#: the main window [t_on + SETTLE, t_on + CONTROLLED_TIME]
+STEADY_CONTROL, STEADY_WINDOW = 90.0, 20.0
 #: the fixed cases' free run ends (and their controller starts) here
 FIXED_START = 100.0
 SEED = 2026
@@ -67,8 +76,9 @@ GRID = None
 
 def quick_mode() -> None:
     """Every time scaled down and the tiny grid, for --quick (compare_controllers too)."""
-    global CONTROLLED_TIME, SETTLE, FIXED_START, GRID
+    global CONTROLLED_TIME, SETTLE, FIXED_START, GRID, STEADY_CONTROL, STEADY_WINDOW
     CONTROLLED_TIME, SETTLE, FIXED_START, GRID = 2.0, 1.0, 2.0, dict(harness.QUICK_GRID)
+    STEADY_CONTROL, STEADY_WINDOW = 3.0, 1.0
 
 
 def quick_draw(d: dict) -> dict:
@@ -121,7 +131,8 @@ def _base(model: str, d: dict):
     return with_overrides(load(ROOT / "scenarios/paper-free.yaml"), **{
         "name": "robustness-free", "flow.reynolds": d["reynolds"],
         "structure": {"dof": ["x", "y"], "mass": mass_of(d), "reduced_velocity": d["ur"]},
-        "time.end": d["t_on"] + CONTROLLED_TIME, "output.fields_every": 0.0,
+        "time.end": d["t_on"] + (STEADY_CONTROL if "mass_ratio" in d else CONTROLLED_TIME),
+        "output.fields_every": 0.0,
         "output.checkpoint_every": 0.0, **_fluid_keys(model)})  # fmt: skip
 
 
@@ -164,14 +175,20 @@ def _controlled(free_sim, loaded, t_on: float, y_free: float) -> dict:
     sim = free_sim.fork(loaded)
     sim.run()
     ts = sim.timeseries()
-    w = ts["t"] >= t_on + SETTLE - 1e-9
+    t = ts["t"]
+    control = (t >= t_on) & (t <= t_on + CONTROLLED_TIME + 1e-9)
+    w = control & (t >= t_on + SETTLE - 1e-9)
     y_max = float(np.max(np.abs(ts["y"][w])))
-    return {
+    out = {
         "y_max": y_max,
         "suppression": 100.0 * (1.0 - y_max / y_free),
         "rms": float(np.sqrt(np.mean(ts["y"][w] ** 2))),
-        "u_peak": float(np.max(np.abs(ts["u"][ts["t"] >= t_on]))),
+        "u_peak": float(np.max(np.abs(ts["u"][control]))),
     }
+    if t[-1] > t_on + CONTROLLED_TIME + 1e-6:  # the wide distribution's steady window
+        steady = float(np.max(np.abs(ts["y"][t >= t[-1] - STEADY_WINDOW - 1e-9])))
+        out["steady_suppression"] = 100.0 * (1.0 - steady / y_free)
+    return out
 
 
 def run_draw(model: str, index: int, d: dict) -> dict:
@@ -383,8 +400,9 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
         ("| draw | m* " if wide else "| draw ")
         + "| Re | Ur | stiff. | act. | A (m/s^2) | w (rad/s) | t_on | t_unc | free y_max | "
         "SMC % | simple % | composite % | SMC RMS | simple RMS | composite RMS | "
-        "composite peak u (N/m) |" + (" predicted SMC / simple / composite % |" if wide else ""),
-        "| --- " * (19 if wide else 17) + "|",
+        "composite peak u (N/m) |" + (" predicted SMC / simple / composite % | composite "
+                                      "steady % |" if wide else ""),
+        "| --- " * (20 if wide else 17) + "|",
     ]
     for r in rows:
         lines.append(
@@ -396,7 +414,8 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
             + " | ".join(f"{r[f'{k}_suppression']:.2f}" for k in CONTROLLERS) + " | "
             + " | ".join(f"{r[f'{k}_rms']:.2e}" for k in CONTROLLERS)
             + f" | {r['nn-composite_u_peak']:.2f} |"
-            + (" " + " / ".join(f"{r[f'{k}_predicted']:.1f}" for k in CONTROLLERS) + " |"
+            + (" " + " / ".join(f"{r[f'{k}_predicted']:.1f}" for k in CONTROLLERS) + " | "
+               + f"{r.get('nn-composite_steady_suppression', float('nan')):.2f} |"
                if wide else "")
         )
     if fixed:
@@ -424,16 +443,26 @@ def write_outputs(out: Path, rows, fixed, args, wall: float) -> None:
 
 def reachable_sentence(rows: list[dict]) -> str:
     """The wide benchmark's second target: composite learning's suppression on the draws
-    where vivsim.control.rejection predicts it can reach MIN_SUPPRESSION."""
+    where vivsim.control.rejection predicts it can reach MIN_SUPPRESSION, in the steady
+    window (what the prediction is of) and in the main window."""
     from vivsim.report.sections_study import MIN_SUPPRESSION, fmt
 
-    ok = [r["nn-composite_suppression"] for r in rows
-          if r["nn-composite_predicted"] >= MIN_SUPPRESSION]  # fmt: skip
-    reached = sum(v >= MIN_SUPPRESSION for v in ok)
-    met = "meeting" if ok and reached == len(ok) else "short of"
-    return (f"The prediction allows {MIN_SUPPRESSION:g} % for composite learning on {len(ok)} "
-            f"of {len(rows)} draws; it suppresses >= {MIN_SUPPRESSION:g} % on {reached} of "
-            f"them (worst {fmt(min(ok)) if ok else '-'} %), {met} the target of all.")
+    chosen = [r for r in rows if r["nn-composite_predicted"] >= MIN_SUPPRESSION]
+    parts = []
+    for key, where in (("steady_suppression", f"over the last {STEADY_WINDOW:g} s of "
+                                              f"{STEADY_CONTROL:g} s of control"),
+                       ("suppression", f"over t_on + {SETTLE:g} ... {CONTROLLED_TIME:g} s, "
+                                       "the learning transient included")):  # fmt: skip
+        ok = [r[f"nn-composite_{key}"] for r in chosen if f"nn-composite_{key}" in r]
+        if not ok:
+            continue
+        reached = sum(v >= MIN_SUPPRESSION for v in ok)
+        met = "meeting" if reached == len(ok) else "short of"
+        parts.append(f"{where}, it suppresses >= {MIN_SUPPRESSION:g} % on {reached} of them "
+                     f"(worst {fmt(min(ok))} %), {met} the target of all")
+    return (f"The prediction allows {MIN_SUPPRESSION:g} % for composite learning on "
+            f"{len(chosen)} of {len(rows)} draws" + ("; " + "; ".join(parts) if parts else "")
+            + ".")
 
 
 def figure(rows, path: Path) -> None:

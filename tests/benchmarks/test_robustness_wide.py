@@ -39,3 +39,24 @@ def test_the_reachable_sentence_follows_its_numbers():
     rows[1]["nn-composite_suppression"] = 97.0
     text = robustness.reachable_sentence(rows)
     assert "on 1 of them" in text and "short of the target" in text and "97" in text
+    for r, steady in zip(rows, (99.4, 98.1, 96.0)):  # the steady window's, stated first
+        r["nn-composite_steady_suppression"] = steady
+    text = robustness.reachable_sentence(rows)
+    steady, main = text.split("; ")[1:]
+    assert steady.startswith("over the last 20 s of 90 s") and "on 2 of them" in steady
+    assert "meeting the target" in steady and "short of the target" in main
+
+
+def test_the_wide_runs_have_a_steady_window(monkeypatch):
+    """A wide draw's runs go on past the main window, and the steady suppression is over
+    the last STEADY_WINDOW s: the tiny grid's --quick times."""
+    for name in ("CONTROLLED_TIME", "SETTLE", "FIXED_START", "GRID", "STEADY_CONTROL",
+                 "STEADY_WINDOW"):  # fmt: skip
+        monkeypatch.setattr(robustness, name, getattr(robustness, name))  # restored after
+    robustness.quick_mode()
+    rng = np.random.default_rng(robustness.SEED)
+    d = robustness.quick_draw(robustness.draw(rng, "wide"))
+    row = robustness.run_draw("navier-stokes", 0, d)
+    for kind in robustness.CONTROLLERS:
+        assert math.isfinite(row[f"{kind}_steady_suppression"])
+        assert row[f"{kind}_steady_suppression"] <= 100.0

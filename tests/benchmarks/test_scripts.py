@@ -150,6 +150,9 @@ def check_forced_compare(tmp: Path, out: str) -> None:
     assert [r.split(" | ")[1] for r in rows] == ["mean C_D", "C_L rms", "C_L amplitude at f",
                                                  "f_L / f"]  # fmt: skip
     assert "values agree within 3 %" in text and "t = 0.5-1" in text
+    rotary = [r.split(" | ")[1] for r in text.splitlines() if r.startswith("| rotary | ")]
+    assert rotary == ["mean C_D", "mean C_L", "C_L rms", "f_L D / U"]  # the entry's keys only
+    assert text.count("C_L rms over the first and the second half of the window") == 2
 
 
 def check_bench_coupled(tmp: Path, out: str) -> None:

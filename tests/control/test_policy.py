@@ -84,3 +84,21 @@ def test_bad_policy_file_is_one_line(tmp_path, content, message):
 def test_policy_needs_a_file():
     with pytest.raises(ScenarioError, match="controller.policy.file: required"):
         load_text(BASE.replace("kind: none", "kind: policy"))
+
+
+def test_policy_tanh_output_squashes_the_last_layer(tmp_path):
+    """`output: tanh` (SAC's actor) gives tanh of the linear last layer; a file without the
+    key keeps the linear output; an unknown output is one line naming the allowed ones."""
+    path = damper(tmp_path / "d.npz", 1.0)
+    with np.load(path) as f:
+        arrays = {k: f[k] for k in f.files}
+    np.savez(tmp_path / "s.npz", **arrays, output=np.array("tanh"))
+    linear, squashed = load_policy(path), load_policy(tmp_path / "s.npz")
+    obs = np.array([0.0, 60.0, 0.0])  # the hidden unit near saturation: -50 tanh(0.6)
+    a = policy_action(linear["layers"], "tanh", obs, linear["output"])
+    assert linear["output"] == "linear" and a == pytest.approx(-50 * np.tanh(0.6))
+    b = policy_action(squashed["layers"], "tanh", obs, squashed["output"])
+    assert b == pytest.approx(np.tanh(a), rel=1e-12)
+    np.savez(tmp_path / "bad.npz", **arrays, output=np.array("sigmoid"))
+    with pytest.raises(ValueError, match="output 'sigmoid'; allowed: linear, tanh"):
+        load_policy(tmp_path / "bad.npz")

@@ -20,8 +20,9 @@ counter-clockwise positive):
   Cm = M_z / (0.5 rho U^2 D^2)  (counter-clockwise positive). forceCoeffs' own CmPitch is
   about -z in OpenFOAM v1912 (its pitch axis is rebuilt as dragDir x liftDir... = -z), so
   Cm = -CmPitch; this script takes M_z from moment.dat.
-Window: the last 100 time units (t >= t_end - 100) for the Re 100 cases, t >= FORCED_START
-for the forced ones (their ramp ends by t = 19.2, 3 periods at f/f_0 = 0.8). Cl amplitude
+Window: the last 100 time units for the Re 100 cases, but from t = DEVELOPED_START at the
+earliest; t >= FORCED_START for the forced ones (their ramp ends by t = 19.2, 3 periods at
+f/f_0 = 0.8). `halves`: mean Cd and Cl rms over each half of the window. Cl amplitude
 = (max - min) / 2 over the window; the mean over whole lift cycles is given too.
 Frequencies: FFT peak of Cl - mean (Hann window, zero padding) and upward zero crossings
 of Cl - mean. Steady (no shedding): Cl amplitude < 1e-3 |mean Cl|.
@@ -41,9 +42,13 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 OUT = ROOT / "results" / "validation" / "openfoam_actuation.json"
-#: the forced cases' window starts here (D/U): 30 time units, 6 or more periods, after
-#: the ramp, so that a run to t = 100 gives 50 (10 periods at f/f_0 = 1)
-FORCED_START = 50.0
+#: the forced cases' window starts here (D/U): 10 time units after the ramp (which ends by
+#: t = 19.2), so that a run to t = 70 gives 40 (7.8 periods at f/f_0 = 1); the entry's
+#: `halves` show whether the window's two halves agree (a developed state)
+FORCED_START = 30.0
+#: the other cases' window is their last 100 time units, but starts no earlier than this
+#: (a shorter run's window is shorter, not polluted by the start-up)
+DEVELOPED_START = 40.0
 
 
 def _vec(s: str) -> list[float]:
@@ -206,11 +211,15 @@ def analyse(run: Path) -> tuple[str, dict]:
     t, cd, cl, mz = forces(run)
     forced = case.startswith("forced")
     tend = float(t[-1])
-    t0 = FORCED_START if forced else tend - 100.0
+    t0 = FORCED_START if forced else max(tend - 100.0, DEVELOPED_START)
     w = t >= t0
     # the run's folder by its case name: where it ran on this machine is not kept
     e = {"case": case, "run_dir": run.name, "window": [float(t[w][0]), float(t[w][-1])]}
     e.update(stats(t[w], cd[w], cl[w]))
+    mid = 0.5 * (t[w][0] + t[w][-1])
+    halves = [w & (t < mid), w & (t >= mid)]
+    e["halves"] = {"mean_Cd": [float(cd[h].mean()) for h in halves],
+                   "Cl_rms": [float(cl[h].std()) for h in halves]}  # fmt: skip
     cm = mz / 0.5
     e["mean_Mz"] = float(mz[w].mean())
     e["mean_Cm"] = float(cm[w].mean())

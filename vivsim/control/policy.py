@@ -3,8 +3,9 @@
 The policy file (`controller.policy.file`, an .npz written by examples/train_ppo.py or
 any tool) holds a multilayer perceptron: `W0, b0, W1, b1, ...` (observation -> action
 mean), `activation` ('tanh' or 'relu', between hidden layers; the last layer is linear),
-`obs_scale` (3 values: the observation [y, y', f_L] is divided by it), `action_scale`
-(the command is action_scale * clip(mean, -1, 1), N/m) and `control_every` (s: the
+optionally `output` ('linear', the default, or 'tanh': the last layer's value squashed, as
+SAC's actors are), `obs_scale` (3 values: the observation [y, y', f_L] is divided by it),
+`action_scale` (the command is action_scale * clip(mean, -1, 1), N/m) and `control_every` (s: the
 decision interval the policy was trained with; the command is held between decisions,
 as vivsim.env.VIVEnv holds it). It sees the measurements only: y, y' and the lift.
 """
@@ -31,6 +32,8 @@ class Policy(Strict):
 
 
 ACTIVATIONS = {"tanh": np.tanh, "relu": lambda v: np.maximum(v, 0.0)}
+#: the last layer's map to the action: PPO's Gaussian mean is linear, SAC's squashed
+OUTPUTS = {"linear": lambda v: v, "tanh": np.tanh}
 
 
 def load_policy(path: str | Path) -> dict:
@@ -62,18 +65,24 @@ def load_policy(path: str | Path) -> dict:
     if activation not in ACTIVATIONS:
         raise ValueError(f"controller.policy.file: activation {activation!r}; allowed: "
                          f"{', '.join(ACTIVATIONS)}")  # fmt: skip
+    output = str(data.get("output", "linear"))
+    if output not in OUTPUTS:
+        raise ValueError(f"controller.policy.file: output {output!r}; allowed: "
+                         f"{', '.join(OUTPUTS)}")  # fmt: skip
+    data["output"] = output
     data["layers"] = [(data[f"W{i}"], data[f"b{i}"]) for i in layers]
     return data
 
 
-def policy_action(layers, activation: str, observation: np.ndarray) -> float:
+def policy_action(layers, activation: str, observation: np.ndarray,
+                  output: str = "linear") -> float:  # fmt: skip
     """The network's deterministic action (its mean) for one scaled observation."""
     h = observation
     for i, (w, b) in enumerate(layers):
         h = w @ h + b
         if i < len(layers) - 1:
             h = ACTIVATIONS[activation](h)
-    return float(h[0])
+    return float(OUTPUTS[output](h[0]))
 
 
 class PolicyController(ExternalController):
@@ -87,6 +96,7 @@ class PolicyController(ExternalController):
         super().__init__(plant, start=start, max_force=max_force)
         p = load_policy(file)
         self.layers, self.activation = p["layers"], str(p["activation"])
+        self.output = p["output"]
         self.obs_scale = np.asarray(p["obs_scale"], dtype=float)
         self.action_scale = float(p["action_scale"])
         self.every = float(p["control_every"])
@@ -100,7 +110,7 @@ class PolicyController(ExternalController):
         if t + 1e-9 < self.next_decision:  # held between decisions
             return
         obs = np.array([y, vy, lift]) / self.obs_scale
-        mean = policy_action(self.layers, self.activation, obs)
+        mean = policy_action(self.layers, self.activation, obs, self.output)
         self.command = self.action_scale * min(max(mean, -1.0), 1.0)
         self.next_decision = t + self.every
 

@@ -174,8 +174,9 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
     opening = lead(f"{agree} of {compared} values agree with OpenFOAM within "
                    f"{CODES_AGREEMENT:g} %." if compared else
                    "No OpenFOAM run of these cases has been analysed yet.", missing.strip())
-    caption = ("Both codes over the last 100 time units of the same case; the jets' forces "
-               "include the jets' reaction in both.")
+    caption = ("Both codes over the developed part of the same case (vivsim's last 100 time "
+               "units, OpenFOAM's windows below); the jets' forces include the jets' reaction "
+               "in both.")
     methods = (
         "OpenFOAM v1912 (pimpleFoam, the reference mesh of ../shared/reference/openfoam, one "
         "core), cases in validation/openfoam/<case>, analysed by validation/openfoam/"
@@ -185,8 +186,8 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
         "(pressure and viscous stress) plus the reaction of the momentum flux through the "
         f"slots. A value whose reference is below {NEAR_ZERO:g} in magnitude agrees within "
         f"{NEAR_ZERO_TOLERANCE:g} absolute (its percentage is not meaningful). OpenFOAM's "
-        f"windows (its runs' last 100 time units): {_windows(openfoam, cases)}; vivsim's: "
-        f"t = 100-200.")
+        "windows (its runs' last 100 time units, from t = 40 at the earliest): "
+        f"{_windows(openfoam, cases)}; vivsim's: t = 100-200.")
     return "\n".join([opening, ctx.table(t, caption, methods)])
 
 
