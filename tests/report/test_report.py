@@ -56,6 +56,7 @@ TABLES = ("table1_fixed", "table1_convergence", "table2_sweep", "table2_ur5", "t
 TABLES += ("table10_robustness",)  # the committed draws of `make robustness`
 CONTROL_MAP = ROOT / "results" / "control_map" / "map.csv"
 TABLES += ("table15_control_map", "table15_spot_checks")  # `make control-map`'s, committed
+TABLES += ("table11_openfoam",)  # the committed OpenFOAM forced runs' (openfoam_actuation.json)
 FIGURES = ("fig1_convergence", "fig2_sweep", "fig3_free_response", "fig3_orbit", "fig3_forces",
            "fig4_delta", "fig4_w_hat", "fig5_controlled", "fig6_nn_vs_smc",
            "fig13_study", "fig14_calibration", "fig15_control_map")  # fmt: skip

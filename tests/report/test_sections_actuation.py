@@ -69,3 +69,13 @@ def test_the_openfoam_comparison_counts_what_agrees_within_3_percent(tmp_path):
              "St_fft": mine["St"], "mean_Cm": mine["mean_Cm"]}
     text = section16(context(tmp_path, {1.0: run}, {"rotatingRe100_a1.0": entry}))
     assert "4 of 5 values agree with OpenFOAM within 3 %" in text
+
+
+def test_halves_change_is_relative_to_the_second_half_and_blind_near_zero():
+    from vivsim.report.sections_actuation import halves_change, unsettled
+
+    assert halves_change(0.5, 0.4) == pytest.approx(-25.0)
+    assert math.isnan(halves_change(0.01, 0.02))  # both below NEAR_ZERO: no percentage
+    assert unsettled({"a": {"OpenFOAM": (0.01, 0.02)}, "b": {"OpenFOAM": (0.4, 0.41)}}) == ""
+    text = unsettled({"rotary": {"OpenFOAM": (0.5, 0.4)}})
+    assert "rotary (OpenFOAM 0.5 then 0.4, -25 %)" in text

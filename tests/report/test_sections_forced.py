@@ -65,3 +65,29 @@ def test_without_openfoam_runs_it_says_so(tmp_path):
     run = SimpleNamespace(result=SimpleNamespace(timeseries=forced_ts(1.0)))
     text = _forced_against_openfoam(context(tmp_path, {}), {1.0: run}, F0)
     assert "No OpenFOAM run of the forced cases has been analysed yet" in text
+
+
+def test_a_window_whose_halves_differ_is_named_with_both_codes_values(tmp_path):
+    # vivsim's lift grows 10 % at t = 75, the middle of the window [0, 150]; OpenFOAM's
+    # halves agree within 1 %: only vivsim is named, with the change it shows
+    run = SimpleNamespace(result=SimpleNamespace(timeseries=forced_ts(1.0, late_change=0.1)))
+    mine = forced_window_stats(run.result.timeseries, 0.0, 150.0, F0)
+    entry = {"case": forced_case(1.0), "window": [0.0, 150.0], "mean_Cd": mine["mean C_D"],
+             "Cl_rms": mine["C_L rms"],
+             "halves": {"mean_Cd": [1.3, 1.3], "Cl_rms": [0.42, 0.424]}}
+    text = _forced_against_openfoam(context(tmp_path, {forced_case(1.0): entry}), {1.0: run}, F0)
+    assert "C_L rms still changes by more than 3 %" in text
+    assert "f/f_0 1 (vivsim 0.42" in text  # the lift grows: a positive change
+    assert "OpenFOAM 0.42" not in text
+    entry["halves"]["Cl_rms"] = [0.42, 0.44]  # now OpenFOAM drifts too (+4.5 %)
+    text = _forced_against_openfoam(context(tmp_path, {forced_case(1.0): entry}), {1.0: run}, F0)
+    assert "OpenFOAM 0.42 then 0.44, +5 %" in text
+
+
+def test_settled_halves_add_no_sentence(tmp_path):
+    run = SimpleNamespace(result=SimpleNamespace(timeseries=forced_ts(1.0)))
+    mine = forced_window_stats(run.result.timeseries, 0.0, 150.0, F0)
+    entry = {"case": forced_case(1.0), "window": [0.0, 150.0], "Cl_rms": mine["C_L rms"],
+             "halves": {"mean_Cd": [1.3, 1.3], "Cl_rms": [0.424, 0.424]}}
+    text = _forced_against_openfoam(context(tmp_path, {forced_case(1.0): entry}), {1.0: run}, F0)
+    assert "still changes" not in text

@@ -75,6 +75,33 @@ def openfoam_results(path: Path) -> dict:
     return {k: v for k, v in data.items() if isinstance(v, dict) and "case" in v}
 
 
+def halves_change(first: float, second: float) -> float:
+    """The change of a value from a window's first half to its second, percent of the
+    second (nan where both are below NEAR_ZERO: a percentage of nothing)."""
+    if max(abs(first), abs(second)) < NEAR_ZERO:
+        return math.nan
+    return 100.0 * (second - first) / abs(second)
+
+
+def unsettled(halves: dict[str, dict[str, tuple[float, float]]]) -> str:
+    """The sentence naming the cases whose C_L r.m.s. changes between the window's halves
+    by more than CODES_AGREEMENT percent, in either code (label -> code -> (first half,
+    second half)); '' when every case is settled. Such a run is still leaving its
+    transient, so its difference from the other code measures the transient too."""
+    drifting = []
+    for label, codes in halves.items():
+        moves = [f"{code} {a:.3g} then {b:.3g}, {halves_change(a, b):+.0f} %"
+                 for code, (a, b) in codes.items()
+                 if abs(halves_change(a, b)) > CODES_AGREEMENT]  # nan compares False
+        if moves:
+            drifting.append(f"{label} ({'; '.join(moves)})")
+    if not drifting:
+        return ""
+    return (f"C_L rms still changes by more than {CODES_AGREEMENT:g} % between the first and "
+            f"the second half of the window in {', '.join(drifting)}: those runs are still "
+            "leaving their transient, and their differences include it.")
+
+
 def section16(ctx: Context) -> str:
     names = [*ctx.plan.rotation.values(), *ctx.plan.actuation.values()]
     if not names:
@@ -171,9 +198,12 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
                if not_run else "")
     if not compared and not t.rows:
         return lead(f"No OpenFOAM run of these cases has been analysed yet.{missing}")
+    halves = {case: {"OpenFOAM": tuple(openfoam[case]["halves"]["Cl_rms"])}
+              for case in cases if "halves" in openfoam.get(case, {})}  # fmt: skip
     opening = lead(f"{agree} of {compared} values agree with OpenFOAM within "
                    f"{CODES_AGREEMENT:g} %." if compared else
-                   "No OpenFOAM run of these cases has been analysed yet.", missing.strip())
+                   "No OpenFOAM run of these cases has been analysed yet.", missing.strip(),
+                   unsettled(halves))  # fmt: skip
     caption = ("Both codes over the developed part of the same case (vivsim's last 100 time "
                "units, OpenFOAM's windows below); the jets' forces include the jets' reaction "
                "in both.")

@@ -21,7 +21,7 @@ from vivsim.report.metrics import (
 )
 from vivsim.report.prose import lead
 from vivsim.report.runs_validation import STUDY_RADII
-from vivsim.report.sections_actuation import openfoam_results
+from vivsim.report.sections_actuation import openfoam_results, unsettled
 from vivsim.report.tables import Table, fmt, pct
 from vivsim.scenario import derive
 
@@ -137,7 +137,7 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
               "on the same cases", {"ratio": "f/f_0", "quantity": "quantity", "vivsim": "vivsim",
                                     "openfoam": "OpenFOAM", "difference": "difference (%)",
                                     "agree": f"within {CODES_AGREEMENT:g} %"})  # fmt: skip
-    compared, agree, not_run, windows = 0, 0, [], []
+    compared, agree, not_run, windows, halves = 0, 0, [], [], {}
     for ratio, run in runs.items():
         entry = openfoam.get(forced_case(ratio))
         if entry is None:
@@ -145,7 +145,13 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
             continue
         start, end = entry["window"]
         windows.append(f"f/f_0 {ratio:g}: t = {start:.0f}-{end:.0f}")
-        mine = forced_window_stats(run.result.timeseries, start, end, ratio * strouhal)
+        ts, f, mid = run.result.timeseries, ratio * strouhal, 0.5 * (start + end)
+        mine = forced_window_stats(ts, start, end, f)
+        if "halves" in entry:  # is either code's window developed?
+            halves[f"f/f_0 {ratio:g}"] = {
+                "vivsim": tuple(forced_window_stats(ts, a, b, f)["C_L rms"]
+                                for a, b in ((start, mid), (mid, end))),
+                "OpenFOAM": tuple(entry["halves"]["Cl_rms"])}  # fmt: skip
         for label, key in FORCED_COMPARED.items():
             theirs = entry.get(key)
             if theirs is None or not math.isfinite(mine[label]):
@@ -159,7 +165,7 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
     if not compared:
         return lead("No OpenFOAM run of the forced cases has been analysed yet.", missing)
     opening = lead(f"Against OpenFOAM on the same cases, {agree} of {compared} values agree "
-                   f"within {CODES_AGREEMENT:g} %.", missing)
+                   f"within {CODES_AGREEMENT:g} %.", missing, unsettled(halves))
     caption = ("Both codes over OpenFOAM's window of the same prescribed motion; 1 in f_L / f "
                "means the lift is locked on to the forcing.")
     methods = (
