@@ -149,18 +149,52 @@ class Budget(BaseCallback):
 
     def _on_training_start(self) -> None:
         self.t0, self.next_save, self.returns = time.perf_counter(), self.every, {}
+        self.curve = []  # [minutes, decisions, return] per finished episode
 
     def _on_step(self) -> bool:
         for i, (r, done) in enumerate(zip(self.locals["rewards"], self.locals["dones"])):
             self.returns[i] = self.returns.get(i, 0.0) + float(r)
             if done:
-                print(f"[{(time.perf_counter() - self.t0) / 60:6.1f} min] decisions "
-                      f"{self.num_timesteps:7d}  episode return {self.returns.pop(i):8.2f}",
+                row = [round((time.perf_counter() - self.t0) / 60, 2), self.num_timesteps,
+                       round(self.returns.pop(i), 3)]  # fmt: skip
+                self.curve.append(row)
+                print(f"[{row[0]:6.1f} min] decisions {row[1]:7d}  episode return {row[2]:8.2f}",
                       flush=True)  # fmt: skip
         if self.num_timesteps >= self.next_save:
             self.model.save(self.out / "model")
             self.next_save += self.every
         return time.perf_counter() - self.t0 < 60.0 * self.minutes
+
+
+def plot(record: dict, out: Path) -> Path:
+    """out/learning.png (and .pdf): the episode returns against the training wall time, and
+    y(t) on the default grid, free and with the policy from START."""
+    import h5py
+
+    from vivsim.post import style
+    from vivsim.scenario import load
+    from vivsim.scenario.packaged import resolve
+
+    with style.styled():
+        fig, (top, bottom) = style.figure(4.2, 2, 1)
+        curve = np.asarray(record.get("episode_returns") or np.zeros((0, 3)), dtype=float)
+        if len(curve):
+            top.plot(curve[:, 0], curve[:, 2], ".", ms=2, color="0.6", label="episode")
+            k = min(10, len(curve))
+            mean = np.convolve(curve[:, 2], np.ones(k) / k, mode="valid")
+            top.plot(curve[k - 1 :, 0], mean, color="C0", label=f"mean of {k}")
+        top.set(xlabel="training wall time (min)", ylabel="episode return",
+                title=f"{record.get('algorithm', '').upper()} on the training grid")  # fmt: skip
+        for run, colour in (("free", "0.5"), ("policy", "C3")):
+            with h5py.File(out / f"ns-default-{run}.h5", "r") as f:
+                t, y = f["timeseries/t"][:], f["timeseries/y"][:]
+            bottom.plot(t, y / DIAMETER, color=colour, lw=0.6,
+                        label="free" if run == "free" else "rotation policy")  # fmt: skip
+        uncertainty = load(resolve(SCENARIO)).scenario.uncertainty.start
+        style.mark_switches(bottom, {"controller on": START, "uncertainty on": uncertainty})
+        bottom.set(xlabel="t (s)", ylabel="y / D", title="paper's case on the default grid")
+        style.legend_below(fig, ncols=3)
+        return style.save(fig, out / "learning.png")
 
 
 def main() -> None:
@@ -177,8 +211,13 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("results/learn-rotation"))
     ap.add_argument("--eval-end", type=float, default=200.0, help="time.end of the evaluation")
     ap.add_argument("--eval-only", action="store_true", help="evaluate --out/policy.npz")
+    ap.add_argument("--plot-only", action="store_true",
+                    help="redraw --out/learning.png from --out's record and runs")  # fmt: skip
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
+    if a.plot_only:
+        print(f"figure: {plot(json.loads((a.out / 'training.json').read_text()), a.out)}")
+        return
     torch.set_num_threads(1)
     every = decision_interval(TRAIN_GRID)
     report = {"scenario": SCENARIO, "actuator": "rotation", "alpha_limit": ALPHA,
@@ -196,7 +235,8 @@ def main() -> None:
                         learning_rate=3e-4, seed=0, verbose=0,
                         policy_kwargs={"net_arch": [128, 128]})  # fmt: skip
         start = time.perf_counter()
-        model.learn(total_timesteps=a.steps, callback=Budget(a.minutes, a.save_every, a.out))
+        budget = Budget(a.minutes, a.save_every, a.out)
+        model.learn(total_timesteps=a.steps, callback=budget)
         wall = time.perf_counter() - start
         model.save(a.out / "model")
         env.close()
@@ -205,7 +245,8 @@ def main() -> None:
         else:
             export_sac(model, policy, every)
         report |= {"algorithm": a.algo, "training_decisions": int(model.num_timesteps),
-                   "training_wall_s": round(wall, 1), "envs": a.envs}  # fmt: skip
+                   "training_wall_s": round(wall, 1), "envs": a.envs,
+                   "episode_returns": budget.curve}  # fmt: skip
         print(f"trained {model.num_timesteps} decisions in {wall / 60:.1f} min; {policy}",
               flush=True)  # fmt: skip
     report["evaluation"] = {
@@ -219,6 +260,7 @@ def main() -> None:
     tmp.write_text(json.dumps(report, indent=1))
     tmp.replace(record)
     print(json.dumps(report, indent=1))
+    print(f"figure: {plot(report, a.out)}")
 
 
 if __name__ == "__main__":
