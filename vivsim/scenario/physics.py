@@ -130,7 +130,8 @@ def free_amplitude(s: Scenario, d, flow) -> float:
     from vivsim.fluid.wake_oscillator import free_response_at
     from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters
 
-    wake = s.fluid.wake if s.fluid.model == "wake-oscillator" else WakeOscillatorParameters()
+    own = fluids.entry(s.fluid.model).parameters_of(s.fluid)
+    wake = own if isinstance(own, WakeOscillatorParameters) else WakeOscillatorParameters()
     p = wake.resolved(flow, True)
     omega_n = math.sqrt(d.stiffness_y / d.mass)
     zeta = d.damping_y / (2.0 * d.mass * omega_n)
