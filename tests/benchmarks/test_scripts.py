@@ -1,8 +1,9 @@
 """Every script of benchmarks/ and validation/ runs in --quick and prints or writes what it
-should. The scripts run one after the other in ONE subprocess from the repository root
-(runpy, each with its own argv, output captured), which saves the interpreter's and the
-libraries' start-up of one process a script (~1.3 s each); a script's own children are its
-own. Each test then checks one script's output.
+should. The scripts of one folder run one after the other in ONE subprocess from the
+repository root (runpy, each with its own argv, output captured), which saves the
+interpreter's and the libraries' start-up of one process a script (~1.3 s each); a script's
+own children are its own. The two folders are two xdist groups, so two workers share them.
+Each test then checks one script's output.
 """
 
 from __future__ import annotations
@@ -17,8 +18,7 @@ from pathlib import Path
 
 import pytest
 
-#: its module fixture is built once: every test of the module runs on one worker
-pytestmark = [pytest.mark.xdist_group("test_scripts"), pytest.mark.slow]
+pytestmark = pytest.mark.slow
 
 ROOT = Path(__file__).resolve().parents[2]
 TIMEOUT = 600  # s: room for one cold Numba compile
@@ -28,7 +28,7 @@ DRIVER = r"""
 import contextlib, io, json, runpy, sys, traceback
 jobs, results = json.loads(sys.argv[1]), {}
 for script, args in jobs:
-    out, err, code = io.StringIO(), io.StringIO(), 0
+    out, err, code, start = io.StringIO(), io.StringIO(), 0, __import__("time").perf_counter()
     sys.argv = [script, *args]
     sys.path.insert(0, str(__import__("pathlib").Path(script).resolve().parent))
     try:
@@ -40,7 +40,8 @@ for script, args in jobs:
         code, err = 1, io.StringIO(err.getvalue() + traceback.format_exc())
     finally:
         sys.path.pop(0)
-    results[script] = {"returncode": code, "stdout": out.getvalue(), "stderr": err.getvalue()}
+    results[script] = {"returncode": code, "stdout": out.getvalue(), "stderr": err.getvalue(),
+                       "seconds": __import__("time").perf_counter() - start}
 print(json.dumps(results))
 """
 
@@ -50,14 +51,20 @@ class Ran:
     returncode: int
     stdout: str
     stderr: str
+    seconds: float  # the script's wall time, shown when its check fails
 
 
-@pytest.fixture(scope="module")
-def ran(tmp_path_factory) -> tuple[Path, dict[str, Ran]]:
-    """Every script's run, in one subprocess; its outputs into one folder per script."""
-    root = tmp_path_factory.mktemp("scripts")
+def group(script: str) -> str:
+    """The script's xdist group: its top folder."""
+    return script.split("/", 1)[0]
+
+
+def run_group(root: Path, name: str) -> dict[str, Ran]:
+    """The group's scripts, in ARGS's order, in one subprocess; outputs into root/<script>."""
     jobs = []
     for script, args in ARGS.items():
+        if group(script) != name:
+            continue
         tmp = root / script.replace("/", "_")
         tmp.mkdir()
         if script == "benchmarks/run_all.py":
@@ -67,7 +74,21 @@ def ran(tmp_path_factory) -> tuple[Path, dict[str, Ran]]:
                          capture_output=True, text=True, timeout=TIMEOUT)  # fmt: skip
     assert res.returncode == 0, res.stderr[-3000:]
     results = json.loads(res.stdout.splitlines()[-1])
-    return root, {s: Ran(**r) for s, r in results.items()}
+    return {s: Ran(**r) for s, r in results.items()}
+
+
+@pytest.fixture(scope="module")
+def ran(tmp_path_factory):
+    """ran(group) -> (the outputs' root, script -> Ran): each group is run once, by the
+    worker that gets its tests."""
+    root, done = tmp_path_factory.mktemp("scripts"), {}
+
+    def get(name: str) -> tuple[Path, dict[str, Ran]]:
+        if name not in done:
+            done[name] = run_group(root, name)
+        return root, done[name]
+
+    return get
 
 
 HISTORY = ("date,commit,host_cpu,figure,value,unit\n"
@@ -269,9 +290,11 @@ def test_every_script_is_checked():
     assert found == set(SCRIPTS) == set(ARGS)
 
 
-@pytest.mark.parametrize("script", list(SCRIPTS))
+@pytest.mark.parametrize("script", [pytest.param(s, marks=pytest.mark.xdist_group(group(s)))
+                                    for s in SCRIPTS])  # fmt: skip
 def test_quick(script, ran):
-    root, results = ran
+    root, results = ran(group(script))
     res = results[script]
-    assert res.returncode == 0, f"{script} {ARGS[script]}:\n{res.stdout}\n{res.stderr}"
+    assert res.returncode == 0, (f"{script} {ARGS[script]} ({res.seconds:.1f} s):\n"
+                                 f"{res.stdout}\n{res.stderr}")  # fmt: skip
     SCRIPTS[script](root / script.replace("/", "_"), res.stdout)
