@@ -20,6 +20,10 @@ pytestmark = [pytest.mark.reliability, pytest.mark.slow]
 #: wake-oscillator points long enough to be running when the signal comes (~5 s each)
 LONG = WAKE_FREE.replace("time: {end: 40.0}", "time: {end: 1500.0, sample_every: 0.5}").replace(
     "checkpoint_every: 10.0", "checkpoint_every: 50.0")
+#: s from the signal to the command's exit: "within seconds". Stopping writes each running
+#: point's checkpoint, which has taken just over 5 s with both cores busy; waiting for the
+#: points instead would leave no checkpoint (asserted) and a hang hits communicate's 30 s
+STOP_BOUND = 15.0
 
 
 def _children(pid: int) -> list[int]:
@@ -86,7 +90,7 @@ def _interrupt(write_scenario, tmp_path, send, urs: str = "4:7:1", text: str = L
 def test_ctrl_c_stops_a_worker_sweep_within_seconds(write_scenario, tmp_path):
     _, _, code, took = _interrupt(write_scenario, tmp_path, lambda p: os.killpg(p.pid,
                                                                              signal.SIGINT))
-    assert code == 130 and took < 5.0, (code, took)
+    assert code == 130 and took < STOP_BOUND, (code, took)
 
 
 def test_sigterm_stops_it_and_a_rerun_continues_the_interrupted_points(write_scenario,
@@ -100,7 +104,7 @@ def test_sigterm_stops_it_and_a_rerun_continues_the_interrupted_points(write_sce
     base, out, code, took = _interrupt(write_scenario, tmp_path,
                                        lambda p: os.kill(p.pid, signal.SIGTERM), "4:5:1",
                                        shorter)  # fmt: skip
-    assert code == 143 and took < 5.0, (code, took)
+    assert code == 143 and took < STOP_BOUND, (code, took)
     again = _sweep(base, out, "4:5:1")
     _, stderr = again.communicate(timeout=300)
     assert again.returncode == 0, stderr
