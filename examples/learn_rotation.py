@@ -33,6 +33,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from functools import partial
 from pathlib import Path
 
 import gymnasium as gym
@@ -54,9 +55,9 @@ CONTROL_EVERY = 0.25  # s between decisions (about 20 per vortex-shedding period
 START = 100.0  # the scenario's controller.start: the saturated free vibration
 
 
-def reward(y: float, vy: float, lift: float, alpha: float) -> float:
-    """-|y|/D - 0.01 (alpha/ALPHA)^2, averaged by the env over each decision's fluid steps."""
-    return -abs(y) / DIAMETER - 0.01 * (alpha / ALPHA) ** 2
+def reward(y: float, vy: float, lift: float, alpha: float, bound: float = ALPHA) -> float:
+    """-|y|/D - 0.01 (alpha/bound)^2, averaged by the env over each decision's fluid steps."""
+    return -abs(y) / DIAMETER - 0.01 * (alpha / bound) ** 2
 
 
 def scenario_keys(grid: dict | None, end: float) -> dict:
@@ -80,9 +81,12 @@ def decision_interval(grid: dict | None) -> float:
 
 
 def make_env(every: float):
+    # bound here, in the parent: a worker process (forkserver) sees the module's default ALPHA
+    keys, cost = scenario_keys(TRAIN_GRID, START + EPISODE), partial(reward, bound=ALPHA)
+
     def build():
-        env = gym.make("vivsim/VIV-v0", scenario=SCENARIO, control_every=every, reward=reward,
-                       overrides=scenario_keys(TRAIN_GRID, START + EPISODE))  # fmt: skip
+        env = gym.make("vivsim/VIV-v0", scenario=SCENARIO, control_every=every, reward=cost,
+                       overrides=keys)  # fmt: skip
         env = gym.wrappers.RescaleAction(env, -1.0, 1.0)
         space = gym.spaces.Box(-np.inf, np.inf, (3,), np.float64)
         return gym.wrappers.TransformObservation(env, lambda o: o / OBS_SCALE, space)
@@ -198,6 +202,7 @@ def plot(record: dict, out: Path) -> Path:
 
 
 def main() -> None:
+    global ALPHA
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
@@ -207,6 +212,8 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=200_000, help="decisions at most")
     ap.add_argument("--minutes", type=float, default=180.0, help="training wall time at most")
     ap.add_argument("--envs", type=int, default=1, help="environments (worker processes if > 1)")
+    ap.add_argument("--alpha", type=float, default=ALPHA,
+                    help=f"bound on |alpha| (default {ALPHA}; a larger bound buys authority)")
     ap.add_argument("--save-every", type=int, default=2048)
     ap.add_argument("--out", type=Path, default=Path("results/learn-rotation"))
     ap.add_argument("--eval-end", type=float, default=200.0, help="time.end of the evaluation")
@@ -214,6 +221,7 @@ def main() -> None:
     ap.add_argument("--plot-only", action="store_true",
                     help="redraw --out/learning.png from --out's record and runs")  # fmt: skip
     a = ap.parse_args()
+    ALPHA = a.alpha  # read by scenario_keys, make_env and the export
     a.out.mkdir(parents=True, exist_ok=True)
     if a.plot_only:
         print(f"figure: {plot(json.loads((a.out / 'training.json').read_text()), a.out)}")

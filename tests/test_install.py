@@ -47,6 +47,9 @@ def test_pip_install_then_init_and_run_outside_the_repository(tmp_path):
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba")
+    # the kernels as Python: a cold compile of the installed copy would be most of this
+    # test's time, and the compiled kernels are every other test's subject
+    env["NUMBA_DISABLE_JIT"] = "1"
     where = _sh(py, "-c", "import vivsim; print(vivsim.__file__)", cwd=work, env=env)
     assert str(venv) in where.stdout and str(ROOT) not in where.stdout, where.stdout
     vivsim = venv / "bin" / "vivsim"

@@ -35,7 +35,7 @@ from vivsim.common.units import DISPLACED_MASS, FORCE_SCALE  # noqa: E402
 from vivsim.control.base import NominalPlant  # noqa: E402
 from vivsim.control.learning_loop import activation_energy  # noqa: E402
 from vivsim.control.parameters import make_controller  # noqa: E402
-from vivsim.control.rejection import closed_loop, residual  # noqa: E402
+from vivsim.control.rejection import closed_loop, input_filter, residual  # noqa: E402
 from vivsim.control.uncertainty import UncertaintyParameters  # noqa: E402
 from vivsim.fluid.wake_oscillator.calibration_files import calibration_coefficients  # noqa: E402
 from vivsim.fluid.wake_oscillator.parameters import WakeOscillatorParameters  # noqa: E402
@@ -64,7 +64,8 @@ def predicted(row: dict, kind: str) -> float:
     actuator = float(row["actuator_fraction"])
     actuator = ACTUATOR_FRACTION if math.isnan(actuator) else actuator
     loop = closed_loop(kind, c.gains, plant.mass, plant.stiffness, plant.damping, plant.b,
-                       plant.stiffness, STIFFNESS_FRACTION, actuator, c.gains["Gamma"] * mu2)
+                       plant.stiffness, STIFFNESS_FRACTION, actuator, c.gains["Gamma"] * mu2,
+                       input_filter(c))
     lift, omega_s = wake_lift(row["calibration"])
     r = residual(loop, AMPLITUDE, float(row["omega"]), lift, omega_s)
     return r.suppression(float(row["y_free"]))

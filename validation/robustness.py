@@ -152,7 +152,7 @@ def predicted(free_sim, kind: str, d: dict, y_free: float) -> float:
     from vivsim.control.base import NominalPlant
     from vivsim.control.learning_loop import activation_energy
     from vivsim.control.parameters import make_controller
-    from vivsim.control.rejection import closed_loop, residual
+    from vivsim.control.rejection import closed_loop, input_filter, residual
     from vivsim.scenario.physics import lift_amplitude, shedding_strouhal
 
     dv = free_sim.derived
@@ -161,7 +161,7 @@ def predicted(free_sim, kind: str, d: dict, y_free: float) -> float:
     mu2 = activation_energy(c.network) if kind != "smc" else 0.0
     loop = closed_loop(kind, c.gains, dv.mass, dv.stiffness_y, dv.damping_y, dv.b,
                        dv.stiffness_y, d["stiffness_fraction"], d["actuator_fraction"],
-                       c.gains["Gamma"] * mu2)  # fmt: skip
+                       c.gains["Gamma"] * mu2, input_filter(c))  # fmt: skip
     fluid = free_sim.fluid
     if hasattr(fluid, "cl0"):  # the wake oscillator: its own fixed-cylinder lift
         cl, st = fluid.cl0, fluid.strouhal

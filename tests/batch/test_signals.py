@@ -105,7 +105,7 @@ def test_sigterm_stops_it_and_a_rerun_continues_the_interrupted_points(write_sce
                                        lambda p: os.kill(p.pid, signal.SIGTERM), "4:5:1",
                                        shorter)  # fmt: skip
     assert code == 143 and took < STOP_BOUND, (code, took)
-    again = _sweep(base, out, "4:5:1")
+    again = _sweep(base, out, "4:5:1", jobs=1)  # continued in the command's own process
     _, stderr = again.communicate(timeout=300)
     assert again.returncode == 0, stderr
     from vivsim.batch.sweep import run_many, sweep_points

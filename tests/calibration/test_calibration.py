@@ -315,7 +315,8 @@ def test_calibrate_command_end_to_end(tmp_path, runner, monkeypatch):
     out = tmp_path / "cal.yaml"
     args = ["calibrate", "--ur", "4:6:1", "--end", "12", "--runs", str(tmp_path / "runs"),
             "--out", str(out), "--set", "fluid.grid.n_theta=32", "--set", "fluid.grid.n_r=16",
-            "--set", "fluid.grid.r_outer=8", "--set", "output.fields_every=0", "--starts", "1", "-q"]  # fmt: skip
+            "--set", "fluid.grid.r_outer=8", "--set", "output.fields_every=0", "--starts", "1",
+            "--jobs", "1", "-q"]  # fmt: skip; in this process: a pool's start-up is most of it
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     doc = yaml.safe_load(out.read_text())

@@ -93,3 +93,25 @@ def test_validate_warns_where_the_prediction_is_below_the_threshold(runner, tmp_
     assert predicted < target and "4 rad/s" in line and "actuator_fraction 0.3" in line
     res = runner.invoke(app, ["validate", "paper-nn-simple-uncertain", "--json"])
     assert not [w for w in json.loads(res.stdout)["warnings"] if "predicted suppression" in w]
+
+
+def test_the_input_filter_lets_the_lift_through_the_actuator_error():
+    """The robust variant's filtered network inputs: with an exact actuator (d2 = 0), or a
+    filter time constant going to zero, the loop is the unfiltered one; with both, the
+    lift reaches y, more where the filter lags more (a higher frequency)."""
+    g = make("nn-composite", variant="robust").gains
+    p = PAPER_PLANT
+
+    def loop(actuator, tau):
+        return closed_loop("nn-composite", g, p.mass, p.stiffness, p.damping, p.b,
+                           p.stiffness, -0.2, actuator, 10.0, tau)  # fmt: skip
+
+    plain = loop(-0.4, 0.0)
+    for w in (0.3, 1.2, 5.0):
+        assert loop(0.0, 0.1).response(w) == pytest.approx(loop(0.0, 0.0).response(w), rel=1e-9)
+        assert loop(-0.4, 1e-7).response(w)[0] == pytest.approx(plain.response(w)[0], rel=1e-4)
+        assert loop(-0.4, 1e-7).response(w)[1] < 1e-5
+    filtered = loop(-0.4, 0.1)
+    assert filtered.stable and filtered.states[-1] == "bu0_f"
+    low, high = filtered.response(0.3)[1], filtered.response(5.0)[1]
+    assert 0.0 < low < high

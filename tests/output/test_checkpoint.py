@@ -106,3 +106,20 @@ def test_a_good_checkpoint_still_resumes(runner, write_scenario, tmp_path, text)
                                  "--resume", "-q"])  # fmt: skip
     assert result.exit_code == 0, result.output
     assert final.exists() and not checkpoint_path(final).exists()
+
+
+def test_a_killed_writers_temporary_is_removed_by_the_next_checkpoint(tmp_path):
+    """A writer killed between its write and its rename leaves `<name>.tmpPID`: the next
+    checkpoint of the same run (the run's lock admits one writer) removes it, and leaves
+    another run's checkpoint and its temporary alone."""
+    path = tmp_path / "a.h5.checkpoint"
+    orphan = tmp_path / "a.h5.checkpoint.tmp999999"
+    other = tmp_path / "b.h5.checkpoint.tmp999999"
+    orphan.write_bytes(b"half a file")
+    other.write_bytes(b"another run's")
+    save_checkpoint(path, {"x": np.arange(3.0)})
+    assert not orphan.exists() and other.exists()
+    with np.load(path) as data:
+        assert (data["x"] == np.arange(3.0)).all()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.h5.checkpoint",
+                                                          "b.h5.checkpoint.tmp999999"]

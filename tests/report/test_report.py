@@ -75,12 +75,12 @@ SAVED: dict[str, tuple] = {}
 
 def _style_problems(fig) -> list[str]:
     """The house style of a figure (vivsim.post.style): at most the column width, no text
-    below the style's font size, no legend over a plot's axes."""
+    below the style's font size, no legend over a plot's axes (on the figure's layout as
+    style.layout_problems has just drawn it)."""
     import matplotlib.text
 
     from vivsim.post import style
 
-    fig.canvas.draw()
     problems = [] if fig.get_figwidth() <= style.WIDTH + 1e-9 else ["wider than WIDTH"]
     problems += [f"font {t.get_fontsize()} < {style.FONT}: {t.get_text()!r}"
                  for t in fig.findobj(matplotlib.text.Text)
@@ -107,8 +107,13 @@ def report(tmp_path_factory):
     def savefig(fig, fname, *args, **kwargs):
         assert kwargs.get("bbox_inches") is None
         assert matplotlib.rcParams["savefig.bbox"] in (None, "standard")
-        SAVED[Path(fname).name] = (tuple(fig.get_size_inches()),
-                                   style.layout_problems(fig) + _style_problems(fig))
+        name = Path(fname)
+        png = SAVED.get(name.with_suffix(".png").name)
+        if name.suffix == ".pdf" and png is not None and png[2] is fig:  # checked as its PNG
+            SAVED[name.name] = png
+        else:  # layout_problems draws the figure; _style_problems reads that layout
+            SAVED[name.name] = (tuple(fig.get_size_inches()),
+                                style.layout_problems(fig) + _style_problems(fig), fig)
         return real(fig, fname, *args, **kwargs)
 
     start = time.perf_counter()
@@ -320,7 +325,7 @@ def test_every_report_figure_keeps_its_artists_on_the_canvas(report):
 
     out = report[0]
     for stem in FIGURES:
-        (w, h), problems = SAVED[f"{stem}.png"]
+        (w, h), problems, _ = SAVED[f"{stem}.png"]
         assert problems == [] and SAVED[f"{stem}.pdf"][1] == [], (stem, problems)
         size = Image.open(out / f"{stem}.png").size
         assert abs(size[0] - w * style.DPI) <= 1 and abs(size[1] - h * style.DPI) <= 1, stem

@@ -71,11 +71,32 @@ def test_the_openfoam_comparison_counts_what_agrees_within_3_percent(tmp_path):
     assert "4 of 5 values agree with OpenFOAM within 3 %" in text
 
 
-def test_halves_change_is_relative_to_the_second_half_and_blind_near_zero():
+def test_both_codes_are_compared_over_openfoams_window_where_vivsims_run_spans_it(tmp_path):
+    """A lift still decaying: over OpenFOAM's window 40-110 vivsim's C_L rms is the
+    window's, not its last 100 time units' (which would differ by far more than 3 %),
+    and both halves of that window are named as unsettled."""
+    run = fake_run(-2.5, 0.35, decay=0.01)
+    mine, last = window_stats(run, (40.0, 110.0)), window_stats(run)
+    assert abs(mine["Cl_rms"] / last["Cl_rms"] - 1.0) > 0.3
+    entry = {"case": "rotatingRe100_a1.0", "window": [40.0, 110.0], "Cl_rms": mine["Cl_rms"],
+             "halves": {"Cl_rms": [0.3, 0.2]}}
+    ctx = context(tmp_path, {1.0: run}, {"rotatingRe100_a1.0": entry})
+    text = section16(ctx)
+    assert "1 of 1 values agree with OpenFOAM within 3 %" in text
+    assert "vivsim's the same." in ctx.take_methods()
+    assert "OpenFOAM 0.3 then 0.2, -33 %" in text
+    assert "vivsim " in text.split("still changes")[1]  # vivsim's own halves decay too
+    entry["window"] = [150.0, 250.0]  # beyond vivsim's run: its own last 100 time units
+    ctx = context(tmp_path, {1.0: run}, {"rotatingRe100_a1.0": entry})
+    text = section16(ctx)
+    assert "0 of 1 values agree" in text and "except rotatingRe100_a1.0" in ctx.take_methods()
+
+
+def test_halves_change_is_relative_to_the_first_half_and_blind_near_zero():
     from vivsim.report.sections_actuation import halves_change, unsettled
 
-    assert halves_change(0.5, 0.4) == pytest.approx(-25.0)
+    assert halves_change(0.5, 0.4) == pytest.approx(-20.0)
     assert math.isnan(halves_change(0.01, 0.02))  # both below NEAR_ZERO: no percentage
     assert unsettled({"a": {"OpenFOAM": (0.01, 0.02)}, "b": {"OpenFOAM": (0.4, 0.41)}}) == ""
     text = unsettled({"rotary": {"OpenFOAM": (0.5, 0.4)}})
-    assert "rotary (OpenFOAM 0.5 then 0.4, -25 %)" in text
+    assert "rotary (OpenFOAM 0.5 then 0.4, -20 %)" in text

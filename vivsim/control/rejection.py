@@ -38,10 +38,16 @@ amplitude is the sum of the two harmonic responses (their frequencies differ, so
 peaks meet over a long window): y_c = |H_d(j w)| A + |H_L(j w_s)| L. The predicted
 suppression is 1 - y_c / y_free.
 
-Neglected: saturation, the robust variant's e-modification, anti-windup and input
-filter, the change of |mu|^2 along the orbit, and the lift's own response to the small
-residual motion. validation/rejection_check.py sets the prediction beside the
-wake-oscillator control map, point by point (results/control_map/REJECTION.md).
+The robust variant's input filter (time constant tau) feeds the network the nominal
+command b u_0 = -f - k_C s - lambda y' through a low-pass, so what it can hold is
+d2 b u_0f, not d2 b u_0: the difference d2 (b u_0 - b u_0f) acts on the body, with the
+state b u_0f' = (b u_0 - b u_0f) / tau. It passes the part of the lift (and of the
+loop's own motion) above 1 / tau through the actuator error; with d2 = 0 it is nothing.
+
+Neglected: saturation, the robust variant's e-modification and anti-windup, the change
+of |mu|^2 along the orbit, and the lift's own response to the small residual motion.
+validation/rejection_check.py sets the prediction beside the wake-oscillator control
+map, point by point (results/control_map/REJECTION.md).
 """
 
 from __future__ import annotations
@@ -50,8 +56,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: names of the closed loop's states, in order; a kind uses a prefix-free subset
+#: names of the closed loop's states, in order; a kind uses a prefix-free subset, then
+#: the input filter's state where it has one
 STATES = ("y", "vy", "delta_hat", "e_D", "de_D")
+FILTER_STATE = "bu0_f"
 
 
 @dataclass(frozen=True)
@@ -73,13 +81,23 @@ class Loop:
         return bool(np.all(np.linalg.eigvals(self.A).real < 0.0))
 
 
+def input_filter(controller) -> float:
+    """The network inputs' time constant of a built controller (s; 0 for `smc` and for
+    variants without the filter)."""
+    variant = getattr(controller, "variant", None)
+    return float(variant.input_filter) if variant is not None else 0.0
+
+
 def closed_loop(kind: str, gains: dict[str, float], mass: float, stiffness: float,
                 damping: float, b: float, uncertainty_stiffness: float,
                 stiffness_fraction: float, actuator_fraction: float,
-                learning_bandwidth: float = 0.0) -> Loop:  # fmt: skip
+                learning_bandwidth: float = 0.0, input_filter: float = 0.0) -> Loop:  # fmt: skip
     """The linear closed loop of `kind` (module docstring). `uncertainty_stiffness` is the
-    K of Delta1 = d1 K y; `learning_bandwidth` Gamma |mu|^2 (1/s^2, learning laws only)."""
+    K of Delta1 = d1 K y; `learning_bandwidth` Gamma |mu|^2 (1/s^2), `input_filter` the
+    network inputs' time constant (s; 0: none), learning laws only."""
     states = {"smc": STATES[:2], "nn-simple": STATES[:3], "nn-composite": STATES}[kind]
+    filtered = kind != "smc" and input_filter > 0
+    states += (FILTER_STATE,) if filtered else ()
     n = len(states)
     e = np.eye(n + 2)  # a linear expression: its coefficients on (x, w)
     y, vy = e[0], e[1]
@@ -93,6 +111,9 @@ def closed_loop(kind: str, gains: dict[str, float], mass: float, stiffness: floa
         delta = stiffness_fraction * uncertainty_stiffness * y + actuator_fraction * bu + dist
     else:  # the converged network holds Delta's state-dependent part (module docstring)
         delta = -actuator_fraction * d_hat + dist
+    if filtered:  # ... of its filtered inputs: the unfiltered rest acts
+        bu0, bu0_f = bu + d_hat, e[n - 1]
+        delta = delta + actuator_fraction * (bu0 - bu0_f)
     rows = [vy, f + bu + delta]
     if kind == "nn-simple":
         rows.append(learning_bandwidth * s)
@@ -101,6 +122,8 @@ def closed_loop(kind: str, gains: dict[str, float], mass: float, stiffness: floa
         s_d = de_d + gains["lambda_D"] * e_d
         rows.append(learning_bandwidth * (s - gains["k_D"] * s_d))
         rows += [de_d, d_hat - delta - gains["k_SE"] * s_d - gains["lambda_D"] * de_d]
+    if filtered:
+        rows.append((bu0 - bu0_f) / input_filter)
     m = np.array(rows)
     return Loop(A=m[:, :n], B=m[:, n:], states=states)
 

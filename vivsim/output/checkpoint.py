@@ -10,6 +10,7 @@ another scenario stays the ScenarioError (exit 2) raised by Simulation.restore.
 
 from __future__ import annotations
 
+import glob
 import os
 from pathlib import Path
 
@@ -110,7 +111,9 @@ def restore(sim, path: Path, extra: dict[str, np.ndarray] | None = None) -> dict
 
 
 def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """Write to a temporary name, fsync, rename: the last checkpoint survives any failure."""
+    """Write to a temporary name, fsync, rename: the last checkpoint survives any failure.
+    Another process's temporary of the same checkpoint is an orphan (a writer killed
+    mid-write: the run's lock admits one writer), removed once this one is in place."""
     tmp = path.with_name(path.name + f".tmp{os.getpid()}")
     size = sum(np.asarray(a).nbytes for a in arrays.values())
     ensure_space(path, 4096.0 * (len(arrays) + 1) + size)
@@ -123,6 +126,8 @@ def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
     except OSError as exc:
         tmp.unlink(missing_ok=True)
         raise os_error(exc, path) from None
+    for orphan in path.parent.glob(glob.escape(path.name) + ".tmp*"):
+        orphan.unlink(missing_ok=True)
 
 
 def load_checkpoint(path: Path) -> dict[str, np.ndarray]:

@@ -113,7 +113,7 @@ def fit_titles(fig, passes: int = 3) -> None:
     texts = {ax: " ".join(ax.get_title().split()) for ax in fig.axes if ax.get_title()}
     wraps = {ax: len(text) for ax, text in texts.items()}
     for _ in range(passes):
-        fig.canvas.draw()  # the layout places the axes
+        fig.draw_without_rendering()  # the layout places the axes (no pixels needed)
         renderer = fig.canvas.get_renderer()
         changed = False
         for ax, text in texts.items():
@@ -196,8 +196,8 @@ def layout_problems(fig, tolerance: float = 1.0) -> list[str]:
     """What of `fig` would not show in full once saved (the tests check every figure):
     a legend, an axes (with its labels) or any other artist reaching more than
     `tolerance` px past the canvas, and a filled marker drawn over the centre of another
-    line's marker. Draws the figure (its layout) first; [] when all is well."""
-    fig.canvas.draw()
+    line's marker. Lays the figure out first; [] when all is well."""
+    fig.draw_without_rendering()
     renderer = fig.canvas.get_renderer()
     canvas = fig.bbox
     problems = []

@@ -3,7 +3,8 @@
 The rotation sweep against where the literature says shedding stops, and each open-loop
 actuated case against vivsim's own OpenFOAM run of it (validation/openfoam, analysed by
 validation/openfoam/actuation.py into results/validation/openfoam_actuation.json).
-Both codes' values are taken over the same window, the last WINDOW time units.
+The sweep's values are vivsim's last WINDOW time units; against OpenFOAM both codes' are
+taken over OpenFOAM's window where the vivsim run covers it (else vivsim's last WINDOW).
 """
 
 from __future__ import annotations
@@ -43,12 +44,21 @@ COMPARED = {"mean_Cd": ("mean C_D", "mean_Cd", "mean_Cd_with_jet_reaction"),
             "mean_Cm": ("mean C_M", "mean_Cm", "mean_Cm")}  # fmt: skip
 
 
-def window_stats(run) -> dict:
-    """A run's statistics over its last WINDOW time units, as actuation.py takes
-    OpenFOAM's: means, C_L's r.m.s. and half peak-to-peak, its FFT peak, its decay."""
+def covers(run, window) -> bool:
+    """Does the run's record span `window` = (start, end) (None: no)?"""
+    if window is None:
+        return False
+    t = run.result.timeseries["t"]
+    return bool(t[0] <= window[0] and t[-1] >= window[1] - 1e-9)
+
+
+def window_stats(run, window: tuple[float, float] | None = None) -> dict:
+    """A run's statistics over `window` (None: its last WINDOW time units), as
+    actuation.py takes OpenFOAM's: means, C_L's r.m.s. and half peak-to-peak, its FFT
+    peak, its decay."""
     ts = run.result.timeseries
     t = ts["t"]
-    w = t >= t[-1] - WINDOW
+    w = t >= t[-1] - WINDOW if window is None else (t >= window[0]) & (t <= window[1])
     cl = ts["cl"][w]
     tenth = max(len(cl) // 10, 2)
     amplitude = 0.5 * float(np.ptp(cl))
@@ -77,10 +87,10 @@ def openfoam_results(path: Path) -> dict:
 
 def halves_change(first: float, second: float) -> float:
     """The change of a value from a window's first half to its second, percent of the
-    second (nan where both are below NEAR_ZERO: a percentage of nothing)."""
+    first (nan where both are below NEAR_ZERO: a percentage of nothing)."""
     if max(abs(first), abs(second)) < NEAR_ZERO:
         return math.nan
-    return 100.0 * (second - first) / abs(second)
+    return 100.0 * (second - first) / max(abs(first), NEAR_ZERO)
 
 
 def unsettled(halves: dict[str, dict[str, tuple[float, float]]]) -> str:
@@ -112,7 +122,7 @@ def section16(ctx: Context) -> str:
         return ctx.missing(*names)
     stats = {name: window_stats(run) for name, run in runs.items()}
     openfoam = openfoam_results(ctx.openfoam_actuation)
-    return "\n".join([_rotation_sweep(ctx, stats), _against_openfoam(ctx, stats, openfoam)])
+    return "\n".join([_rotation_sweep(ctx, stats), _against_openfoam(ctx, runs, openfoam)])
 
 
 def _rotation_sweep(ctx: Context, stats: dict) -> str:
@@ -164,32 +174,28 @@ def _stops_where(shedding_at: list, stopped_at: list, lo: float, hi: float, re: 
             f"with the literature, which places its end {band}.")
 
 
-def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
+def _against_openfoam(ctx: Context, runs: dict, openfoam: dict) -> str:
     cases = {f"rotatingRe100_a{a:.1f}": name for a, name in ctx.plan.rotation.items()}
     cases.update({OPENFOAM_CASES[role]: name for role, name in ctx.plan.actuation.items()})
     t = Table("table16_openfoam", "Flow actuation at Re 100: vivsim against OpenFOAM on the "
               "same cases", {"case": "case", "quantity": "quantity", "vivsim": "vivsim",
                              "openfoam": "OpenFOAM", "difference": "difference (%)",
                              "agree": f"within {CODES_AGREEMENT:g} %"})  # fmt: skip
-    compared, agree, not_run = 0, 0, []
+    compared, agree, not_run, own_window, halves = 0, 0, [], [], {}
     others = {OPENFOAM_CASES[role] for role in ctx.plan.actuation}
     for case, name in cases.items():
         entry = openfoam.get(case)
         if entry is None:
             not_run.append(case)
             if case in others:  # not in the sweep's table: its own values, for the record
+                mine = window_stats(runs[name])
                 for key, (label, _, _) in COMPARED.items():
-                    t.add(case=case, quantity=label, vivsim=fmt(stats[name][key]),
+                    t.add(case=case, quantity=label, vivsim=fmt(mine[key]),
                           openfoam="not run", difference="n/a", agree="n/a")
             continue
-        jets = case.startswith("jets")
-        for key, (label, of_key, jets_key) in COMPARED.items():
-            theirs = entry.get(jets_key if jets else of_key)
-            mine = stats[name][key]
-            theirs = math.nan if theirs is None else float(theirs)
-            if not math.isfinite(percent_difference(mine, theirs)):
-                continue
-            d, ok = codes_agree(mine, theirs)
+        same, rows = _case_rows(case, runs[name], entry, halves)
+        own_window += [] if same else [case]
+        for label, mine, theirs, d, ok in rows:
             compared, agree = compared + 1, agree + ok
             t.add(case=case, quantity=label, vivsim=fmt(mine), openfoam=fmt(theirs),
                   difference=pct(d), agree="yes" if ok else "no")
@@ -198,15 +204,14 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
                if not_run else "")
     if not compared and not t.rows:
         return lead(f"No OpenFOAM run of these cases has been analysed yet.{missing}")
-    halves = {case: {"OpenFOAM": tuple(openfoam[case]["halves"]["Cl_rms"])}
-              for case in cases if "halves" in openfoam.get(case, {})}  # fmt: skip
     opening = lead(f"{agree} of {compared} values agree with OpenFOAM within "
                    f"{CODES_AGREEMENT:g} %." if compared else
                    "No OpenFOAM run of these cases has been analysed yet.", missing.strip(),
                    unsettled(halves))  # fmt: skip
-    caption = ("Both codes over the developed part of the same case (vivsim's last 100 time "
-               "units, OpenFOAM's windows below); the jets' forces include the jets' reaction "
-               "in both.")
+    caption = ("Both codes over OpenFOAM's window of the same case; the jets' forces include "
+               "the jets' reaction in both.")
+    own = (f" except {', '.join(own_window)}, whose vivsim run does not span it: there "
+           f"vivsim's last {WINDOW:g} time units" if own_window else "")
     methods = (
         "OpenFOAM v1912 (pimpleFoam, the reference mesh of ../shared/reference/openfoam, one "
         "core), cases in validation/openfoam/<case>, analysed by validation/openfoam/"
@@ -217,8 +222,30 @@ def _against_openfoam(ctx: Context, stats: dict, openfoam: dict) -> str:
         f"slots. A value whose reference is below {NEAR_ZERO:g} in magnitude agrees within "
         f"{NEAR_ZERO_TOLERANCE:g} absolute (its percentage is not meaningful). OpenFOAM's "
         "windows (its runs' last 100 time units, from t = 40 at the earliest): "
-        f"{_windows(openfoam, cases)}; vivsim's: t = 100-200.")
+        f"{_windows(openfoam, cases)}; vivsim's the same{own}.")
     return "\n".join([opening, ctx.table(t, caption, methods)])
+
+
+def _case_rows(case: str, run, entry: dict, halves: dict) -> tuple[bool, list]:
+    """(over OpenFOAM's window?, [(label, vivsim, OpenFOAM, difference %, agree)]) of one
+    case; its C_L rms halves of both codes go into `halves` where OpenFOAM has them."""
+    window = entry.get("window")
+    same = covers(run, window)
+    mine = window_stats(run, window if same else None)
+    if "halves" in entry:  # is either code's window developed?
+        halves[case] = {"OpenFOAM": tuple(entry["halves"]["Cl_rms"])}
+        if same:
+            mid = 0.5 * (window[0] + window[1])
+            split = ((window[0], mid), (mid, window[1]))
+            halves[case] = {"vivsim": tuple(window_stats(run, w)["Cl_rms"] for w in split),
+                            **halves[case]}  # fmt: skip
+    rows = []
+    for key, (label, of_key, jets_key) in COMPARED.items():
+        theirs = entry.get(jets_key if case.startswith("jets") else of_key)
+        theirs = math.nan if theirs is None else float(theirs)
+        if math.isfinite(percent_difference(mine[key], theirs)):
+            rows.append((label, mine[key], theirs, *codes_agree(mine[key], theirs)))
+    return same, rows
 
 
 def _windows(openfoam: dict, cases: dict) -> str:

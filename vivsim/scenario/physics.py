@@ -143,12 +143,13 @@ def rejection_warnings(s: Scenario, d, flow, controller, checks: dict) -> list[s
     """A learning law whose predicted suppression under the scenario's uncertainty is
     below `min_suppression` (module docstring, item 5)."""
     from vivsim.control.learning_loop import activation_energy
-    from vivsim.control.rejection import closed_loop, residual
+    from vivsim.control.rejection import closed_loop, input_filter, residual
 
     u, g, target = s.uncertainty, controller.gains, checks["min_suppression"]
     loop = closed_loop(controller.kind, g, d.mass, d.stiffness_y, d.damping_y, d.b,
                        d.stiffness_y, u.stiffness_fraction, u.actuator_fraction,
-                       g["Gamma"] * activation_energy(controller.network))  # fmt: skip
+                       g["Gamma"] * activation_energy(controller.network),
+                       input_filter(controller))  # fmt: skip
     shedding = 2.0 * math.pi * shedding_strouhal(s.flow.reynolds) * FREESTREAM_VELOCITY / DIAMETER
     lift = lift_amplitude(s.flow.reynolds, checks) * FORCE_SCALE
     r = residual(loop, u.disturbance.amplitude, u.disturbance.angular_frequency, lift, shedding)
