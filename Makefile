@@ -60,7 +60,7 @@ bench-quick: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py --quick --out-dir results/quick/bench
 
 compare: $(STAMP)
-	$(BIN)/python validation/compare_controllers.py --policy examples/ppo_policy.npz --draws 0,1 --jobs 2
+	$(BIN)/python validation/compare_controllers.py --policy examples/ppo_policy.npz --rotation-policy examples/rotation_policy.npz --draws 0,1 --jobs 2
 
 robustness: $(STAMP)
 	$(BIN)/python validation/robustness.py --out results/robustness/ROBUSTNESS.md

@@ -35,8 +35,8 @@ def test_points_override_reduced_velocity_only():
     assert all(p.scenario.structure.mass == 1.571 for p in points)
     assert points[0].scenario.name == "wake-free-ur04.00"
 
-@pytest.mark.slow
 
+@pytest.mark.slow
 def test_process_pool_and_local_cluster_agree(tmp_path):
     import distributed  # the cluster extra, installed by make test: fail, never skip
     points = sweep_points(load_text(BASE), [4.0, 5.0, 6.0])
@@ -48,7 +48,7 @@ def test_process_pool_and_local_cluster_agree(tmp_path):
     for a, b in zip(pool, dask):
         ya, yb = Result(a.path)["y"], Result(b.path)["y"]
         np.testing.assert_array_equal(ya, yb)
-    again = run_many(points, tmp_path / "pool", jobs=2)
+    again = run_many(points, tmp_path / "pool", jobs=1)  # reuse is each point's own check
     assert all(r.reused for r in again)
 
 
