@@ -100,8 +100,8 @@ def run_case(label: str, d: dict, model: str, policy: str | None, quick: bool = 
     for actuator, name, keys in pairs(policy, rotation_policy, identified or {}):
         controller = {**keys, "start": d["t_on"]}
         changes = {"controller": controller, "fluid.dt": free.dt}
-        if actuator != "force":
-            changes["actuator"] = actuator_keys(actuator, identified, quick)
+        if actuator != "force":  # a policy's action is the command itself: no gain
+            changes["actuator"] = actuator_keys(actuator, identified, quick, name != "policy")
         loaded = with_overrides(base, name=f"compare-{actuator}-{name}", **changes)
         t0 = time.perf_counter()
         sim = free.fork(loaded)
@@ -119,10 +119,13 @@ def run_case(label: str, d: dict, model: str, policy: str | None, quick: bool = 
     return rows
 
 
-def actuator_keys(actuator: str, identified: dict, quick: bool) -> dict:
-    """A flow actuator's section: its limit and identified gain (--quick: wider slots)."""
-    keys = {"kind": actuator, "limit": FLOW_LIMITS[actuator],
-            "gain": identified[actuator]["gain"]}  # fmt: skip
+def actuator_keys(actuator: str, identified: dict, quick: bool, gain: bool = True) -> dict:
+    """A flow actuator's section: its limit and, for a law designed in force units
+    (`gain`), the identified gain that turns its lift into the command (--quick: wider
+    slots). A learned policy's action is already the command (its environment's action)."""
+    keys = {"kind": actuator, "limit": FLOW_LIMITS[actuator]}
+    if gain:
+        keys["gain"] = identified[actuator]["gain"]
     if quick and actuator == "jets":
         keys["jets"] = {"width": QUICK_JETS_WIDTH}
     return keys
