@@ -217,7 +217,9 @@ def main() -> None:
     ap.add_argument("--save-every", type=int, default=2048)
     ap.add_argument("--out", type=Path, default=Path("results/learn-rotation"))
     ap.add_argument("--eval-end", type=float, default=200.0, help="time.end of the evaluation")
-    ap.add_argument("--eval-only", action="store_true", help="evaluate --out/policy.npz")
+    ap.add_argument("--eval-only", action="store_true",
+                    help="evaluate --out/policy.npz (exported first from --out/model.zip, "
+                    "the last save of a stopped run, where it is missing)")
     ap.add_argument("--plot-only", action="store_true",
                     help="redraw --out/learning.png from --out's record and runs")  # fmt: skip
     a = ap.parse_args()
@@ -231,6 +233,13 @@ def main() -> None:
     report = {"scenario": SCENARIO, "actuator": "rotation", "alpha_limit": ALPHA,
               "train_grid": TRAIN_GRID, "control_every_s": every}  # fmt: skip
     policy = a.out / "policy.npz"
+    if a.eval_only and not policy.is_file() and (a.out / "model.zip").is_file():
+        # a run stopped before its end has saved its model but not exported its policy
+        model = (PPO if a.algo == "ppo" else SAC).load(a.out / "model.zip")
+        if a.algo == "ppo":
+            export(model, policy, every, OBS_SCALE, ALPHA)
+        else:
+            export_sac(model, policy, every)
     if not a.eval_only:
         vec = SubprocVecEnv if a.envs > 1 else DummyVecEnv
         env = vec([make_env(every) for _ in range(a.envs)])
