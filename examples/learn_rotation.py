@@ -118,6 +118,13 @@ def export_sac(model, path: Path, control_every: float) -> Path:
     return path
 
 
+def export_policy(model, algo: str, path: Path, control_every: float) -> Path:
+    """The trained actor as vivsim.control.policy's .npz (PPO's or SAC's export)."""
+    if algo == "ppo":
+        return export(model, path, control_every, OBS_SCALE, ALPHA)
+    return export_sac(model, path, control_every)
+
+
 def evaluate(policy: Path, out: Path, end: float, grid: dict | None, label: str) -> dict:
     """The paper's case on `grid` (None: the default): free, and with the policy from 100 s."""
     rows = {}
@@ -235,11 +242,8 @@ def main() -> None:
     policy = a.out / "policy.npz"
     if a.eval_only and not policy.is_file() and (a.out / "model.zip").is_file():
         # a run stopped before its end has saved its model but not exported its policy
-        model = (PPO if a.algo == "ppo" else SAC).load(a.out / "model.zip")
-        if a.algo == "ppo":
-            export(model, policy, every, OBS_SCALE, ALPHA)
-        else:
-            export_sac(model, policy, every)
+        export_policy((PPO if a.algo == "ppo" else SAC).load(a.out / "model.zip"), a.algo,
+                      policy, every)  # fmt: skip
     if not a.eval_only:
         vec = SubprocVecEnv if a.envs > 1 else DummyVecEnv
         env = vec([make_env(every) for _ in range(a.envs)])
@@ -257,10 +261,7 @@ def main() -> None:
         wall = time.perf_counter() - start
         model.save(a.out / "model")
         env.close()
-        if a.algo == "ppo":
-            export(model, policy, every, OBS_SCALE, ALPHA)
-        else:
-            export_sac(model, policy, every)
+        export_policy(model, a.algo, policy, every)
         report |= {"algorithm": a.algo, "training_decisions": int(model.num_timesteps),
                    "training_wall_s": round(wall, 1), "envs": a.envs,
                    "episode_returns": budget.curve}  # fmt: skip
