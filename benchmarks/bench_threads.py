@@ -2,6 +2,7 @@
 
     python benchmarks/bench_threads.py [--n-theta 256 --n-r 176] [--steps 200] [--quick]
     python benchmarks/bench_threads.py --pair   # two runs at once, sharing the cores
+    python benchmarks/bench_threads.py --sweep  # 1 and 2 threads against the grid's size
 
 One process; one model per thread count, each from the same state: the impulsive start,
 then `--warmup` steps (compilation and the start's transient; a developed wake is not
@@ -13,6 +14,10 @@ time (it is reported apart). Also checks that every thread count ends with the s
 fields as one thread, bit for bit. Prints Markdown. Timings mean something only on an
 otherwise idle machine; --quick (the tiny grid, 2 steps, 1 block) only shows that the
 script runs.
+
+--sweep: 1 and 2 threads on grids of 11k, 45k, 100k, 180k and 405k cells, one row each,
+with the thread count the default picks (vivsim.fluid.navier_stokes.threads: one below
+THREADS_MIN_CELLS, where a step's per-loop fork and join costs what a second thread saves).
 
 --pair: two processes at once, each a model taking `--steps` x `--repeats` steps, first
 both on 1 thread, then both on all the cores (oversubscribed): what the waiting policy of
@@ -84,6 +89,39 @@ def pair(args) -> None:
         harness.figure(f"pair_{threads}_threads_ms_per_step", max(times), "ms")
 
 
+#: --sweep's grids (n_theta, n_r): the training grid, the default, and 100k, 180k, 400k cells
+SWEEP_GRIDS = ((128, 88), (256, 176), (384, 264), (512, 352), (768, 528))
+
+
+def sweep(args) -> None:
+    """1 and 2 threads on each grid of SWEEP_GRIDS, a table row each: the speed-up against
+    the grid's size, and the thread count the default (navier_stokes.threads) picks."""
+    import numba
+
+    from vivsim.fluid.navier_stokes.threads import THREADS_MIN_CELLS, default_threads
+
+    counts = sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+    grids = ((harness.QUICK_GRID["n_theta"], harness.QUICK_GRID["n_r"]),) if args.quick \
+        else SWEEP_GRIDS
+    print(f"1 and 2 threads against the grid's size: {args.warmup} warm-up steps, then "
+          f"{args.repeats} blocks of {args.steps} timed steps per count, the counts taking "
+          f"turns; the default takes one thread below {THREADS_MIN_CELLS} cells"
+          + (" (--quick: timings meaningless)" if args.quick else "") + "\n")
+    print("| grid | cells | ms/step, 1 thread (best; median) | ms/step, 2 threads (best; "
+          "median) | speed-up (best; median) | default threads |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for n_theta, n_r in grids:
+        args.n_theta, args.n_r = n_theta, n_r
+        models = [warmed_model(n, args) for n in counts]
+        blocks = harness.interleaved({m.threads: (lambda m=m: time_block(m, args.steps))
+                                      for m in models}, args.repeats)  # fmt: skip
+        (b1, m1), (b2, m2) = (harness.best_median(blocks[n]) for n in (counts[0], counts[-1]))
+        cells = models[0].mesh.cells
+        print(f"| {n_theta} x {n_r} | {cells} | {b1:.2f}; {m1:.2f} | {b2:.2f}; {m2:.2f} | "
+              f"{b1 / b2:.2f}; {m1 / m2:.2f} | {default_threads(cells)} |")
+        harness.figure(f"threads_speedup_2_at_{cells}_cells", b1 / b2, "x")
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n-theta", type=int, default=256)
@@ -95,6 +133,8 @@ def main(argv=None) -> None:
     ap.add_argument("--quick", action="store_true",
                     help="the tiny grid, 2 warm-up and 2 timed steps, 1 block")
     ap.add_argument("--pair", action="store_true", help="two runs at once (module docstring)")
+    ap.add_argument("--sweep", action="store_true",
+                    help="1 and 2 threads on grids of 11k to 400k cells (module docstring)")
     ap.add_argument("--child", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.child:  # one run of --pair: prints its ms per step
@@ -105,6 +145,8 @@ def main(argv=None) -> None:
         args.n_theta, args.n_r = harness.QUICK_GRID["n_theta"], harness.QUICK_GRID["n_r"]
     if args.pair:
         return pair(args)
+    if args.sweep:
+        return sweep(args)
     import numba
 
     from vivsim.common.cores import available_cores

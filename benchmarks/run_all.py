@@ -120,13 +120,16 @@ def main(argv=None) -> None:
             threads = [py, "benchmarks/bench_threads.py", *quick]
             one_run = run(threads, timeout or 1800)
             two_runs = run(threads + ["--pair"], timeout or 1800)
+            by_size = run(threads + ["--sweep"], timeout or 1800)
             pair_text = "\nTwo runs sharing the machine (the waiting policy's cost, `--pair`):\n\n"
+            size_text = "\nAgainst the grid's size (`--sweep`):\n\n"
             title = "Threads in one run (`fluid.threads`, `--threads`), default grid"
             parts += [f"\n## {title}\n", f"`{' '.join(threads[1:])}`\n\n", one_run, pair_text,
-                      two_runs]  # fmt: skip
+                      two_runs, size_text, by_size]  # fmt: skip
             harness.write_atomic(out_dir / "THREADS.md", (
                 f"# {title}\n\nFrom `make bench` on {date[:16].replace('T', ' ')} "
-                f"(`{' '.join(threads[1:])}` and `--pair`)\n\n" + one_run + pair_text + two_runs))
+                f"(`{' '.join(threads[1:])}`, `--pair` and `--sweep`)\n\n" + one_run + pair_text
+                + two_runs + size_text + by_size))
         if "fair" in only:
             fair = [py, "benchmarks/openfoam_fair.py", *quick, "--out", str(out_dir / "FAIR.md")]
             parts += [

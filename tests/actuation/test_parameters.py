@@ -47,6 +47,10 @@ BAD = [
      "actuator.kind"),
     ("lqr on rotation without a gain", "actuator: {kind: rotation}\ncontroller: {kind: lqr, start: 1}",
      "actuator.gain"),
+    # an external law's output is the command: a gain would silently divide (and flip) it
+    ("a gain with a law that commands directly",
+     "actuator: {kind: rotation, gain: -1.2}\ncontroller: {kind: external, start: 1}",
+     "actuator.gain"),
     ("designed pid on rotation without a gain",
      "actuator: {kind: rotation}\ncontroller: {kind: pid, start: 1}", "actuator.gain"),
     ("max_force on a flow actuator",

@@ -29,8 +29,15 @@ two_threads = pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2,
 
 
 @two_threads
-def test_a_point_takes_the_cores_its_neighbours_leave():
+def test_a_point_takes_the_cores_its_neighbours_leave(monkeypatch):
+    from vivsim.fluid.navier_stokes import threads
+
     model = NavierStokes(150.0, n_theta=32, n_r=16, r_outer=8.0, threads=1)
+    running = multiprocessing.Value("i", 0)
+    with pool.FreeCores(model, running, 2) as share:
+        share(0.0, 0)
+        assert model.threads == 1  # alone, but below the grid size where threads pay
+    monkeypatch.setattr(threads, "THREADS_MIN_CELLS", 0)
     running = multiprocessing.Value("i", 1)  # one other point running
     with pool.FreeCores(model, running, 2) as share:
         assert running.value == 2
@@ -51,6 +58,9 @@ def test_a_point_takes_the_cores_its_neighbours_leave():
 def test_following_the_free_cores_changes_no_result(tmp_path, monkeypatch):
     """A point run in a 'pool' whose neighbour starts and ends during the run (its thread
     count going 2 -> 1 -> 2) writes the same numbers as one run on one thread."""
+    from vivsim.fluid.navier_stokes import threads
+
+    monkeypatch.setattr(threads, "THREADS_MIN_CELLS", 0)  # the tiny grid may take 2
     fixed = run_point(NS, str(tmp_path / "fixed.h5"))
     running = multiprocessing.Value("i", 0)
     monkeypatch.setattr(pool, "POOL_CORES", (running, 2))

@@ -298,3 +298,13 @@ def test_quick(script, ran):
     assert res.returncode == 0, (f"{script} {ARGS[script]} ({res.seconds:.1f} s):\n"
                                  f"{res.stdout}\n{res.stderr}")  # fmt: skip
     SCRIPTS[script](root / script.replace("/", "_"), res.stdout)
+
+
+def test_thread_sweep_names_the_default_for_each_grid():
+    """bench_threads.py --sweep --quick: one row per grid with the default's thread count
+    (the quick grid lies below the crossover: one thread)."""
+    done = subprocess.run([sys.executable, str(ROOT / "benchmarks" / "bench_threads.py"),
+                           "--sweep", "--quick"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    rows = [line.split(" | ") for line in done.stdout.splitlines() if line.startswith("| 32 x 16")]
+    assert len(rows) == 1 and rows[0][-1].strip(" |") == "1"

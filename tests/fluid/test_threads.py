@@ -113,10 +113,18 @@ def test_thread_setting_is_restored_after_a_step():
     assert numba.get_num_threads() == before
 
 
-def test_threads_default_and_validation():
-    """Unset: the cores available to the process (its affinity), within numba's pool."""
-    assert NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0).threads == min(
-        available_cores(), numba.config.NUMBA_NUM_THREADS)
+def test_threads_default_and_validation(monkeypatch):
+    """Unset: one thread below the crossover grid size, else the cores available to the
+    process (its affinity), within numba's pool."""
+    from vivsim.fluid.navier_stokes import threads
+
+    cores = min(available_cores(), numba.config.NUMBA_NUM_THREADS)
+    assert NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0).threads == 1
+    assert threads.default_threads(threads.THREADS_MIN_CELLS - 1) == 1
+    assert threads.default_threads(threads.THREADS_MIN_CELLS) == available_cores()
+    assert threads.default_threads(None) == available_cores()
+    monkeypatch.setattr(threads, "THREADS_MIN_CELLS", 0)  # every grid above the crossover
+    assert NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0).threads == cores
     for bad in (0, -1, 1.5, True):
         with pytest.raises(ValueError, match="threads must be an integer >= 1"):
             NavierStokes(150.0, n_theta=32, n_r=16, r_outer=10.0, threads=bad)

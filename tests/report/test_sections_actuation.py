@@ -100,3 +100,23 @@ def test_halves_change_is_relative_to_the_first_half_and_blind_near_zero():
     assert unsettled({"a": {"OpenFOAM": (0.01, 0.02)}, "b": {"OpenFOAM": (0.4, 0.41)}}) == ""
     text = unsettled({"rotary": {"OpenFOAM": (0.5, 0.4)}})
     assert "rotary (OpenFOAM 0.5 then 0.4, -20 %)" in text
+
+
+@pytest.mark.parametrize("fine_amplitude,resolved", [(0.355, True), (0.30, False)])
+def test_the_resolution_check_says_whether_vivsims_own_value_is_resolved(tmp_path,
+                                                                       fine_amplitude,
+                                                                       resolved):
+    """The rotary case on the fine grid and at a smaller dt: C_L rms 1.4 % off the default
+    is resolved (within 3 %), 14 % off is not; the table lists each run's change."""
+    ctx = context(tmp_path, {1.0: fake_run(-2.5, 0.35)})
+    ctx.plan.actuation["rotary"] = "rotary"
+    ctx.plan.actuation_checks["rotary"] = {"fine": "rotary-fine", "cfl0.25": "rotary-cfl"}
+    ctx.runs.update({"rotary": fake_run(0.0, 0.35), "rotary-fine": fake_run(0.0, fine_amplitude),
+                     "rotary-cfl": fake_run(0.0, 0.35)})
+    text = section16(ctx)
+    if resolved:
+        assert "change by at most 1.4 %" in text and "vivsim's own values are resolved" in text
+    else:
+        assert "change by up to 14 %" in text and "not resolved" in text
+    rows = (tmp_path / "table16_resolution.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3 * 3 and any("rotary-fine" in r for r in rows)

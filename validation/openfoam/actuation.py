@@ -21,9 +21,10 @@ counter-clockwise positive):
   about -z in OpenFOAM v1912 (its pitch axis is rebuilt as dragDir x liftDir... = -z), so
   Cm = -CmPitch; this script takes M_z from moment.dat.
 Window: the last 100 time units for the Re 100 cases, but from t = DEVELOPED_START at the
-earliest; t >= FORCED_START for the forced ones (their ramp ends by t = 19.2, 3 periods at
-f/f_0 = 0.8). `halves`: mean Cd and Cl rms over each half of the window. Cl amplitude
-= (max - min) / 2 over the window; the mean over whole lift cycles is given too.
+earliest; the last FORCED_WINDOW time units for the forced ones, from FORCED_START at the
+earliest (their ramp ends by t = 19.2, 3 periods at f/f_0 = 0.8). `halves`: mean Cd and
+Cl rms over each half of the window. Cl amplitude = (max - min) / 2 over the window; the
+mean over whole lift cycles is given too.
 Frequencies: FFT peak of Cl - mean (Hann window, zero padding) and upward zero crossings
 of Cl - mean. Steady (no shedding): Cl amplitude < 1e-3 |mean Cl|.
 """
@@ -42,10 +43,12 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 OUT = ROOT / "results" / "validation" / "openfoam_actuation.json"
-#: the forced cases' window starts here (D/U): 10 time units after the ramp (which ends by
-#: t = 19.2), so that a run to t = 70 gives 40 (7.8 periods at f/f_0 = 1); the entry's
-#: `halves` show whether the window's two halves agree (a developed state)
+#: the forced cases' window starts here at the earliest (D/U): 10 time units after the ramp
+#: (which ends by t = 19.2), so that a run to t = 70 gives 40 (7.8 periods at f/f_0 = 1);
+#: a longer run's window is its last FORCED_WINDOW time units, past a slower transient.
+#: The entry's `halves` show whether the window's two halves agree (a developed state)
 FORCED_START = 30.0
+FORCED_WINDOW = 60.0
 #: the other cases' window is their last 100 time units, but starts no earlier than this
 #: (a shorter run's window is shorter, not polluted by the start-up)
 DEVELOPED_START = 40.0
@@ -136,47 +139,82 @@ def stats(t: np.ndarray, cd: np.ndarray, cl: np.ndarray) -> dict:
     return out
 
 
+def _solver_log(logf: Path, t0: float) -> dict:
+    """One pimpleFoam log: its first and last time, Courant maxima, clock time, header."""
+    seg: dict = {"first": None, "last": None, "comax": 0.0, "comax_w": 0.0, "clock": None,
+                 "header": []}
+    cur = None
+    for line in open(logf, errors="replace"):
+        if line.startswith("Time = "):
+            cur = float(line.split()[2])
+            seg["first"] = cur if seg["first"] is None else seg["first"]
+            seg["last"] = cur
+        elif line.startswith("Courant Number") and cur is not None:
+            c = float(line.split()[-1])
+            if cur > 1.0:  # skip the impulsive start's first second
+                seg["comax"] = max(seg["comax"], c)
+            if cur >= t0:
+                seg["comax_w"] = max(seg["comax_w"], c)
+        elif line.startswith("ExecutionTime"):
+            seg["clock"] = float(line.split()[6])
+        elif line.startswith("Build") or line.startswith("Version") or line.startswith("Arch"):
+            seg["header"].append(" ".join(line.split()))
+    return seg
+
+
+def _wall_and_rss(tf: Path) -> tuple[float | None, float | None]:
+    """GNU time's wall clock (s) and peak resident set (MB) in a log.time."""
+    txt = open(tf).read()
+    wall = rss = None
+    m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", txt)
+    if m:
+        wall = 0.0
+        for part in m.group(1).split(":"):
+            wall = wall * 60 + float(part)
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", txt)
+    if m:
+        rss = int(m.group(1)) / 1024
+    return wall, rss
+
+
+def solver_segments(run: Path, t0: float) -> list[dict]:
+    """The run's pimpleFoam segments: log.pimpleFoam and each restart's log.pimpleFoam.<tag>
+    with the log.time.<tag> of the same tag (a copy of another segment, the same first and
+    last time, counted once), in time order; each has its simulated span and wall time."""
+    segments, seen = [], set()
+    for logf in sorted(run.glob("log.pimpleFoam*")):
+        seg = _solver_log(logf, t0)
+        if seg["first"] is None or (seg["first"], seg["last"]) in seen:
+            continue
+        seen.add((seg["first"], seg["last"]))
+        tag = logf.name[len("log.pimpleFoam"):]
+        tf = run / f"log.time{tag}"
+        seg["wall"], seg["rss"] = _wall_and_rss(tf) if tf.is_file() else (None, None)
+        segments.append(seg)
+    return sorted(segments, key=lambda g: g["first"])
+
+
 def log_info(run: Path, t0: float) -> dict:
+    """The run's solver facts over all its segments (a run restarted from a later time has
+    one log per segment): the time reached, the Courant maxima, the wall time and the wall
+    time per simulated time unit (over the segments' simulated spans, overlaps included:
+    each was computed)."""
     info: dict = {}
-    logf = run / "log.pimpleFoam"
-    if logf.is_file():
-        cur = None
-        comax = comax_w = 0.0
-        clock = None
-        tend = None
-        for line in open(logf, errors="replace"):
-            if line.startswith("Time = "):
-                cur = float(line.split()[2])
-                tend = cur
-            elif line.startswith("Courant Number") and cur is not None:
-                c = float(line.split()[-1])
-                if cur > 1.0:  # skip the impulsive start's first second
-                    comax = max(comax, c)
-                if cur >= t0:
-                    comax_w = max(comax_w, c)
-            elif line.startswith("ExecutionTime"):
-                clock = float(line.split()[6])
-            elif line.startswith("Build") or line.startswith("Version") or line.startswith("Arch"):
-                info.setdefault("openfoam_header", []).append(" ".join(line.split()))
-        info["max_Courant_after_t1"] = comax
-        info["max_Courant_window"] = comax_w
-        info["clock_time_s"] = clock
-        info["t_end_reached"] = tend
-    tf = run / "log.time"
-    if tf.is_file():
-        txt = open(tf).read()
-        m = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", txt)
-        if m:
-            parts = [float(x) for x in m.group(1).split(":")]
-            sec = 0.0
-            for p in parts:
-                sec = sec * 60 + p
-            info["wall_time_s"] = sec
-        m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", txt)
-        if m:
-            info["peak_rss_MB"] = int(m.group(1)) / 1024
-    if info.get("wall_time_s") and info.get("t_end_reached"):
-        info["wall_s_per_time_unit"] = info["wall_time_s"] / info["t_end_reached"]
+    segments = solver_segments(run, t0)
+    if segments:
+        info["max_Courant_after_t1"] = max(g["comax"] for g in segments)
+        info["max_Courant_window"] = max(g["comax_w"] for g in segments)
+        clocks = [g["clock"] for g in segments]
+        info["clock_time_s"] = sum(clocks) if None not in clocks else None
+        info["t_end_reached"] = max(g["last"] for g in segments)
+        info["openfoam_header"] = segments[0]["header"]
+        info["segments"] = [[g["first"], g["last"]] for g in segments]
+        walls = [g["wall"] for g in segments]
+        if None not in walls:
+            info["wall_time_s"] = sum(walls)
+        rss = [g["rss"] for g in segments if g["rss"] is not None]
+        if rss:
+            info["peak_rss_MB"] = max(rss)
     cm = run / "log.checkMesh"
     if cm.is_file():
         m = re.search(r"^\s*cells:\s+(\d+)", open(cm).read(), re.M)
@@ -185,6 +223,10 @@ def log_info(run: Path, t0: float) -> dict:
     cd = (run / "system" / "controlDict").read_text()
     info["dt"] = float(re.search(r"^deltaT\s+([^;]+);", cd, re.M).group(1))
     info["endTime"] = float(re.search(r"^endTime\s+([^;]+);", cd, re.M).group(1))
+    if info.get("wall_time_s") and segments:
+        # each segment starts one step before its first logged time
+        simulated = sum(g["last"] - g["first"] + info["dt"] for g in segments)
+        info["wall_s_per_time_unit"] = info["wall_time_s"] / simulated
     try:
         info["openfoam_package"] = (
             subprocess.run(
@@ -211,7 +253,8 @@ def analyse(run: Path) -> tuple[str, dict]:
     t, cd, cl, mz = forces(run)
     forced = case.startswith("forced")
     tend = float(t[-1])
-    t0 = FORCED_START if forced else max(tend - 100.0, DEVELOPED_START)
+    t0 = max(tend - (FORCED_WINDOW if forced else 100.0),
+             FORCED_START if forced else DEVELOPED_START)
     w = t >= t0
     # the run's folder by its case name: where it ran on this machine is not kept
     e = {"case": case, "run_dir": run.name, "window": [float(t[w][0]), float(t[w][-1])]}

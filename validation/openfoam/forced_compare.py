@@ -32,7 +32,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import harness  # noqa: E402
 
-from vivsim.report.metrics import CODES_AGREEMENT, codes_agree  # noqa: E402
+from vivsim.report.metrics import CODES_AGREEMENT, codes_agree, halves_rms  # noqa: E402
 from vivsim.report.sections_actuation import openfoam_results  # noqa: E402
 from vivsim.report.sections_validation import (  # noqa: E402
     FORCED_COMPARED,
@@ -74,12 +74,7 @@ def vivsim_values(ratio: float, window: tuple[float, float], folder: Path,
 def halves(ts: dict, window: tuple[float, float]) -> list[float]:
     """C_L's r.m.s. over each half of the window, as actuation.py's `halves`: whether the
     state is developed (the two agree) or still drifting."""
-    mid = 0.5 * (window[0] + window[1])
-    out = []
-    for lo, hi in ((window[0], mid), (mid, window[1])):
-        w = (ts["t"] >= lo) & (ts["t"] < hi if hi < window[1] else ts["t"] <= hi)
-        out.append(float(ts["cl"][w].std()))
-    return out
+    return list(halves_rms(ts["t"], ts["cl"], window))
 
 
 def drift(label: str, mine: list[float], entry: dict) -> str:

@@ -87,8 +87,9 @@ class ActuatorParameters(Strict):
         "controller.max_force)")
     gain: float | None = Field(
         None, description="lift per unit command of a flow actuator (N/m per unit command): "
-        "a controller designed in force units (pid, lqr) commands f / gain; null: the "
-        "controller's output is the command")
+        "a controller designed in force units (pid, lqr) commands f / gain (refused with "
+        "any other controller, whose output is the command); null: the controller's "
+        "output is the command")
     command: Command = Field(default_factory=Command, description="open-loop command "
                              "mean + amplitude sin(2 pi frequency t), without a controller")
     jets: Jets = Field(default_factory=Jets, description="the slots (kind jets)")

@@ -89,7 +89,8 @@ class FreeCores:
     """A point's share of a pool's cores, followed while it runs.
 
     As a context manager it counts the point among the running ones; called as the run's
-    progress callback `(t, k)`, it sets `fluid.threads` to max(1, cores // running)."""
+    progress callback `(t, k)`, it sets `fluid.threads` to max(1, cores // running), one
+    below the grid size where threads pay (navier_stokes.threads.THREADS_MIN_CELLS)."""
 
     def __init__(self, fluid, running, cores: int):
         self.fluid, self.running, self.cores = fluid, running, cores
@@ -104,10 +105,12 @@ class FreeCores:
             self.running.value -= 1
 
     def __call__(self, t: float, k: int) -> None:
-        share = max(1, self.cores // max(1, self.running.value))
-        if share != self.fluid.threads:
-            from vivsim.fluid.navier_stokes.threads import usable_threads
+        from vivsim.fluid.navier_stokes.threads import default_threads, usable_threads
 
+        mesh = self.fluid.mesh  # a grid below the threads' crossover stays on one
+        share = default_threads(mesh.n_theta * mesh.n_r,
+                                max(1, self.cores // max(1, self.running.value)))
+        if share != self.fluid.threads:
             self.fluid.threads = usable_threads(share)
 
 

@@ -166,3 +166,6 @@ class ControllerEntry:
     #: designed_in_force(section): whether the law's output is a force designed on the
     #: nominal plant (a flow actuator then needs actuator.gain to turn it into a command)
     designed_in_force: Callable[[Any], bool] = lambda c: False
+    #: whether the law's output may be a force that actuator.gain turns into a flow
+    #: actuator's command (pid, lqr); any other law's output is the command itself
+    takes_gain: bool = False

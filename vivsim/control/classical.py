@@ -334,8 +334,8 @@ def _pid_designed(c) -> bool:
 ENTRIES = (
     ControllerEntry(kind="pid", build=pid_from_parameters, keys={
         "pid": (PID, Field(default_factory=PID, description="PID gains (kind pid)"))},
-        actuators=FLOW_AND_FORCE, designed_in_force=_pid_designed),
+        actuators=FLOW_AND_FORCE, designed_in_force=_pid_designed, takes_gain=True),
     ControllerEntry(kind="lqr", build=lqr_from_parameters, keys={
         "lqr": (LQR, Field(default_factory=LQR, description="LQR weights (kind lqr)"))},
-        actuators=FLOW_AND_FORCE, designed_in_force=lambda c: True),
+        actuators=FLOW_AND_FORCE, designed_in_force=lambda c: True, takes_gain=True),
 )  # fmt: skip

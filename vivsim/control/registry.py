@@ -71,6 +71,13 @@ def actuators_of(kind: str) -> tuple[str, ...]:
     return ANY_ACTUATOR if entry is None else entry.actuators
 
 
+def takes_gain(kind: str) -> bool:
+    """Whether a kind's output may be a force that actuator.gain turns into the command
+    (a plug-in's output is the command)."""
+    entry = entries().get(kind)
+    return entry is not None and entry.takes_gain
+
+
 def designed_in_force(c) -> bool:
     """Whether the section's law is a force designed on the nominal plant."""
     entry = entries().get(c.kind)

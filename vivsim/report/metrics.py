@@ -143,6 +143,16 @@ def saturated_fixed_metrics(ts: dict) -> dict:
             "uncertainty": {k: abs(values[k] - half[k]) for k in values}}  # fmt: skip
 
 
+def halves_rms(t: np.ndarray, x: np.ndarray, span: tuple[float, float]) -> tuple[float, float]:
+    """x's r.m.s. about its mean over each half of span = (a, b), [a, mid) and [mid, b], as
+    the OpenFOAM entries' `halves` (validation/openfoam/actuation.py): two that agree say
+    the state over the span is developed, two that differ that it still drifts."""
+    a, b = span
+    mid = 0.5 * (a + b)
+    first, second = (t >= a) & (t < mid), (t >= mid) & (t <= b)
+    return float(x[first].std()), float(x[second].std())
+
+
 def grid_spacing(n_theta: int, n_r: int) -> float:
     """Representative cell size h = (cells)^(-1/2), for refinement ratios (2D grid)."""
     return 1.0 / math.sqrt(n_theta * n_r)

@@ -49,6 +49,8 @@ class Plan:
     #: alpha -> constant-rotation run; 'rotary', 'jets' -> the other flow-actuation runs
     rotation: dict[float, str] = field(default_factory=dict)
     actuation: dict[str, str] = field(default_factory=dict)
+    #: 'rotary' -> {'fine', 'cfl0.25': run name}: vivsim's own resolution check of the case
+    actuation_checks: dict[str, dict[str, str]] = field(default_factory=dict)
     #: '2dof'/'1dof' -> {'coarse', 'default', 'fine', 'cfl0.35', ..., 'r60', ...: run name}
     study: dict[str, dict[str, str]] = field(default_factory=dict)
     #: (parent, t_fork, children): runs forked from a shared free-vibration state

@@ -8,7 +8,8 @@
   the outer radius at STUDY_RADII (n_r scaled so that the log-polar cells keep their
   shape, n_r ~ ln(2 r_outer) / dtheta);
 - flow actuation at Re 100: rotating-re100.yaml at each of ROTATION_RATES, the rotary
-  oscillation and the jets (ACTUATION_RUNS).
+  oscillation and the jets (ACTUATION_RUNS); the rotary oscillation also on the fine grid,
+  at a smaller time step and in a larger domain (ACTUATION_CHECKS).
 """
 
 from __future__ import annotations
@@ -35,6 +36,11 @@ STUDY_RADII = (1.5, 2.0)
 ROTATION_RATES = (0.5, 1.0, 1.5, 1.8, 1.9, 2.0)
 #: section 16's other flow-actuation runs: role -> scenario file
 ACTUATION_RUNS = {"rotary": "rotary-oscillation-re100.yaml", "jets": "jets-re100.yaml"}
+#: the flow-actuation runs rerun on the convergence study's fine grid, at this CFL target
+#: and with the study's largest outer radius: is vivsim's own value resolved where the two
+#: codes disagree?
+ACTUATION_CHECKS = ("rotary",)
+ACTUATION_CHECK_CFL = 0.25
 
 
 def radius_grid(grid, factor: float) -> dict:
@@ -98,3 +104,12 @@ def plan_actuation(plan, scenarios: Path, mode) -> None:
         plan.rotation[alpha] = plan.add(loaded)
     for role, file in ACTUATION_RUNS.items():
         plan.actuation[role] = plan.add(prepare(load(Path(scenarios) / file), mode))
+    for role in ACTUATION_CHECKS:
+        base = plan.points[plan.actuation[role]]
+        wide = radius_grid(base.scenario.fluid.grid, STUDY_RADII[-1])
+        levels = {"fine": scaled_grid(base.scenario, GRID_FACTORS["fine"]),
+                  f"cfl{ACTUATION_CHECK_CFL:g}": {"fluid.cfl": ACTUATION_CHECK_CFL},
+                  f"r{wide['fluid.grid.r_outer']:g}": wide}
+        plan.actuation_checks[role] = {
+            level: plan.add(with_overrides(base, name=f"{base.scenario.name}-{level}", **keys))
+            for level, keys in levels.items()}  # fmt: skip

@@ -22,6 +22,7 @@ from vivsim.report.metrics import (
     NEAR_ZERO,
     NEAR_ZERO_TOLERANCE,
     codes_agree,
+    halves_rms,
     percent_difference,
 )
 from vivsim.report.prose import lead
@@ -113,7 +114,8 @@ def unsettled(halves: dict[str, dict[str, tuple[float, float]]]) -> str:
 
 
 def section16(ctx: Context) -> str:
-    names = [*ctx.plan.rotation.values(), *ctx.plan.actuation.values()]
+    checks = [n for levels in ctx.plan.actuation_checks.values() for n in levels.values()]
+    names = [*ctx.plan.rotation.values(), *ctx.plan.actuation.values(), *checks]
     if not names:
         return ("Not run: the report's fluid model has no wall to actuate (rotation and jets "
                 "need the Navier-Stokes model).\n")
@@ -122,7 +124,8 @@ def section16(ctx: Context) -> str:
         return ctx.missing(*names)
     stats = {name: window_stats(run) for name, run in runs.items()}
     openfoam = openfoam_results(ctx.openfoam_actuation)
-    return "\n".join([_rotation_sweep(ctx, stats), _against_openfoam(ctx, runs, openfoam)])
+    parts = [_rotation_sweep(ctx, stats), _against_openfoam(ctx, runs, openfoam)]
+    return "\n".join(parts + [_resolution(ctx, runs, openfoam)] if checks else parts)
 
 
 def _rotation_sweep(ctx: Context, stats: dict) -> str:
@@ -214,7 +217,9 @@ def _against_openfoam(ctx: Context, runs: dict, openfoam: dict) -> str:
            f"vivsim's last {WINDOW:g} time units" if own_window else "")
     methods = (
         "OpenFOAM v1912 (pimpleFoam, the reference mesh of ../shared/reference/openfoam, one "
-        "core), cases in validation/openfoam/<case>, analysed by validation/openfoam/"
+        "core; second-order backward time stepping at a fixed dt, linearUpwind convection; "
+        "vivsim's convection is QUICK), cases in validation/openfoam/<case>, analysed by "
+        "validation/openfoam/"
         "actuation.py into results/validation/openfoam_actuation.json (definitions there). "
         "Rotation: rotatingWallVelocity; jets: the cylinder patch split into two 10-degree "
         "slots with a cosine wall-normal velocity, flow rate Q = 0.05 U D, its forceCoeffs "
@@ -235,10 +240,8 @@ def _case_rows(case: str, run, entry: dict, halves: dict) -> tuple[bool, list]:
     if "halves" in entry:  # is either code's window developed?
         halves[case] = {"OpenFOAM": tuple(entry["halves"]["Cl_rms"])}
         if same:
-            mid = 0.5 * (window[0] + window[1])
-            split = ((window[0], mid), (mid, window[1]))
-            halves[case] = {"vivsim": tuple(window_stats(run, w)["Cl_rms"] for w in split),
-                            **halves[case]}  # fmt: skip
+            ts = run.result.timeseries
+            halves[case] = {"vivsim": halves_rms(ts["t"], ts["cl"], window), **halves[case]}
     rows = []
     for key, (label, of_key, jets_key) in COMPARED.items():
         theirs = entry.get(jets_key if case.startswith("jets") else of_key)
@@ -253,3 +256,58 @@ def _windows(openfoam: dict, cases: dict) -> str:
     found = [f"{c} t = {e['window'][0]:.0f}-{e['window'][1]:.0f}"
              for c, e in openfoam.items() if c in cases and "window" in e]
     return ", ".join(found) or "none"
+
+
+#: vivsim's values checked for resolution where the codes differ: key -> label
+RESOLVED = {"mean_Cd": "mean C_D", "Cl_rms": "C_L rms", "St": "f_L D / U"}
+
+
+def _resolution(ctx: Context, runs: dict, openfoam: dict) -> str:
+    """vivsim's own check of the cases in ctx.plan.actuation_checks: its values over
+    OpenFOAM's window on the fine grid and at a smaller dt against the default run's, and
+    the sentence that says whether vivsim's value is resolved (every change within
+    CODES_AGREEMENT) where it differs from OpenFOAM's."""
+    t = Table("table16_resolution", "vivsim's own resolution check of the flow-actuation "
+              "cases it compares with OpenFOAM", {"case": "case", "quantity": "quantity",
+                                                  "level": "run", "vivsim": "vivsim",
+                                                  "change": "change from default (%)"})
+    sentences = []
+    for role, levels in ctx.plan.actuation_checks.items():
+        case = OPENFOAM_CASES[role]
+        window = openfoam.get(case, {}).get("window")
+        named = {"default": ctx.plan.actuation[role], **levels}
+        spans = all(covers(runs[n], window) for n in named.values())
+        values = {level: window_stats(runs[n], window if spans else None)
+                  for level, n in named.items()}  # fmt: skip
+        worst = 0.0
+        for key, label in RESOLVED.items():
+            for level, v in values.items():
+                change = percent_difference(v[key], values["default"][key])
+                worst = max(worst, abs(change)) if level != "default" else worst
+                t.add(case=case, quantity=label, level=named[level], vivsim=fmt(v[key]),
+                      change="0" if level == "default" else pct(change))
+        sentences.append(_resolved_sentence(case, worst, levels, spans))
+    caption = ("vivsim's values over OpenFOAM's window (where every run spans it, else their "
+               "last 100 time units) on the default grid, the convergence study's fine grid, "
+               "at a smaller time step and with a larger outer radius.")
+    methods = ("The fine grid scales n_theta and n_r by 1.5 (vivsim.report.mode.scaled_grid, "
+               "r_outer kept); the smaller time step sets fluid.cfl to the run's value; the "
+               "larger domain scales r_outer and n_r as the moving-body study's radii do "
+               "(vivsim.report.runs_validation.radius_grid). A case is resolved in vivsim when "
+               f"every change is within {CODES_AGREEMENT:g} %.")
+    return "\n".join([lead(*sentences), ctx.table(t, caption, methods)])
+
+
+def _resolved_sentence(case: str, worst: float, levels: dict, spans: bool) -> str:
+    where = "over OpenFOAM's window" if spans else "over their last 100 time units"
+    runs = ", ".join(levels)
+    if worst <= CODES_AGREEMENT:
+        return (f"On {case}, vivsim's mean C_D, C_L rms and f_L change by at most "
+                f"{worst:.2g} % {where} on the {runs} runs, within {CODES_AGREEMENT:g} %: "
+                f"vivsim's own values are resolved, so a difference from OpenFOAM larger than "
+                f"that lies between the two codes' discretisations, not in vivsim's grid or "
+                f"time step.")
+    return (f"On {case}, vivsim's values change by up to {worst:.2g} % {where} on the "
+            f"{runs} runs, more than {CODES_AGREEMENT:g} %: vivsim's values are not resolved "
+            f"there, and part of the difference from OpenFOAM is vivsim's own resolution.")
+

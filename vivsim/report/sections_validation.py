@@ -16,6 +16,7 @@ from vivsim.report.metrics import (
     FLAGS,
     codes_agree,
     grid_spacing,
+    halves_rms,
     observed_order,
     percent_difference,
 )
@@ -145,13 +146,11 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
             continue
         start, end = entry["window"]
         windows.append(f"f/f_0 {ratio:g}: t = {start:.0f}-{end:.0f}")
-        ts, f, mid = run.result.timeseries, ratio * strouhal, 0.5 * (start + end)
+        ts, f = run.result.timeseries, ratio * strouhal
         mine = forced_window_stats(ts, start, end, f)
         if "halves" in entry:  # is either code's window developed?
-            halves[f"f/f_0 {ratio:g}"] = {
-                "vivsim": tuple(forced_window_stats(ts, a, b, f)["C_L rms"]
-                                for a, b in ((start, mid), (mid, end))),
-                "OpenFOAM": tuple(entry["halves"]["Cl_rms"])}  # fmt: skip
+            halves[f"f/f_0 {ratio:g}"] = {"vivsim": halves_rms(ts["t"], ts["cl"], (start, end)),
+                                          "OpenFOAM": tuple(entry["halves"]["Cl_rms"])}
         for label, key in FORCED_COMPARED.items():
             theirs = entry.get(key)
             if theirs is None or not math.isfinite(mine[label]):

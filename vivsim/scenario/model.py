@@ -163,6 +163,10 @@ def check_actuator(s: Scenario) -> None:
     if c.max_force is not None:
         raise ValueError(f"controller.max_force: {c.max_force:g} bounds a force, but "
                          f"actuator.kind is '{kind}'; bound the command with actuator.limit")
+    if a.gain is not None and not controllers.takes_gain(c.kind):
+        raise ValueError(f"actuator.gain: {a.gain:g} turns a force-designed law's output "
+                         f"into the command (pid, lqr); controller.kind '{c.kind}' commands "
+                         f"the actuator directly: remove actuator.gain")
     if a.gain is None and controllers.designed_in_force(c):
         raise ValueError(f"actuator.gain: null, but controller.kind '{c.kind}' is designed "
                          f"in force units on the nominal plant; give actuator.gain (the "

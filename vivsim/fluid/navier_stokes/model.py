@@ -94,8 +94,8 @@ class NavierStokes(FluidModelBase):
         if convection not in CONVECTION_SCHEMES:
             raise ValueError(f"convection must be one of {CONVECTION_SCHEMES}, got {convection!r}")
         compile_once("navier-stokes", compile_kernels)  # the kernels, once across processes
-        #: threads of the step's kernels (navier_stokes.threads; None: the available cores)
-        self.threads = usable_threads(threads)
+        #: threads of the step's kernels (navier_stokes.threads; None: by the grid's size)
+        self.threads = usable_threads(threads, n_theta * n_r)
         self.reynolds, self.nu = float(reynolds), 1.0 / float(reynolds)
         self.cfl_target, self.convection = float(cfl), convection
         self.perturbation, self.freestream = float(perturbation), float(freestream)

@@ -29,6 +29,12 @@ DEFAULT_CFL = 0.5
 #: the first step, briefly sees 1.6x the target); a flow actuator's wall speed adds to it
 DEVELOPED_WALL_SPEED = 1.25
 CONVECTION_SCHEMES = ("quick", "central")
+#: below this many cells an unset fluid.threads is one thread: a step's ~10 parallel loops
+#: each pay a fork and join that a small grid's work does not cover. Measured with
+#: benchmarks/bench_threads.py --sweep (results/benchmarks/THREADS.md) on a 2-vCPU AMD EPYC
+#: host, runs minutes apart: 2 threads give 1.16x at 3k cells, 1.05-1.45x at 11k (the
+#: training grid), 1.26-1.66x at 45k (the default grid), 1.77-1.80x at 405k
+THREADS_MIN_CELLS = 20_000
 
 
 class Grid(Strict):
@@ -70,9 +76,10 @@ class NavierStokesParameters(Strict):
     )
     threads: Annotated[int, Field(ge=1)] | None = Field(
         None,
-        description="threads of one run's kernels (navier-stokes); default null: the "
-        "cores available to the process (benchmarks/bench_threads.py); in a sweep "
-        "cores // worker processes; any count gives identical results (-)",
+        description="threads of one run's kernels (navier-stokes); default null: one "
+        f"below {THREADS_MIN_CELLS:,} cells, else the cores available to the process "
+        "(benchmarks/bench_threads.py --sweep); in a sweep cores // worker processes; "
+        "any count gives identical results (-)",
     )
 
 

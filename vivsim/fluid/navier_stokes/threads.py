@@ -1,10 +1,11 @@
 """The thread count of the Navier-Stokes kernels (numba prange loops; the FFTs run inside them).
 
-`usable_threads` turns the `fluid.threads` key (None: the cores available to the process)
-into a count numba's pool can run; `kernel_threads` sets it around a step and restores the
-caller's afterwards, so that two models in one process, or the caller's own numba code,
-do not fight. The thread count never changes a result: every value is computed by the
-same arithmetic whatever the split (tests/test_threads.py).
+`usable_threads` turns the `fluid.threads` key (None: one thread below THREADS_MIN_CELLS
+cells, else the cores available to the process) into a count numba's pool can run;
+`kernel_threads` sets it around a step and restores the caller's afterwards, so that two
+models in one process, or the caller's own numba code, do not fight. The thread count
+never changes a result: every value is computed by the same arithmetic whatever the split
+(tests/fluid/test_threads.py).
 """
 
 from __future__ import annotations
@@ -26,18 +27,28 @@ os.environ.setdefault("GOMP_SPINCOUNT", "1000")
 import numba  # noqa: E402 - after OMP_WAIT_POLICY
 
 from vivsim.common.cores import available_cores  # noqa: E402
+from vivsim.fluid.navier_stokes.parameters import THREADS_MIN_CELLS  # noqa: E402
 
 
-def usable_threads(value: int | None) -> int:
-    """`value` (None: the cores available to the process), at most the size of numba's
-    thread pool (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps an
-    explicit count."""
+def default_threads(cells: int | None, cores: int | None = None) -> int:
+    """The thread count of an unset `fluid.threads`: 1 for a grid below THREADS_MIN_CELLS
+    cells, else `cores` (None: the cores available to the process); a grid not known
+    (None) counts as large."""
+    if cells is not None and cells < THREADS_MIN_CELLS:
+        return 1
+    return available_cores() if cores is None else cores
+
+
+def usable_threads(value: int | None, cells: int | None = None) -> int:
+    """`value` (None: default_threads(cells)), at most the size of numba's thread pool
+    (NUMBA_NUM_THREADS, fixed at import), with a warning where that caps an explicit
+    count."""
     if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral)
                               or value < 1):
         raise ValueError(f"threads must be an integer >= 1 or None, got {value!r}")
     limit = numba.config.NUMBA_NUM_THREADS
     if value is None:
-        return min(available_cores(), limit)
+        return min(default_threads(cells), limit)
     wanted = int(value)
     if wanted > limit:
         warnings.warn(f"navier-stokes: {wanted} threads asked for, numba's pool has {limit} "
