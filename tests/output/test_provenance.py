@@ -79,3 +79,30 @@ def test_every_module_a_run_loads_is_in_the_key(tmp_path):
         hashed.add(".".join(parts[:-1] if parts[-1] == "__init__" else parts))
     assert loaded - hashed == set()
     assert "vivsim.fluid.navier_stokes.step" in loaded  # the probe did run the CFD kernels
+
+
+def test_a_stored_revision_is_found_by_every_byte_and_never_stale(tmp_path, monkeypatch):
+    """The process-wide revision is stored by the hash of every byte of the package: the
+    same bytes find it without parsing; one changed byte (a comment) or an unreadable
+    store is parsed again, not trusted."""
+    from vivsim.output import provenance
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    copy = _copy(tmp_path)
+    stored = provenance._stored_revision(copy)
+    assert provenance._revisions_file().is_file()
+
+    def parsed(base):
+        raise AssertionError("parsed again")
+
+    monkeypatch.setattr(provenance, "_revision", parsed)
+    assert provenance._stored_revision(copy) == stored  # found, not parsed
+    provenance._revisions_file().write_text("[not, a, mapping")
+    with pytest.raises(AssertionError, match="parsed again"):
+        provenance._stored_revision(copy)
+    kernel = copy / "body" / "rk4.py"
+    kernel.write_text(kernel.read_text() + "\n# a comment\n")
+    with pytest.raises(AssertionError, match="parsed again"):
+        provenance._stored_revision(copy)
+    monkeypatch.undo()
+    assert stored == solver_revision(copy)  # what was stored is the parsed revision

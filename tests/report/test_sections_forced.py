@@ -91,3 +91,19 @@ def test_settled_halves_add_no_sentence(tmp_path):
              "halves": {"mean_Cd": [1.3, 1.3], "Cl_rms": [0.424, 0.424]}}
     text = _forced_against_openfoam(context(tmp_path, {forced_case(1.0): entry}), {1.0: run}, F0)
     assert "still changes" not in text
+
+
+def test_a_run_that_ends_before_openfoams_window_is_compared_over_its_own_end(tmp_path):
+    # OpenFOAM's window [200, 260] lies past the run's end (150): vivsim's values come from
+    # its last 60 time units, the sentence says so, and no value is lost to an empty window
+    run = SimpleNamespace(result=SimpleNamespace(timeseries=forced_ts(1.0)))
+    mine = forced_window_stats(run.result.timeseries, T[-1] - 60.0, T[-1], F0)
+    entry = {"case": forced_case(1.0), "window": [200.0, 260.0], "mean_Cd": mine["mean C_D"],
+             "Cl_rms": mine["C_L rms"] * 1.1,
+             "halves": {"mean_Cd": [1.3, 1.3], "Cl_rms": [0.42, 0.424]}}
+    ctx = context(tmp_path, {forced_case(1.0): entry})
+    text = _forced_against_openfoam(ctx, {1.0: run}, F0)
+    assert "1 of 2 values agree within 3 %" in text
+    assert "1 of 1 vivsim runs end before OpenFOAM's window" in text
+    assert "still changes" not in text  # vivsim's halves are not over OpenFOAM's window
+    assert "t = 90-150 (OpenFOAM's 200-260)" in " ".join(ctx.methods)

@@ -107,8 +107,8 @@ class FreeCores:
     def __call__(self, t: float, k: int) -> None:
         from vivsim.fluid.navier_stokes.threads import default_threads, usable_threads
 
-        mesh = self.fluid.mesh  # a grid below the threads' crossover stays on one
-        share = default_threads(mesh.n_theta * mesh.n_r,
+        # a grid below the threads' crossover stays on one
+        share = default_threads(self.fluid.mesh.cells,
                                 max(1, self.cores // max(1, self.running.value)))
         if share != self.fluid.threads:
             self.fluid.threads = usable_threads(share)

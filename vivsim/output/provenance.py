@@ -72,12 +72,21 @@ def _module_files(root: Path) -> dict[str, Path]:
     return out
 
 
-def _imports(name: str, path: Path, modules: dict[str, Path]) -> set[str]:
+def _tree(path: Path, trees: dict):
+    """The syntax tree of `path`, parsed once per revision (`trees` holds them)."""
+    import ast
+
+    if path not in trees:
+        trees[path] = ast.parse(path.read_text(encoding="utf-8"))
+    return trees[path]
+
+
+def _imports(name: str, path: Path, modules: dict[str, Path], trees: dict) -> set[str]:
     """The vivsim modules `name` imports anywhere (function-level included), names as
     strings (the registries' MODULES), and the packages above each."""
     import ast
 
-    tree = ast.parse(path.read_text(encoding="utf-8"))
+    tree = _tree(path, trees)
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     found = set()
     for node in ast.walk(tree):
@@ -99,18 +108,19 @@ def _imports(name: str, path: Path, modules: dict[str, Path]) -> set[str]:
     return out & set(modules)
 
 
-def result_sources(root: Path | None = None) -> list[Path]:
+def result_sources(root: Path | None = None, trees: dict | None = None) -> list[Path]:
     """The source files a result depends on: every module reachable from RESULT_WRITER by
-    imports or registry entries, derived from the code (nothing is listed by hand)."""
+    imports or registry entries, derived from the code (nothing is listed by hand).
+    `trees` keeps the files' syntax trees for the caller."""
     root = Path(__file__).resolve().parents[1] if root is None else Path(root)
-    modules = _module_files(root)
+    modules, trees = _module_files(root), {} if trees is None else trees
     seen, todo = set(), [RESULT_WRITER]
     while todo:
         name = todo.pop()
         if name in seen:
             continue
         seen.add(name)
-        todo.extend(_imports(name, modules[name], modules) - seen)
+        todo.extend(_imports(name, modules[name], modules, trees) - seen)
     return sorted(modules[m] for m in seen)
 
 
@@ -128,9 +138,50 @@ def solver_revision(root: Path | None = None) -> str:
     if root is None:
         with _LOCK:  # once per process; Python 3.11's ast is not safe in parallel threads
             if "revision" not in _CACHE:
-                _CACHE["revision"] = _revision(Path(__file__).resolve().parents[1])
+                _CACHE["revision"] = _stored_revision(Path(__file__).resolve().parents[1])
             return _CACHE["revision"]
     return _revision(Path(root))
+
+
+#: revisions already computed, by the hash of every byte they could depend on
+REVISIONS_FILE = "solver-revisions.json"
+
+
+def _revisions_file() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "vivsim" / REVISIONS_FILE
+
+
+def _stored_revision(base: Path) -> str:
+    """`_revision(base)`, looked up by the hash of the bytes of every source and data file
+    of the package (parsing the sources takes ~1 s a process): a changed byte anywhere is
+    a new key, so a stored revision is never stale. The store is best effort."""
+    import hashlib
+    import json
+
+    from vivsim._version import __version__
+
+    h = hashlib.sha256(__version__.encode())
+    for path in [*sorted(base.rglob("*.py")), *result_data(base)]:
+        h.update(str(path.relative_to(base)).encode() + b"\0" + path.read_bytes() + b"\0")
+    key, store = h.hexdigest(), _revisions_file()
+    try:
+        known = json.loads(store.read_text())
+    except (OSError, ValueError):
+        known = {}
+    known = known if isinstance(known, dict) else {}
+    if isinstance(known.get(key), str):
+        return known[key]
+    revision = _revision(base)
+    try:  # the newest 64 kept; written whole, then renamed over the old
+        known = {**dict(list(known.items())[-63:]), key: revision}
+        store.parent.mkdir(parents=True, exist_ok=True)
+        tmp = store.with_name(f"{store.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(known))
+        os.replace(tmp, store)
+    except OSError:
+        pass
+    return revision
 
 
 def _revision(base: Path) -> str:
@@ -139,10 +190,10 @@ def _revision(base: Path) -> str:
 
     from vivsim._version import __version__
 
-    h = hashlib.sha256(__version__.encode())
-    for path in result_sources(base):
+    h, trees = hashlib.sha256(__version__.encode()), {}
+    for path in result_sources(base, trees):
         h.update(str(path.relative_to(base)).encode())
-        h.update(ast.dump(ast.parse(path.read_text(encoding="utf-8"))).encode())
+        h.update(ast.dump(_tree(path, trees)).encode())
     for path in result_data(base):
         h.update(str(path.relative_to(base)).encode())
         h.update(path.read_bytes())

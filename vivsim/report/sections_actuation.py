@@ -46,11 +46,13 @@ COMPARED = {"mean_Cd": ("mean C_D", "mean_Cd", "mean_Cd_with_jet_reaction"),
 
 
 def covers(run, window) -> bool:
-    """Does the run's record span `window` = (start, end) (None: no)?"""
+    """Does the run's record span `window` = (start, end), to within its last sample
+    interval at the end (None: no)?"""
     if window is None:
         return False
     t = run.result.timeseries["t"]
-    return bool(t[0] <= window[0] and t[-1] >= window[1] - 1e-9)
+    last_step = t[-1] - t[-2] if len(t) > 1 else 0.0
+    return bool(t[0] <= window[0] and t[-1] >= window[1] - last_step - 1e-9)
 
 
 def window_stats(run, window: tuple[float, float] | None = None) -> dict:
@@ -283,7 +285,8 @@ def _resolution(ctx: Context, runs: dict, openfoam: dict) -> str:
         for key, label in RESOLVED.items():
             for level, v in values.items():
                 change = percent_difference(v[key], values["default"][key])
-                worst = max(worst, abs(change)) if level != "default" else worst
+                if level != "default":
+                    worst = max(worst, abs(change))
                 t.add(case=case, quantity=label, level=named[level], vivsim=fmt(v[key]),
                       change="0" if level == "default" else pct(change))
         sentences.append(_resolved_sentence(case, worst, levels, spans))
@@ -305,8 +308,8 @@ def _resolved_sentence(case: str, worst: float, levels: dict, spans: bool) -> st
         return (f"On {case}, vivsim's mean C_D, C_L rms and f_L change by at most "
                 f"{worst:.2g} % {where} on the {runs} runs, within {CODES_AGREEMENT:g} %: "
                 f"vivsim's own values are resolved, so a difference from OpenFOAM larger than "
-                f"that lies between the two codes' discretisations, not in vivsim's grid or "
-                f"time step.")
+                f"that lies between the two codes' discretisations, not in vivsim's grid, time "
+                f"step or domain.")
     return (f"On {case}, vivsim's values change by up to {worst:.2g} % {where} on the "
             f"{runs} runs, more than {CODES_AGREEMENT:g} %: vivsim's values are not resolved "
             f"there, and part of the difference from OpenFOAM is vivsim's own resolution.")

@@ -22,7 +22,7 @@ from vivsim.report.metrics import (
 )
 from vivsim.report.prose import lead
 from vivsim.report.runs_validation import STUDY_RADII
-from vivsim.report.sections_actuation import openfoam_results, unsettled
+from vivsim.report.sections_actuation import covers, openfoam_results, unsettled
 from vivsim.report.tables import Table, fmt, pct
 from vivsim.scenario import derive
 
@@ -130,6 +130,13 @@ def forced_window_stats(ts: dict, start: float, end: float, f: float) -> dict:
             "f_L / f": dominant_frequency(t, cl) / f}  # fmt: skip
 
 
+def own_window(t: np.ndarray, theirs: tuple[float, float]) -> tuple[float, float]:
+    """The window of a run that ends before OpenFOAM's window `theirs`: its last stretch as
+    long as OpenFOAM's, but no more than the second half of its record (start-up out)."""
+    span = min(theirs[1] - theirs[0], (t[-1] - t[0]) / 2)
+    return float(t[-1] - span), float(t[-1])
+
+
 def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
     """Section 11's second table: each forced run against OpenFOAM's run of the same
     case, over OpenFOAM's window."""
@@ -138,18 +145,23 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
               "on the same cases", {"ratio": "f/f_0", "quantity": "quantity", "vivsim": "vivsim",
                                     "openfoam": "OpenFOAM", "difference": "difference (%)",
                                     "agree": f"within {CODES_AGREEMENT:g} %"})  # fmt: skip
-    compared, agree, not_run, windows, halves = 0, 0, [], [], {}
+    compared, agree, not_run, windows, halves, shorter = 0, 0, [], [], {}, 0
     for ratio, run in runs.items():
         entry = openfoam.get(forced_case(ratio))
         if entry is None:
             not_run.append(f"{ratio:g}")
             continue
-        start, end = entry["window"]
-        windows.append(f"f/f_0 {ratio:g}: t = {start:.0f}-{end:.0f}")
         ts, f = run.result.timeseries, ratio * strouhal
+        same = covers(run, entry["window"])
+        start, end = entry["window"] if same else own_window(ts["t"], entry["window"])
+        windows.append(f"f/f_0 {ratio:g}: t = {start:.0f}-{end:.0f}"
+                       + ("" if same else f" (OpenFOAM's {entry['window'][0]:.0f}-"
+                                          f"{entry['window'][1]:.0f})"))
+        shorter += 0 if same else 1
         mine = forced_window_stats(ts, start, end, f)
         if "halves" in entry:  # is either code's window developed?
-            halves[f"f/f_0 {ratio:g}"] = {"vivsim": halves_rms(ts["t"], ts["cl"], (start, end)),
+            mine_halves = {"vivsim": halves_rms(ts["t"], ts["cl"], (start, end))} if same else {}
+            halves[f"f/f_0 {ratio:g}"] = {**mine_halves,
                                           "OpenFOAM": tuple(entry["halves"]["Cl_rms"])}
         for label, key in FORCED_COMPARED.items():
             theirs = entry.get(key)
@@ -163,16 +175,22 @@ def _forced_against_openfoam(ctx: Context, runs: dict, strouhal: float) -> str:
                f"nothing here." if not_run else "")
     if not compared:
         return lead("No OpenFOAM run of the forced cases has been analysed yet.", missing)
+    short = (f"{shorter} of {len(windows)} vivsim runs end before "
+             "OpenFOAM's window and are taken over the end of their own record, as long as "
+             "OpenFOAM's window but at most its second half: their differences include the "
+             "flows' development." if shorter else "")
     opening = lead(f"Against OpenFOAM on the same cases, {agree} of {compared} values agree "
-                   f"within {CODES_AGREEMENT:g} %.", missing, unsettled(halves))
-    caption = ("Both codes over OpenFOAM's window of the same prescribed motion; 1 in f_L / f "
+                   f"within {CODES_AGREEMENT:g} %.", missing, short, unsettled(halves))
+    caption = ("Both codes over the same window of the same prescribed motion where vivsim's "
+               "run spans OpenFOAM's (see methods); 1 in f_L / f "
                "means the lift is locked on to the forcing.")
     methods = (
         "OpenFOAM v1912 (pimpleFoam, the reference mesh of ../shared/reference/openfoam "
         "translating rigidly with the cylinder, one core; validation/openfoam/forcedRe185 with "
         "vivsim's ramp), analysed by validation/openfoam/actuation.py into "
         "results/validation/openfoam_actuation.json. Both codes' force is the fluid's on the "
-        "body in the inertial frame. Windows (vivsim's the same): " + "; ".join(windows) + ".")
+        "body in the inertial frame. Windows (vivsim's; OpenFOAM's in brackets where it "
+        "differs): " + "; ".join(windows) + ".")
     return "\n".join([opening, ctx.table(t, caption, methods)])
 
 
