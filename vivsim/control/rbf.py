@@ -129,5 +129,8 @@ class RBFNetwork:
     def activations(self, y: float, vy: float, u: float, lift: float) -> np.ndarray:
         """mu(X), shape (n,)."""
         x = np.array([y, vy, u, lift]) / self.scales
-        d2 = np.sum((x - self.centres) ** 2, axis=1)
-        return np.exp(-d2 / (2.0 * self.widths**2))
+        d = x - self.centres
+        # the compiled kernel's order of sums and libm's exp: numpy's reductions and its
+        # SIMD exp (AVX-512) differ in the last bit, and the two steps agree bit for bit
+        d2 = ((d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) + d[:, 2] * d[:, 2]) + d[:, 3] * d[:, 3]
+        return np.array(list(map(math.exp, -d2 / (2.0 * self.widths**2))))
