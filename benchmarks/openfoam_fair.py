@@ -19,9 +19,11 @@ vivsim/data/reference.yaml: vivsim's from the report's default-grid run
 
 The host's speed drifts by tens of per cent within minutes, and drift only ever adds
 time, so the measurement is repeated `--repeats` times per core set, vivsim's pair of
-runs and OpenFOAM's taking turns: the ratio of the two codes' best rounds is the
-headline (each code's least-disturbed cost, as timeit takes a minimum), and the median
-of the rounds' own ratios is given beside it.
+runs and OpenFOAM's taking turns. A code's headline cost is the difference of each
+run length's fastest wall time (each least disturbed, as timeit takes a minimum; the
+fastest of the rounds' differences would be biased low, since a disturbed short run
+shrinks its round's difference); the headline ratio is of those, and the median of the
+rounds' own ratios is given beside it.
 
 Without OpenFOAM the whole comparison is skipped (exit 0). --quick: vivsim alone on the
 tiny grid, 0.2 and 0.4 s in one pinned child, one core, one round (OpenFOAM too where it
@@ -89,10 +91,27 @@ def _child(ends: list[float], threads: int, quick: bool) -> None:
     print(json.dumps(rows[1:] if quick else rows))
 
 
-def _cost(values: list[float], digits: int) -> str:
-    """The best of a code's rounds, the median in brackets where there are several."""
-    best = f"{min(values):.{digits}f}"
-    return best if len(values) == 1 else f"{best} ({statistics.median(values):.{digits}f})"
+class Costs:
+    """A code's wall s per simulated s from its rounds' (short, long) wall times.
+
+    `best` takes each length's least-disturbed wall time (drift only ever adds time), then
+    their difference: the best of the rounds' differences would be biased low, since a
+    disturbed short run shrinks its round's difference. `rounds` are each round's own."""
+
+    def __init__(self, walls: list[tuple[float, float]], ends: list[float]):
+        span = ends[1] - ends[0]
+        self.rounds = [(w1 - w0) / span for w0, w1 in walls]
+        self.best = ((min(w[1] for w in walls) - min(w[0] for w in walls)) / span
+                     if walls else float("nan"))  # fmt: skip
+
+    def __bool__(self) -> bool:
+        return bool(self.rounds)
+
+
+def _cost(c: Costs, digits: int) -> str:
+    """The best estimate, the median of the rounds in brackets where there are several."""
+    best = f"{c.best:.{digits}f}"
+    return best if len(c.rounds) == 1 else f"{best} ({statistics.median(c.rounds):.{digits}f})"
 
 
 def accuracy() -> dict:
@@ -140,14 +159,13 @@ def main(argv=None) -> int:
     if not q:
         vivsim_walls([1.0], core_sets[0])  # compile the kernels into Numba's cache untimed
     for cores in core_sets:
-        v_costs, o_costs = [], []
+        v_walls, o_walls = [], []
         for _ in range(repeats):  # the two codes take turns
             (v0, dt, cells), (v1, _, _) = vivsim_walls(v_ends, cores, q)
-            v_costs.append((v1 - v0) / (v_ends[1] - v_ends[0]))
+            v_walls.append((v0, v1))
             if have_openfoam:
-                o0, o1 = (openfoam_wall(e, cores) for e in o_ends)
-                o_costs.append((o1 - o0) / (o_ends[1] - o_ends[0]))
-        rows.append((cores, dt, cells, v_costs, o_costs))
+                o_walls.append(tuple(openfoam_wall(e, cores) for e in o_ends))
+        rows.append((cores, dt, cells, Costs(v_walls, v_ends), Costs(o_walls, o_ends)))
     if not have_openfoam:
         print("OpenFOAM (pimpleFoam) is not installed: the OpenFOAM side was skipped.")
     acc = accuracy()
@@ -172,10 +190,10 @@ def main(argv=None) -> int:
         table.append(f"| {n} | OpenFOAM pimpleFoam v1912 ({plural(n, 'rank')}) | 43,800 | "
                      f"0.008 | {_cost(o, 2) if o else 'skipped (not installed)'} | "
                      f"{cells_of('openfoam')} |")
-    ratios = [f"Ratio on {plural(len(cores), 'core')}: **{min(o) / min(v):.1f}x** (OpenFOAM / "
-              "vivsim wall time per simulated second, best rounds); the rounds' ratios "
-              f"{', '.join(f'{a / b:.1f}' for a, b in zip(o, v))}x, median "
-              f"{statistics.median(a / b for a, b in zip(o, v)):.1f}x."
+    ratios = [f"Ratio on {plural(len(cores), 'core')}: **{o.best / v.best:.1f}x** (OpenFOAM / "
+              "vivsim wall time per simulated second, best estimates); the rounds' ratios "
+              f"{', '.join(f'{a / b:.1f}' for a, b in zip(o.rounds, v.rounds))}x, median "
+              f"{statistics.median(a / b for a, b in zip(o.rounds, v.rounds)):.1f}x."
               for cores, _, _, v, o in rows if o]  # fmt: skip
     text = "\n".join([
         "# vivsim against OpenFOAM, developed flow, same cores "
@@ -188,8 +206,9 @@ def main(argv=None) -> int:
         "the middle of Qu et al. (2013)'s bands "
         f"(C_D {lit['cd_mean']:.4g}, C_L amplitude {lit['cl_amplitude']:.4g}, St "
         f"{lit['strouhal']:.4g}).", "",
-        f"Each cost is the best of {repeats} rounds (the median in brackets); "
-        "the rounds alternate the two codes.", "",
+        f"Each cost is the difference of each run length's fastest of {repeats} rounds "
+        "(the median of the rounds' own differences in brackets); the rounds alternate the "
+        "two codes.", "",
         "| cores | code | cells | dt (s) | wall s per simulated s | mean C_D | C_L amplitude "
         "| St |",
         "| --- | --- | --- | --- | --- | --- | --- | --- |",
@@ -201,10 +220,10 @@ def main(argv=None) -> int:
     print(text)
     print(f"\nwrote {out}")
     for cores, _, _, v, o in rows:
-        harness.figure(f"fair_vivsim_{len(cores)}core_wall_per_sim_s", min(v), "s/s")
+        harness.figure(f"fair_vivsim_{len(cores)}core_wall_per_sim_s", v.best, "s/s")
         if o:
-            harness.figure(f"fair_openfoam_{len(cores)}core_wall_per_sim_s", min(o), "s/s")
-            harness.figure(f"fair_ratio_{len(cores)}core", min(o) / min(v), "x")
+            harness.figure(f"fair_openfoam_{len(cores)}core_wall_per_sim_s", o.best, "s/s")
+            harness.figure(f"fair_ratio_{len(cores)}core", o.best / v.best, "x")
     return 0
 
 
