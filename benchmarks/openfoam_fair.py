@@ -111,7 +111,9 @@ class Costs:
 def _cost(c: Costs, digits: int) -> str:
     """The best estimate, the median of the rounds in brackets where there are several."""
     best = f"{c.best:.{digits}f}"
-    return best if len(c.rounds) == 1 else f"{best} ({harness.best_median(c.rounds)[1]:.{digits}f})"
+    if len(c.rounds) == 1:
+        return best
+    return f"{best} ({harness.best_median(c.rounds)[1]:.{digits}f})"
 
 
 def accuracy() -> dict:
